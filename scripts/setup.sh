@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs what building and testing warpgrasp needs, where it is missing: a Rust toolchain must
+# already be there; cmake and libclang-dev (for the nlopt and qhull crates of later stages) come
+# from Debian's packages. Sourced by scripts/run.sh and scripts/test.sh; safe to run repeatedly.
+set -euo pipefail
+
+if ! command -v cargo >/dev/null 2>&1; then
+    echo "error: cargo not found; install a Rust toolchain (1.95 or newer) with rustup first" >&2
+    exit 1
+fi
+
+missing=()
+command -v cmake >/dev/null 2>&1 || missing+=(cmake)
+dpkg -s libclang-dev >/dev/null 2>&1 || missing+=(libclang-dev)
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing ${missing[*]} (Debian packages)" >&2
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,81 @@
+//! Command-line parsing, logging set-up and error reporting for the `warpgrasp` binary. Each verb
+//! has its own file that turns arguments into library calls and prints the result, as text or,
+//! with `--json`, as JSON.
+
+mod inspect;
+
+use std::io::IsTerminal;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use tracing_subscriber::EnvFilter;
+
+/// Functional grasp databases for robot hands, by contact warping and replanning.
+#[derive(Debug, Parser)]
+#[command(name = "warpgrasp", version, about, long_about = None)]
+pub struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace). RUST_LOG overrides.
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
+    /// Only errors in the log.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Print machine-readable JSON instead of a human summary.
+    #[arg(long, global = true)]
+    json: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Summarise mesh files: size, area, volume, watertightness, centre of mass, surflets.
+    Inspect(inspect::Args),
+}
+
+/// Output settings every verb shares.
+#[derive(Debug, Clone, Copy)]
+struct Output {
+    json: bool,
+}
+
+/// Parses the command line, runs the verb and turns failure into a message and exit code 1.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_logging(cli.verbose, cli.quiet);
+    let output = Output { json: cli.json };
+    let result = match cli.command {
+        Command::Inspect(args) => inspect::run(args, output),
+    };
+    match result {
+        Ok(code) => code,
+        Err(error) => {
+            report(&error);
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Prints an error as one line, then its causes, to stderr.
+fn report(error: &anyhow::Error) {
+    eprintln!("error: {error}");
+    for cause in error.chain().skip(1) {
+        eprintln!("  caused by: {cause}");
+    }
+}
+
+fn init_logging(verbose: u8, quiet: bool) {
+    let default = match (quiet, verbose) {
+        (true, _) => "error",
+        (false, 0) => "warn",
+        (false, 1) => "info",
+        (false, 2) => "debug",
+        (false, _) => "trace",
+    };
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
+        .init();
+}

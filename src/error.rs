@@ -1,0 +1,121 @@
+//! The library's error type.
+//!
+//! Every error names the file it came from (where there is one) and says what is wrong in words a
+//! user can act on. Problems with a mesh's content that do not depend on where it was read from are
+//! [`MeshError`]s; the loaders wrap them with the path into [`Error::InvalidMesh`].
+
+use std::path::PathBuf;
+
+use crate::io::MeshFormat;
+
+/// The result type of every fallible warpgrasp function.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in warpgrasp's library API.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be opened or read.
+    #[error("cannot read {}", path.display())]
+    Io {
+        /// The file that could not be read.
+        path: PathBuf,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// A mesh file's extension is not one warpgrasp reads.
+    #[error(
+        "{}: unknown mesh format {extension:?}; warpgrasp reads .obj, .stl and .ply",
+        path.display()
+    )]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+        /// Its extension, without the dot (empty when it has none).
+        extension: String,
+    },
+
+    /// A mesh file could not be parsed: truncated, malformed or inconsistent data.
+    #[error("{}: malformed {format} file: {detail}", path.display())]
+    Malformed {
+        /// The file.
+        path: PathBuf,
+        /// The format it was read as.
+        format: MeshFormat,
+        /// What the parser found wrong.
+        detail: String,
+    },
+
+    /// A mesh file parsed, but its content is not a usable triangle mesh.
+    #[error("{}: {problem}", path.display())]
+    InvalidMesh {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with the mesh.
+        problem: MeshError,
+    },
+
+    /// A parameter is out of its valid range.
+    #[error("invalid {name}: {detail}")]
+    InvalidParameter {
+        /// The parameter's name, as the user spells it.
+        name: &'static str,
+        /// Why it is invalid and what is allowed.
+        detail: String,
+    },
+}
+
+/// A triangle mesh whose content is unusable, independent of where it came from.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// A vertex has a NaN or infinite coordinate.
+    #[error("vertex {index} has a non-finite coordinate {coordinates:?}; fix or remove it")]
+    NonFiniteVertex {
+        /// Zero-based vertex index, in file order.
+        index: usize,
+        /// The offending coordinates, as read.
+        coordinates: [f64; 3],
+    },
+
+    /// A face refers to a vertex that does not exist.
+    #[error(
+        "face {face} refers to vertex {vertex}, but there are only {vertex_count} vertices \
+         (indices are zero-based); the face list does not match the vertex list"
+    )]
+    FaceIndexOutOfRange {
+        /// Zero-based face index, in file order (after polygon triangulation).
+        face: usize,
+        /// The out-of-range vertex index.
+        vertex: i64,
+        /// The number of vertices in the mesh.
+        vertex_count: usize,
+    },
+
+    /// There is no face with a non-zero area.
+    #[error(
+        "the mesh has no triangles with non-zero area ({degenerate} degenerate faces were \
+         dropped); a point cloud or line set is not a surface"
+    )]
+    NoTriangles {
+        /// How many degenerate faces were dropped.
+        degenerate: usize,
+    },
+
+    /// More vertices than a `u32` index can address.
+    #[error("the mesh has {0} vertices; at most 4294967295 are supported")]
+    TooManyVertices(usize),
+
+    /// A per-vertex attribute does not have one value per vertex.
+    #[error("vertex attribute {name:?} has {len} values for {vertex_count} vertices")]
+    AttributeLength {
+        /// The attribute's name.
+        name: String,
+        /// How many values it has.
+        len: usize,
+        /// How many vertices the mesh has.
+        vertex_count: usize,
+    },
+}

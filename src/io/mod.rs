@@ -1,0 +1,19 @@
+//! Reading triangle meshes from files.
+//!
+//! [`load_mesh`] picks the reader by the file's extension: Wavefront OBJ (through `tobj`), STL in
+//! its binary and ASCII forms (through `stl_io`), and PLY in its ASCII and binary forms (through
+//! `ply-rs-bw`, with every extra per-vertex property kept as a named attribute). Coordinates are
+//! scaled to metres by [`LoadOptions::units`] and faces are oriented outward by default.
+//!
+//! This is the only module that touches the file-format crates.
+
+mod format;
+mod load;
+mod obj;
+mod options;
+mod ply;
+mod stl;
+
+pub use format::MeshFormat;
+pub use load::{load_mesh, load_mesh_from_bytes};
+pub use options::{LoadOptions, Orientation, Units};

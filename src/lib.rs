@@ -1,0 +1,41 @@
+//! # warpgrasp
+//!
+//! Functional grasp databases for multi-fingered robot hands, after "Functional power grasps
+//! transferred through warping and replanning": a grasp given on a source object is moved to
+//! every other object of its category by aligning the two shapes, warping each contact onto the
+//! target surface, and replanning a hand configuration that reaches the warped contacts.
+//!
+//! The library is organised as the pipeline's stages, top to bottom:
+//!
+//! - [`io`]: triangle meshes from OBJ, STL and PLY files, in metres.
+//! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
+//! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
+//!
+//! Units are metres and radians throughout, in `f64`.
+//!
+//! ## Example
+//!
+//! Load a mesh, sample surflets at the paper's density and find the exact nearest surflet under
+//! the paper's surflet distance (eq. 2):
+//!
+//! ```
+//! use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
+//! use warpgrasp::io::{LoadOptions, Units, load_mesh};
+//!
+//! let options = LoadOptions { units: Units::Centimetres, ..Default::default() };
+//! let mesh = load_mesh("tests/fixtures/cube.obj", &options)?; // a 1 cm cube: 113 surflets
+//! let cloud = SurfletCloud::new(sample_surface(&mesh, &SamplingConfig::default())?.surflets);
+//! let query = cloud.surflets()[0];
+//! let nearest = cloud.nearest_surflet(&query).expect("the cloud is not empty");
+//! assert_eq!(nearest.distance, 0.0);
+//! # Ok::<(), warpgrasp::Error>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod geometry;
+pub mod inspect;
+pub mod io;
+
+pub use error::{Error, MeshError, Result};

@@ -1,0 +1,78 @@
+//! The `warpgrasp` binary as a user runs it.
+
+use std::process::{Command, Output};
+
+fn warpgrasp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+#[test]
+fn help_and_version() {
+    let help = warpgrasp(&["--help"]);
+    assert!(help.status.success());
+    assert!(stdout(&help).contains("inspect"));
+    let version = warpgrasp(&["--version"]);
+    assert_eq!(stdout(&version).trim(), format!("warpgrasp {}", env!("CARGO_PKG_VERSION")));
+}
+
+#[test]
+fn inspect_json_reports_the_unit_cube() {
+    let output = warpgrasp(&["inspect", "tests/fixtures/cube.obj", "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(report["triangles"], 12);
+    assert_eq!(report["watertight"], true);
+    let close = |v: &serde_json::Value, x: f64| (v.as_f64().unwrap() - x).abs() < 1e-12;
+    assert!(close(&report["mass"]["area"], 6.0));
+    assert!(close(&report["mass"]["volume"], 1.0));
+    for k in 0..3 {
+        assert!(close(&report["mass"]["centre_of_mass"][k], 0.5));
+    }
+    // round(6 m^2 * 188,349 m^-2)
+    assert_eq!(report["surflets"], 1_130_094);
+}
+
+#[test]
+fn inspect_human_summary_in_millimetres() {
+    let output = warpgrasp(&["inspect", "tests/fixtures/cube.obj", "--units", "mm"]);
+    assert!(output.status.success());
+    let text = stdout(&output);
+    assert!(text.contains("area              0.000006 m^2"), "{text}");
+    assert!(text.contains("watertight        yes"), "{text}");
+}
+
+#[test]
+fn a_bad_mesh_fails_with_one_clear_line_and_the_good_ones_still_report() {
+    let output = warpgrasp(&[
+        "inspect",
+        "tests/fixtures/nan_vertex.obj",
+        "tests/fixtures/cube.obj",
+        "--json",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let lines: Vec<serde_json::Value> =
+        stdout(&output).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2);
+    assert!(lines[0]["error"].as_str().unwrap().contains("non-finite"));
+    assert_eq!(lines[1]["triangles"], 12);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("error: tests/fixtures/nan_vertex.obj: vertex 2"), "{stderr}");
+    assert!(stderr.contains("1 of 2 meshes"), "{stderr}");
+}
+
+#[test]
+fn a_missing_file_names_the_file_and_the_cause() {
+    let output = warpgrasp(&["inspect", "nowhere.stl"]);
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("error: cannot read nowhere.stl"), "{stderr}");
+    assert!(stderr.contains("caused by: No such file"), "{stderr}");
+}
