@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what building and testing warpgrasp needs, where it is missing: a Rust toolchain must
-# already be there; cmake and libclang-dev (for the nlopt and qhull crates of later stages) come
-# from Debian's packages. Sourced by scripts/run.sh and scripts/test.sh; safe to run repeatedly.
+# already be there; cmake and libclang-dev (libclang for the qhull crate's bindgen, cmake for
+# nlopt) come from Debian's packages; NumPy and SciPy (the grasp-quality reference test) from
+# PyPI, or from Debian where pip may not install. Sourced by scripts/run.sh and scripts/test.sh; safe to run repeatedly.
 set -euo pipefail
 
 if ! command -v cargo >/dev/null 2>&1; then
@@ -18,4 +19,14 @@ if [ ${#missing[@]} -gt 0 ]; then
     [ "$(id -u)" -eq 0 ] || sudo="sudo"
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+if ! python3 -c "import numpy, scipy" >/dev/null 2>&1; then
+    echo "installing numpy and scipy (Python packages)" >&2
+    if ! python3 -m pip install --quiet numpy scipy; then
+        sudo=""
+        [ "$(id -u)" -eq 0 ] || sudo="sudo"
+        $sudo apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-numpy python3-scipy >/dev/null
+    fi
 fi

@@ -57,6 +57,17 @@ pub enum Error {
         problem: MeshError,
     },
 
+    /// A non-mesh input file (contacts, grasps, manifests) could not be parsed.
+    #[error("{}: invalid {kind} file: {detail}", path.display())]
+    InvalidFile {
+        /// The file.
+        path: PathBuf,
+        /// What the file should hold, e.g. "contacts".
+        kind: &'static str,
+        /// What is wrong, with the line and column where the parser knows them.
+        detail: String,
+    },
+
     /// A parameter is out of its valid range.
     #[error("invalid {name}: {detail}")]
     InvalidParameter {

@@ -70,7 +70,11 @@ impl fmt::Display for MeshReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let m = &self.mass;
         let t = &self.topology;
-        let xyz = |v: [f64; 3]| format!("({:.6}, {:.6}, {:.6})", v[0], v[1], v[2]);
+        // Values below the printed precision show as 0, not -0.000000.
+        let xyz = |v: [f64; 3]| {
+            let v = v.map(|c| if c.abs() < 5e-7 { 0.0 } else { c });
+            format!("({:.6}, {:.6}, {:.6})", v[0], v[1], v[2])
+        };
         writeln!(f, "{} ({}, read in {})", self.path.display(), self.format, self.units)?;
         writeln!(f, "  vertices          {}", self.vertices)?;
         writeln!(f, "  triangles         {}", self.triangles)?;

@@ -7,8 +7,10 @@
 //!
 //! The library is organised as the pipeline's stages, top to bottom:
 //!
-//! - [`io`]: triangle meshes from OBJ, STL and PLY files, in metres.
+//! - [`io`]: triangle meshes from OBJ, STL and PLY files, in metres; contact sets from JSON.
 //! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
+//! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
+//!   epsilon and wrench-space volume.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
 //!
 //! Units are metres and radians throughout, in `f64`.
@@ -37,5 +39,6 @@ pub mod error;
 pub mod geometry;
 pub mod inspect;
 pub mod io;
+pub mod quality;
 
 pub use error::{Error, MeshError, Result};

@@ -76,3 +76,48 @@ fn a_missing_file_names_the_file_and_the_cause() {
     assert!(stderr.contains("error: cannot read nowhere.stl"), "{stderr}");
     assert!(stderr.contains("caused by: No such file"), "{stderr}");
 }
+
+#[test]
+fn quality_of_a_caging_grasp_on_the_demo_bottle() {
+    let args = ["quality", "--object", "datasets/demo/bottle.obj"];
+    let output = warpgrasp(
+        &[&args[..], &["--contacts", "tests/fixtures/bottle_grasp.json", "--json"]].concat(),
+    );
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(report["quality"]["fc"], true);
+    assert_eq!(report["quality"]["contacts"], 5);
+    assert!(report["quality"]["epsilon"].as_f64().unwrap() > 0.0);
+    // Without friction, five point contacts cannot resist torque about the bottle's axis.
+    let frictionless = warpgrasp(
+        &[&args[..], &["--contacts", "tests/fixtures/bottle_grasp.json", "--mu", "0", "--json"]]
+            .concat(),
+    );
+    let report: serde_json::Value = serde_json::from_str(&stdout(&frictionless)).unwrap();
+    assert_eq!(report["quality"]["fc"], false);
+    assert_eq!(report["quality"]["status"], "not_force_closure");
+}
+
+#[test]
+fn quality_rejects_a_bad_contacts_file_and_bad_parameters() {
+    let output = warpgrasp(&[
+        "quality",
+        "--object",
+        "datasets/demo/bottle.obj",
+        "--contacts",
+        "tests/fixtures/cube.obj",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("tests/fixtures/cube.obj: invalid contacts file"), "{stderr}");
+    let output = warpgrasp(&[
+        "quality",
+        "--object",
+        "datasets/demo/bottle.obj",
+        "--contacts",
+        "tests/fixtures/bottle_grasp.json",
+        "--edges",
+        "2",
+    ]);
+    assert!(String::from_utf8_lossy(&output.stderr).contains("at least 3 edges"));
+}

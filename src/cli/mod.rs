@@ -3,6 +3,7 @@
 //! with `--json`, as JSON.
 
 mod inspect;
+mod quality;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -31,6 +32,8 @@ pub struct Cli {
 enum Command {
     /// Summarise mesh files: size, area, volume, watertightness, centre of mass, surflets.
     Inspect(inspect::Args),
+    /// Grasp quality of a contact set: force closure, Ferrari-Canny epsilon, wrench-space volume.
+    Quality(quality::Args),
 }
 
 /// Output settings every verb shares.
@@ -46,6 +49,7 @@ pub fn main() -> ExitCode {
     let output = Output { json: cli.json };
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args, output),
+        Command::Quality(args) => quality::run(args, output),
     };
     match result {
         Ok(code) => code,

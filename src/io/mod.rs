@@ -1,4 +1,4 @@
-//! Reading triangle meshes from files.
+//! Reading input files: triangle meshes, and contact sets as JSON.
 //!
 //! [`load_mesh`] picks the reader by the file's extension: Wavefront OBJ (through `tobj`), STL in
 //! its binary and ASCII forms (through `stl_io`), and PLY in its ASCII and binary forms (through
@@ -7,6 +7,7 @@
 //!
 //! This is the only module that touches the file-format crates.
 
+mod contacts;
 mod format;
 mod load;
 mod obj;
@@ -14,6 +15,7 @@ mod options;
 mod ply;
 mod stl;
 
+pub use contacts::load_contacts;
 pub use format::MeshFormat;
 pub use load::{load_mesh, load_mesh_from_bytes};
 pub use options::{LoadOptions, Orientation, Units};
