@@ -26,7 +26,7 @@ fn fc_wrenches(count: usize) -> Vec<Wrench> {
                 .unwrap()
                 .surflets
                 .iter()
-                .map(|s| Contact::new(s.point, s.normal.into_inner()))
+                .map(|&s| Contact::from(s))
                 .collect();
             let mut w = Vec::new();
             primitive_wrenches(&contacts, &frame, &QualityConfig::default(), &mut w);

@@ -76,7 +76,7 @@ fn mesh_sets() -> Vec<Vec<Wrench>> {
                 .unwrap()
                 .surflets
                 .iter()
-                .map(|s| Contact::new(s.point, s.normal.into_inner()))
+                .map(|&s| Contact::from(s))
                 .collect();
             let mut wrenches = Vec::new();
             primitive_wrenches(&contacts, &frame, &QualityConfig::default(), &mut wrenches);

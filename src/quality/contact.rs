@@ -3,6 +3,8 @@
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::Surflet;
+
 /// A point contact in the object frame: where the finger touches (m) and the object's outward
 /// surface normal there. The normal need not be exactly unit length (it is normalised when
 /// wrenches are built), but it must be finite and non-zero.
@@ -24,5 +26,12 @@ impl Contact {
     pub fn is_valid(&self) -> bool {
         let n = self.normal.norm();
         self.point.iter().all(|c| c.is_finite()) && n.is_finite() && n > 1e-12
+    }
+}
+
+impl From<Surflet> for Contact {
+    /// A contact at a surflet: its point and outward normal.
+    fn from(s: Surflet) -> Self {
+        Self { point: s.point, normal: s.normal.into_inner() }
     }
 }
