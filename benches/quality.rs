@@ -11,7 +11,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use warpgrasp::geometry::{SampleSize, SamplingConfig, sample_surface};
 use warpgrasp::io::{LoadOptions, load_mesh};
 use warpgrasp::quality::{
-    Contact, QualityConfig, Wrench, WrenchFrame, force_closure, hull_quality, primitive_wrenches,
+    Contact, QualityConfig, Wrench, WrenchFrame, epsilon, force_closure, hull_quality,
+    primitive_wrenches,
 };
 
 /// The first force-closure contact set of `count` contacts sampled from the bottle.
@@ -51,6 +52,9 @@ fn quality(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("epsilon_volume", &label), wrenches, |b, w| {
             b.iter(|| hull_quality(black_box(w)).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("epsilon", &label), wrenches, |b, w| {
+            b.iter(|| epsilon(black_box(w)).unwrap())
         });
     }
     group.finish();

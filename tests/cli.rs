@@ -87,7 +87,18 @@ fn quality_of_a_caging_grasp_on_the_demo_bottle() {
     let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
     assert_eq!(report["quality"]["fc"], true);
     assert_eq!(report["quality"]["contacts"], 5);
-    assert!(report["quality"]["epsilon"].as_f64().unwrap() > 0.0);
+    let epsilon = report["quality"]["epsilon"].as_f64().unwrap();
+    assert!(epsilon > 0.0);
+    let fast = warpgrasp(
+        &[
+            &args[..],
+            &["--contacts", "tests/fixtures/bottle_grasp.json", "--epsilon-only", "--json"],
+        ]
+        .concat(),
+    );
+    let fast: serde_json::Value = serde_json::from_str(&stdout(&fast)).unwrap();
+    assert!((fast["quality"]["epsilon"].as_f64().unwrap() / epsilon - 1.0).abs() < 1e-9);
+    assert!(fast["quality"]["volume"].is_null());
     // Without friction, five point contacts cannot resist torque about the bottle's axis.
     let frictionless = warpgrasp(
         &[&args[..], &["--contacts", "tests/fixtures/bottle_grasp.json", "--mu", "0", "--json"]]

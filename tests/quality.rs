@@ -128,3 +128,32 @@ fn degenerate_contact_sets_get_a_status_never_a_panic_or_nan() {
         assert!(!q.fc && q.epsilon.is_none() && q.volume.is_none() && q.fc_margin.is_finite());
     }
 }
+
+#[test]
+fn the_fast_epsilon_equals_the_full_hull_epsilon_on_sampled_grasps() {
+    use warpgrasp::geometry::{SampleSize, SamplingConfig, sample_surface};
+    use warpgrasp::quality::QualityMeasures;
+    let mesh = primitives::cuboid([0.05, 0.08, 0.2]);
+    let frame = WrenchFrame::of(&mesh.mass_properties());
+    let fast_config = QualityConfig { measures: QualityMeasures::Epsilon, ..Default::default() };
+    let mut full = QualityEvaluator::new(frame, QualityConfig::default());
+    let mut fast = QualityEvaluator::new(frame, fast_config);
+    let mut compared = 0;
+    for seed in 0..40 {
+        let config = SamplingConfig { size: SampleSize::Count(4 + seed as usize % 12), seed };
+        let contacts: Vec<Contact> = sample_surface(&mesh, &config)
+            .unwrap()
+            .surflets
+            .into_iter()
+            .map(Contact::from)
+            .collect();
+        let (a, b) = (full.evaluate(&contacts), fast.evaluate(&contacts));
+        assert_eq!(a.fc, b.fc);
+        assert!(b.volume.is_none());
+        if let (Some(ea), Some(eb)) = (a.epsilon, b.epsilon) {
+            assert!((ea / eb - 1.0).abs() < 1e-9, "seed {seed}: {ea} vs {eb}");
+            compared += 1;
+        }
+    }
+    assert!(compared > 10, "only {compared} force-closure sets");
+}

@@ -10,7 +10,8 @@ use rand_chacha::ChaCha8Rng;
 use warpgrasp::geometry::{SampleSize, SamplingConfig, sample_surface};
 use warpgrasp::io::{LoadOptions, load_mesh};
 use warpgrasp::quality::{
-    Contact, QualityConfig, Wrench, WrenchFrame, force_closure, hull_quality, primitive_wrenches,
+    Contact, QualityConfig, Wrench, WrenchFrame, epsilon, force_closure, hull_quality,
+    primitive_wrenches,
 };
 
 #[derive(serde::Deserialize)]
@@ -107,6 +108,12 @@ fn epsilon_volume_and_force_closure_match_scipy() {
                 (hull.epsilon / r.epsilon - 1.0).abs() < 1e-9,
                 "set {i}: {} vs {}",
                 hull.epsilon,
+                r.epsilon
+            );
+            let fast = epsilon(set).unwrap();
+            assert!(
+                (fast / r.epsilon - 1.0).abs() < 1e-9,
+                "set {i}: subset {fast} vs {}",
                 r.epsilon
             );
         } else {

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use warpgrasp::io::{LoadOptions, Units, load_contacts, load_mesh};
-use warpgrasp::quality::{QualityConfig, QualityEvaluator, WrenchFrame};
+use warpgrasp::quality::{QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
 
 use super::Output;
 
@@ -24,6 +24,9 @@ pub struct Args {
     /// Edges of each linearised friction cone.
     #[arg(long, default_value_t = QualityConfig::default().cone_edges)]
     edges: usize,
+    /// Skip the volume and compute epsilon by the fast subset search.
+    #[arg(long)]
+    epsilon_only: bool,
     /// Length unit of the mesh and the contact points: m, cm, mm or in.
     #[arg(long, default_value = "m")]
     units: Units,
@@ -31,7 +34,12 @@ pub struct Args {
 
 /// Prints the quality of the contact set.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
-    let config = QualityConfig { friction: args.mu, cone_edges: args.edges };
+    let measures = if args.epsilon_only {
+        QualityMeasures::Epsilon
+    } else {
+        QualityMeasures::EpsilonAndVolume
+    };
+    let config = QualityConfig { friction: args.mu, cone_edges: args.edges, measures };
     config.validate()?;
     let mesh = load_mesh(&args.object, &LoadOptions { units: args.units, ..Default::default() })?;
     let scale = args.units.metres_per_unit();

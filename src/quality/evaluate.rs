@@ -2,9 +2,10 @@
 
 use serde::Serialize;
 
-use super::config::QualityConfig;
+use super::config::{QualityConfig, QualityMeasures};
 use super::contact::Contact;
-use super::force_closure::force_closure;
+use super::epsilon::epsilon;
+use super::force_closure::ForceClosureSolver;
 use super::hull::hull_quality;
 use super::wrench::{Wrench, WrenchFrame, primitive_wrenches};
 
@@ -37,7 +38,8 @@ pub struct GraspQuality {
     pub fc_margin: f64,
     /// Ferrari-Canny epsilon (L1); `None` unless `status` is `Ok`.
     pub epsilon: Option<f64>,
-    /// Wrench hull volume; `None` unless `status` is `Ok`.
+    /// Wrench hull volume; `None` unless `status` is `Ok` and the volume was asked for
+    /// ([`QualityMeasures::EpsilonAndVolume`]).
     pub volume: Option<f64>,
     /// qhull's message when `status` is `HullFailed`.
     pub message: Option<String>,
@@ -66,20 +68,21 @@ impl GraspQuality {
     }
 }
 
-/// Evaluates contact sets on one object, reusing its wrench buffer across calls. One evaluator
-/// per thread.
+/// Evaluates contact sets on one object, reusing its wrench and LP buffers across calls. One
+/// evaluator per thread.
 #[derive(Debug, Clone)]
 pub struct QualityEvaluator {
     frame: WrenchFrame,
     config: QualityConfig,
     wrenches: Vec<Wrench>,
+    solver: ForceClosureSolver,
 }
 
 impl QualityEvaluator {
     /// An evaluator for an object's wrench frame; `config` must be valid
     /// ([`QualityConfig::validate`]).
     pub fn new(frame: WrenchFrame, config: QualityConfig) -> Self {
-        Self { frame, config, wrenches: Vec::new() }
+        Self { frame, config, wrenches: Vec::new(), solver: ForceClosureSolver::default() }
     }
 
     /// The quality of one contact set: FC test always, epsilon and volume only when FC.
@@ -92,18 +95,24 @@ impl QualityEvaluator {
         }
         self.wrenches.clear();
         primitive_wrenches(contacts, &self.frame, &self.config, &mut self.wrenches);
-        let fc = force_closure(&self.wrenches);
+        let fc = self.solver.test(&self.wrenches);
         let mut quality = GraspQuality::rejected(QualityStatus::NotForceClosure, contacts.len());
         quality.fc_margin = fc.margin;
         if !fc.fc {
             return quality;
         }
         quality.fc = true;
-        match hull_quality(&self.wrenches) {
-            Ok(hull) => {
+        let measured = match self.config.measures {
+            QualityMeasures::Epsilon => epsilon(&self.wrenches).map(|e| (e, None)),
+            QualityMeasures::EpsilonAndVolume => {
+                hull_quality(&self.wrenches).map(|h| (h.epsilon, Some(h.volume)))
+            }
+        };
+        match measured {
+            Ok((epsilon, volume)) => {
                 quality.status = QualityStatus::Ok;
-                quality.epsilon = Some(hull.epsilon);
-                quality.volume = Some(hull.volume);
+                quality.epsilon = Some(epsilon);
+                quality.volume = volume;
             }
             Err(message) => {
                 quality.status = QualityStatus::HullFailed;

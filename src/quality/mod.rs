@@ -20,14 +20,19 @@
 
 mod config;
 mod contact;
+mod epsilon;
 mod evaluate;
 mod force_closure;
 mod hull;
+mod simplex;
 mod wrench;
 
-pub use config::QualityConfig;
+pub use config::{QualityConfig, QualityMeasures};
 pub use contact::Contact;
+pub use epsilon::epsilon;
 pub use evaluate::{GraspQuality, QualityEvaluator, QualityStatus};
-pub use force_closure::{FC_MARGIN_TOLERANCE, FC_RANK_TOLERANCE, ForceClosure, force_closure};
+pub use force_closure::{
+    FC_MARGIN_TOLERANCE, FC_RANK_TOLERANCE, ForceClosure, ForceClosureSolver, force_closure,
+};
 pub use hull::{HullQuality, hull_quality};
 pub use wrench::{Wrench, WrenchFrame, primitive_wrenches};

@@ -89,7 +89,7 @@ mod tests {
         // Edge forces are (-z + t) / sqrt(2) for t in the tangent directions; their torques are
         // z x f = z x t / sqrt(2), perpendicular to both.
         let frame = WrenchFrame { centre: Point3::origin(), torque_scale: 1.0 };
-        let config = QualityConfig { friction: 1.0, cone_edges: 4 };
+        let config = QualityConfig { friction: 1.0, cone_edges: 4, ..Default::default() };
         let contact = Contact::new(Point3::new(0.0, 0.0, 1.0), Vector3::new(0.0, 0.0, 2.0));
         let mut w = Vec::new();
         primitive_wrenches(&[contact], &frame, &config, &mut w);
