@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::datasets::InstanceInfo;
 use crate::error::Result;
 use crate::geometry::{
     MassModel, MassProperties, MeshRepairs, SampleSize, SamplingConfig, Topology,
@@ -34,10 +35,48 @@ pub struct MeshReport {
     pub mass: MassProperties,
     /// Names of the per-vertex attributes.
     pub attributes: Vec<String>,
+    /// The part labels present (from the `part` vertex attribute), with names from the
+    /// instance's JSON sidecar where there is one.
+    pub parts: Vec<PartSummary>,
+    /// Whether the mesh carries ground truth: `part` and canonical positions `cx`, `cy`, `cz`.
+    pub ground_truth: bool,
     /// The sampling density asked for (surflets per m^2).
     pub surflet_density: f64,
     /// How many surflets that density gives on this mesh.
     pub surflets: usize,
+}
+
+/// One part label of a mesh.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct PartSummary {
+    /// The label, as stored in the `part` attribute.
+    pub label: u32,
+    /// The part's name, from the sidecar.
+    pub name: Option<String>,
+    /// Vertices with this label.
+    pub vertices: usize,
+}
+
+/// The part labels of a mesh's `part` attribute, named from the sidecar `path.json` if present.
+fn parts(mesh: &crate::geometry::Mesh, path: &Path) -> Vec<PartSummary> {
+    let Some(labels) = mesh.attribute("part") else { return Vec::new() };
+    let names = std::fs::read_to_string(path.with_extension("json"))
+        .ok()
+        .and_then(|text| serde_json::from_str::<InstanceInfo>(&text).ok())
+        .map(|info| info.parts)
+        .unwrap_or_default();
+    let mut counts = std::collections::BTreeMap::new();
+    for &label in labels {
+        *counts.entry(label as u32).or_insert(0) += 1;
+    }
+    counts
+        .into_iter()
+        .map(|(label, vertices)| PartSummary {
+            label,
+            name: names.get(label as usize).cloned(),
+            vertices,
+        })
+        .collect()
 }
 
 impl MeshReport {
@@ -60,6 +99,8 @@ impl MeshReport {
             topology,
             mass,
             attributes: mesh.attributes().keys().cloned().collect(),
+            parts: parts(&mesh, path),
+            ground_truth: ["part", "cx", "cy", "cz"].iter().all(|a| mesh.attribute(a).is_some()),
             surflet_density,
             surflets,
         })
@@ -117,6 +158,20 @@ impl fmt::Display for MeshReport {
         writeln!(f, "  max radius        {:.6} m from the centre of mass", m.max_radius)?;
         if !self.attributes.is_empty() {
             writeln!(f, "  vertex attributes {}", self.attributes.join(", "))?;
+        }
+        if !self.parts.is_empty() {
+            let parts: Vec<String> = self
+                .parts
+                .iter()
+                .map(|p| match &p.name {
+                    Some(name) => format!("{} {name} ({} vertices)", p.label, p.vertices),
+                    None => format!("{} ({} vertices)", p.label, p.vertices),
+                })
+                .collect();
+            writeln!(f, "  parts             {}", parts.join(", "))?;
+        }
+        if self.ground_truth {
+            writeln!(f, "  ground truth      part labels and canonical positions (cx, cy, cz)")?;
         }
         write!(f, "  surflets          {} at {:.0} per m^2", self.surflets, self.surflet_density)
     }

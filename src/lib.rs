@@ -11,6 +11,7 @@
 //! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
+//! - [`datasets`]: procedural object categories with ground-truth correspondence.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
 //!
 //! Units are metres and radians throughout, in `f64`.
@@ -35,6 +36,7 @@
 
 #![warn(missing_docs)]
 
+pub mod datasets;
 pub mod error;
 pub mod geometry;
 pub mod inspect;

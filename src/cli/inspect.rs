@@ -31,18 +31,18 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut failed = 0;
     for (i, path) in args.meshes.iter().enumerate() {
         match MeshReport::new(path, &options, args.density) {
-            Ok(summary) if output.json => println!("{}", serde_json::to_string(&summary)?),
+            Ok(summary) if output.json => outln!("{}", serde_json::to_string(&summary)?),
             Ok(summary) => {
                 if i > 0 {
-                    println!();
+                    outln!();
                 }
-                println!("{summary}");
+                outln!("{summary}");
             }
             Err(error) => {
                 failed += 1;
                 if output.json {
                     let line = serde_json::json!({ "path": path, "error": error.to_string() });
-                    println!("{line}");
+                    outln!("{line}");
                 }
                 report(&error.into());
             }

@@ -2,6 +2,16 @@
 //! has its own file that turns arguments into library calls and prints the result, as text or,
 //! with `--json`, as JSON.
 
+/// `println!` that returns the write error instead of panicking, so that a closed pipe
+/// (`warpgrasp ... | head`) ends the program quietly.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
+mod dataset;
 mod inspect;
 mod quality;
 
@@ -30,6 +40,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Procedural object categories with ground-truth correspondence: list, generate.
+    Dataset(dataset::Args),
     /// Summarise mesh files: size, area, volume, watertightness, centre of mass, surflets.
     Inspect(inspect::Args),
     /// Grasp quality of a contact set: force closure, Ferrari-Canny epsilon, wrench-space volume.
@@ -48,16 +60,25 @@ pub fn main() -> ExitCode {
     init_logging(cli.verbose, cli.quiet);
     let output = Output { json: cli.json };
     let result = match cli.command {
+        Command::Dataset(args) => dataset::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),
     };
     match result {
         Ok(code) => code,
+        Err(error) if is_broken_pipe(&error) => ExitCode::SUCCESS,
         Err(error) => {
             report(&error);
             ExitCode::FAILURE
         }
     }
+}
+
+/// Whether the error is stdout's reader having gone away.
+fn is_broken_pipe(error: &anyhow::Error) -> bool {
+    error
+        .downcast_ref::<std::io::Error>()
+        .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
 }
 
 /// Prints an error as one line, then its causes, to stderr.

@@ -57,25 +57,25 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             "cone_edges": config.cone_edges,
             "quality": quality,
         });
-        println!("{report}");
+        outln!("{report}");
     } else {
         let value = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
-        println!("{} on {}", args.contacts.display(), args.object.display());
-        println!("  contacts       {}", quality.contacts);
-        println!("  friction       mu = {}, {} cone edges", config.friction, config.cone_edges);
-        println!(
+        outln!("{} on {}", args.contacts.display(), args.object.display());
+        outln!("  contacts       {}", quality.contacts);
+        outln!("  friction       mu = {}, {} cone edges", config.friction, config.cone_edges);
+        outln!(
             "  force closure  {} (LP margin {:.3e})",
             if quality.fc { "yes" } else { "no" },
             quality.fc_margin
         );
-        println!(
+        outln!(
             "  status         {}",
             serde_json::to_value(quality.status)?.as_str().unwrap_or("?")
         );
-        println!("  epsilon        {}", value(quality.epsilon));
-        println!("  volume         {}", value(quality.volume));
+        outln!("  epsilon        {}", value(quality.epsilon));
+        outln!("  volume         {}", value(quality.volume));
         if let Some(message) = &quality.message {
-            println!("  message        {message}");
+            outln!("  message        {message}");
         }
     }
     Ok(ExitCode::SUCCESS)

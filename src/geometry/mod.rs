@@ -14,6 +14,7 @@ pub mod primitives;
 mod sampling;
 mod surflet;
 mod topology;
+mod triangle;
 
 pub use bounds::Aabb;
 pub use cloud::{Neighbour, SurfletCloud};
@@ -25,3 +26,4 @@ pub use surflet::{
     PAPER_DENSITY, PAPER_PATCH_POINTS, PAPER_PATCH_RADIUS, Surflet, surflet_distance,
 };
 pub use topology::Topology;
+pub use triangle::closest_point_on_triangle;

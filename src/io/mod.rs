@@ -1,4 +1,4 @@
-//! Reading input files: triangle meshes, and contact sets as JSON.
+//! Reading input files (triangle meshes, contact sets as JSON) and writing meshes as PLY.
 //!
 //! [`load_mesh`] picks the reader by the file's extension: Wavefront OBJ (through `tobj`), STL in
 //! its binary and ASCII forms (through `stl_io`), and PLY in its ASCII and binary forms (through
@@ -13,9 +13,11 @@ mod load;
 mod obj;
 mod options;
 mod ply;
+mod ply_write;
 mod stl;
 
 pub use contacts::load_contacts;
 pub use format::MeshFormat;
 pub use load::{load_mesh, load_mesh_from_bytes};
 pub use options::{LoadOptions, Orientation, Units};
+pub use ply_write::{write_atomically, write_ply};

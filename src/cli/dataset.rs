@@ -1,0 +1,106 @@
+//! `warpgrasp dataset`: list the procedural categories and generate instances with ground truth.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::bail;
+use warpgrasp::datasets::{CATEGORIES, DatasetManifest, DatasetSet, category};
+
+use super::Output;
+
+/// Arguments of `warpgrasp dataset`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Command {
+    /// List the categories with their parts and parameter ranges.
+    List,
+    /// Write instances (binary PLY with part and canonical-position vertex properties, plus a
+    /// JSON sidecar each) for one category, or for every set of a manifest.
+    Generate(GenerateArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct GenerateArgs {
+    /// The category (see `warpgrasp dataset list`).
+    #[arg(long, required_unless_present = "manifest", conflicts_with = "manifest")]
+    category: Option<String>,
+    /// How many instances.
+    #[arg(long, default_value_t = 1)]
+    count: u32,
+    /// The set's seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// A dataset manifest (TOML, `[[set]]` tables with category, count and seed), for example
+    /// datasets/default.toml.
+    #[arg(long)]
+    manifest: Option<PathBuf>,
+    /// The output folder (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Runs the dataset verb.
+pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
+    match args.command {
+        Command::List => list(output),
+        Command::Generate(args) => generate(args, output),
+    }
+}
+
+fn list(output: Output) -> anyhow::Result<ExitCode> {
+    if output.json {
+        let categories: Vec<_> = CATEGORIES
+            .iter()
+            .map(|c| {
+                serde_json::json!({
+                    "name": c.name, "parts": c.parts, "parameters": c.parameters,
+                    "size_m": [c.size.0, c.size.1],
+                })
+            })
+            .collect();
+        outln!("{}", serde_json::to_string(&categories)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    for c in &CATEGORIES {
+        outln!(
+            "{} (largest extent {}-{} m): parts {}",
+            c.name,
+            c.size.0,
+            c.size.1,
+            c.parts.join(", ")
+        );
+        for p in c.parameters {
+            outln!("  {:20} {:>7} .. {:<7} {}", p.name, p.min, p.max, p.doc);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn generate(args: GenerateArgs, output: Output) -> anyhow::Result<ExitCode> {
+    let manifest = match (&args.manifest, &args.category) {
+        (Some(path), _) => DatasetManifest::load(path)?,
+        (None, Some(name)) => {
+            category(name)?;
+            DatasetManifest {
+                set: vec![DatasetSet {
+                    category: name.clone(),
+                    count: args.count,
+                    seed: args.seed,
+                }],
+            }
+        }
+        (None, None) => bail!("give --category or --manifest"),
+    };
+    let written = manifest.write(&args.out)?;
+    if output.json {
+        outln!("{}", serde_json::json!({ "out": args.out, "files": written }));
+    } else {
+        outln!("wrote {} instances to {}", written.len(), args.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
