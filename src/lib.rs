@@ -12,6 +12,7 @@
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
+//! - [`render`]: software rendering of meshes to PNG.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
 //!
 //! Units are metres and radians throughout, in `f64`.
@@ -42,5 +43,6 @@ pub mod geometry;
 pub mod inspect;
 pub mod io;
 pub mod quality;
+pub mod render;
 
 pub use error::{Error, MeshError, Result};

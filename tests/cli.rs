@@ -132,3 +132,42 @@ fn quality_rejects_a_bad_contacts_file_and_bad_parameters() {
     ]);
     assert!(String::from_utf8_lossy(&output.stderr).contains("at least 3 edges"));
 }
+
+#[test]
+fn dataset_generate_writes_instances_that_inspect_describes_and_sheet_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let generated = warpgrasp(&[
+        "dataset",
+        "generate",
+        "--category",
+        "drill",
+        "--count",
+        "2",
+        "--seed",
+        "4",
+        "--out",
+        out,
+    ]);
+    assert!(generated.status.success(), "{}", String::from_utf8_lossy(&generated.stderr));
+    let ply = dir.path().join("drill_01.ply");
+    assert!(ply.exists() && dir.path().join("drill_01.json").exists());
+    let report = warpgrasp(&["inspect", ply.to_str().unwrap(), "--json"]);
+    let report: serde_json::Value = serde_json::from_str(&stdout(&report)).unwrap();
+    assert_eq!(report["ground_truth"], true);
+    let names: Vec<_> = report["parts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap().to_owned())
+        .collect();
+    assert_eq!(names, ["body", "grip", "trigger", "battery", "chuck"]);
+    let png = dir.path().join("sheet.png");
+    let sheet =
+        warpgrasp(&["dataset", "sheet", out, "--out", png.to_str().unwrap(), "--tile", "64"]);
+    assert!(sheet.status.success(), "{}", String::from_utf8_lossy(&sheet.stderr));
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    let unknown = warpgrasp(&["dataset", "generate", "--category", "teapot", "--out", out]);
+    assert_eq!(unknown.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("known: spray_bottle"));
+}

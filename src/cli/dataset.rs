@@ -4,7 +4,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::bail;
-use warpgrasp::datasets::{CATEGORIES, DatasetManifest, DatasetSet, category};
+use warpgrasp::datasets::{CATEGORIES, DatasetManifest, DatasetSet, InstanceInfo, category};
+use warpgrasp::geometry::Mesh;
+use warpgrasp::io::{LoadOptions, load_mesh};
+use warpgrasp::render::{contact_sheet, palette};
 
 use super::Output;
 
@@ -22,6 +25,21 @@ enum Command {
     /// Write instances (binary PLY with part and canonical-position vertex properties, plus a
     /// JSON sidecar each) for one category, or for every set of a manifest.
     Generate(GenerateArgs),
+    /// Render a contact sheet PNG of a dataset folder: one row per category, instances in their
+    /// canonical pose, coloured by part.
+    Sheet(SheetArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct SheetArgs {
+    /// A folder of instances (PLY with JSON sidecars), e.g. datasets/default.
+    dir: PathBuf,
+    /// The PNG to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Tile size in pixels.
+    #[arg(long, default_value_t = 200)]
+    tile: usize,
 }
 
 #[derive(Debug, clap::Args)]
@@ -49,6 +67,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     match args.command {
         Command::List => list(output),
         Command::Generate(args) => generate(args, output),
+        Command::Sheet(args) => sheet(args, output),
     }
 }
 
@@ -101,6 +120,46 @@ fn generate(args: GenerateArgs, output: Output) -> anyhow::Result<ExitCode> {
         outln!("{}", serde_json::json!({ "out": args.out, "files": written }));
     } else {
         outln!("wrote {} instances to {}", written.len(), args.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn sheet(args: SheetArgs, output: Output) -> anyhow::Result<ExitCode> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.dir)
+        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", args.dir.display()))?
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "ply"))
+        .collect();
+    files.sort();
+    // Rows in category order; each instance turned back into its canonical pose.
+    let mut rows: Vec<(String, Vec<Mesh>)> = Vec::new();
+    for path in &files {
+        let mesh = load_mesh(path, &LoadOptions::default())?;
+        let sidecar = path.with_extension("json");
+        let text = std::fs::read_to_string(&sidecar)
+            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", sidecar.display()))?;
+        let info: InstanceInfo = serde_json::from_str(&text)
+            .map_err(|e| anyhow::anyhow!("{}: invalid sidecar: {e}", sidecar.display()))?;
+        let mesh = mesh.transformed(&info.pose().inverse());
+        match rows.iter_mut().find(|(c, _)| *c == info.category) {
+            Some((_, row)) => row.push(mesh),
+            None => rows.push((info.category.clone(), vec![mesh])),
+        }
+    }
+    rows.sort_by_key(|(c, _)| CATEGORIES.iter().position(|k| k.name == c).unwrap_or(usize::MAX));
+    let grid: Vec<Vec<&Mesh>> = rows.iter().map(|(_, row)| row.iter().collect()).collect();
+    let image = contact_sheet(&grid, args.tile, |mesh, f| {
+        let part = mesh.attribute("part").map_or(0.0, |p| p[mesh.triangles()[f][0] as usize]);
+        palette(part as usize)
+    });
+    image.write_png(&args.out)?;
+    if output.json {
+        outln!(
+            "{}",
+            serde_json::json!({ "out": args.out, "instances": files.len(), "rows": rows.len() })
+        );
+    } else {
+        outln!("wrote {} ({} instances in {} rows)", args.out.display(), files.len(), rows.len());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -156,6 +156,18 @@ impl Mesh {
         .into_mesh()
     }
 
+    /// The mesh moved by a rigid motion (triangles, attributes and repairs kept). Validity and
+    /// orientation are preserved, so nothing is checked again.
+    pub fn transformed(&self, motion: &nalgebra::Isometry3<f64>) -> Self {
+        Self {
+            vertices: self.vertices.iter().map(|p| motion * p).collect(),
+            triangles: self.triangles.clone(),
+            attributes: self.attributes.clone(),
+            repairs: self.repairs,
+            topology: self.topology.clone(),
+        }
+    }
+
     /// Vertex positions (m).
     pub fn vertices(&self) -> &[Point3<f64>] {
         &self.vertices

@@ -12,12 +12,7 @@ const PARAMETERS: [ParameterRange; 10] = [
     ParameterRange { name: "stick_tilt", min: -0.2, max: 0.2, doc: "stick tilt about y (rad)" },
     ParameterRange { name: "knob_size", min: 0.85, max: 1.2, doc: "knob scale" },
     ParameterRange { name: "base_width", min: 0.85, max: 1.2, doc: "base width factor" },
-    ParameterRange {
-        name: "base_squareness",
-        min: 0.0,
-        max: 1.0,
-        doc: "0 round-cornered to 1 square base",
-    },
+    ParameterRange { name: "base_depth", min: 0.8, max: 1.1, doc: "base depth factor" },
     ParameterRange { name: "button_x", min: -0.004, max: 0.004, doc: "button offset along x (m)" },
     ParameterRange { name: "button_y", min: -0.004, max: 0.004, doc: "button offset along y (m)" },
     GLOBAL_PARAMETERS[0],
@@ -36,7 +31,7 @@ fn template(p: &Point3<f64>, d: &mut [f64]) {
 }
 
 fn deform(v: &[f64], p: Point3<f64>) -> Point3<f64> {
-    let [length, tilt, knob, width, square, bx, by, ..] = *v else { unreachable!() };
+    let [length, tilt, knob, width, depth, bx, by, ..] = *v else { unreachable!() };
     let p = local_offset(p, BUTTON, 0.01, Vector3::new(bx, by, 0.0));
     let p = local_scale(p, KNOB, 0.028, knob);
     let p = stretch_segment(p, 2, (0.06, 0.12), length, true);
@@ -46,10 +41,10 @@ fn deform(v: &[f64], p: Point3<f64>) -> Point3<f64> {
         p3(0.0, 0.0, 0.0),
         unit(0.0, 0.0, 1.0),
         unit(1.0, 0.0, 0.0),
-        (-0.01, 0.035),
-        (width, width, square),
+        (-0.01, 0.05),
+        (width, width * depth, 0.0),
         0.1,
-        0.01,
+        0.02,
     );
     global(p, p3(0.0, 0.0, 0.0), v)
 }
