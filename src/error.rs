@@ -68,6 +68,13 @@ pub enum Error {
         detail: String,
     },
 
+    /// Two objects could not be aligned.
+    #[error("cannot align: {detail}")]
+    CannotAlign {
+        /// Why.
+        detail: String,
+    },
+
     /// A parameter is out of its valid range.
     #[error("invalid {name}: {detail}")]
     InvalidParameter {

@@ -11,6 +11,7 @@
 //! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
+//! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
 //! - [`render`]: software rendering of meshes to PNG.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
@@ -37,6 +38,7 @@
 
 #![warn(missing_docs)]
 
+pub mod align;
 pub mod datasets;
 pub mod error;
 pub mod geometry;

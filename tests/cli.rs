@@ -171,3 +171,19 @@ fn dataset_generate_writes_instances_that_inspect_describes_and_sheet_renders() 
     assert_eq!(unknown.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("known: spray_bottle"));
 }
+
+#[test]
+fn align_prints_a_transform_and_the_overlap() {
+    let args = ["align", "datasets/default/mug_00.ply", "datasets/default/mug_01.ply", "--json"];
+    let output = warpgrasp(&args);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let q: Vec<f64> =
+        report["rotation_wxyz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!((q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-9);
+    assert_eq!(report["matrix"][3][3], 1.0);
+    assert!(report["overlap"].as_f64().unwrap() > 0.8);
+    assert!(report["stats"]["pose_samples"].as_u64().unwrap() > 0);
+    let text = stdout(&warpgrasp(&args[..3]));
+    assert!(text.contains("overlap") && text.contains("mean shift"), "{text}");
+}

@@ -11,6 +11,7 @@ macro_rules! outln {
     }};
 }
 
+mod align;
 mod dataset;
 mod inspect;
 mod quality;
@@ -40,6 +41,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Align a source mesh to a target mesh (surflet-pair pose clustering, overlap score).
+    Align(align::Args),
     /// Procedural object categories with ground-truth correspondence: list, generate.
     Dataset(dataset::Args),
     /// Summarise mesh files: size, area, volume, watertightness, centre of mass, surflets.
@@ -60,6 +63,7 @@ pub fn main() -> ExitCode {
     init_logging(cli.verbose, cli.quiet);
     let output = Output { json: cli.json };
     let result = match cli.command {
+        Command::Align(args) => align::run(args, output),
         Command::Dataset(args) => dataset::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),

@@ -1,4 +1,5 @@
-//! Joysticks, about 0.2 m tall: a base, a stick, a knob and a button on top of the knob.
+//! Joysticks, about 0.2 m tall: a rectangular base, a stick set towards its back, a knob and a
+//! button on the front of the knob's top.
 
 use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
 use super::super::deform::{hinge, local_offset, local_scale, radial};
@@ -20,13 +21,13 @@ const PARAMETERS: [ParameterRange; 10] = [
     GLOBAL_PARAMETERS[2],
 ];
 
-const KNOB: Point3<f64> = p3(0.0, 0.0, 0.155);
-const BUTTON: Point3<f64> = p3(0.0, 0.0, 0.183);
+const KNOB: Point3<f64> = p3(-0.015, 0.0, 0.155);
+const BUTTON: Point3<f64> = p3(-0.011, 0.0, 0.182);
 
 fn template(p: &Point3<f64>, d: &mut [f64]) {
-    d[0] = rounded_box(p, &p3(0.0, 0.0, 0.02), &Vector3::new(0.055, 0.055, 0.02), 0.01);
-    d[1] = capsule(p, &p3(0.0, 0.0, 0.04), &p3(0.0, 0.0, 0.13), 0.011);
-    d[2] = round_cone(p, &p3(0.0, 0.0, 0.135), &p3(0.0, 0.0, 0.16), 0.018, 0.022);
+    d[0] = rounded_box(p, &p3(0.0, 0.0, 0.02), &Vector3::new(0.06, 0.048, 0.02), 0.01);
+    d[1] = capsule(p, &p3(-0.015, 0.0, 0.04), &p3(-0.015, 0.0, 0.13), 0.011);
+    d[2] = round_cone(p, &p3(-0.015, 0.0, 0.135), &p3(-0.015, 0.0, 0.16), 0.018, 0.022);
     d[3] = rounded_cylinder(p, &BUTTON, 0.007, 0.004, 0.002);
 }
 
@@ -35,7 +36,7 @@ fn deform(v: &[f64], p: Point3<f64>) -> Point3<f64> {
     let p = local_offset(p, BUTTON, 0.01, Vector3::new(bx, by, 0.0));
     let p = local_scale(p, KNOB, 0.028, knob);
     let p = stretch_segment(p, 2, (0.06, 0.12), length, true);
-    let p = hinge(p, p3(0.0, 0.0, 0.045), unit(0.0, 1.0, 0.0), unit(0.0, 0.0, 1.0), tilt, 0.025);
+    let p = hinge(p, p3(-0.015, 0.0, 0.045), unit(0.0, 1.0, 0.0), unit(0.0, 0.0, 1.0), tilt, 0.025);
     let p = radial(
         p,
         p3(0.0, 0.0, 0.0),
@@ -55,7 +56,7 @@ pub(super) const CATEGORY: Category = Category {
     parameters: &PARAMETERS,
     template,
     blend: 0.005,
-    bounds: Aabb { min: p3(-0.06, -0.06, -0.005), max: p3(0.06, 0.06, 0.195) },
+    bounds: Aabb { min: p3(-0.065, -0.053, -0.005), max: p3(0.065, 0.053, 0.195) },
     cell: 0.002,
     deform,
     size: (0.15, 0.25),
