@@ -205,3 +205,16 @@ fn empty_tiny_and_collinear_clouds_are_clear_errors() {
     let bad = AlignConfig { keep_fraction: 0.0, ..Default::default() };
     assert!(matches!(align(&line, &line, &bad), Err(Error::InvalidParameter { .. })));
 }
+
+#[test]
+fn the_same_seed_gives_the_same_alignment() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let load = |name: &str| {
+        load_mesh(root.join("datasets/default").join(name), &LoadOptions::default()).unwrap()
+    };
+    let (a, b) = (cloud(&load("hammer_00.ply"), 1), cloud(&load("hammer_01.ply"), 2));
+    let config = AlignConfig { seed: 5, ..Default::default() };
+    let (first, second) = (align(&a, &b, &config).unwrap(), align(&a, &b, &config).unwrap());
+    assert_eq!(first.transform, second.transform);
+    assert_eq!(first.modes, second.modes);
+}
