@@ -68,6 +68,15 @@ pub enum Error {
         detail: String,
     },
 
+    /// A grasp contact is unusable.
+    #[error("contact {index} is unusable: {detail}")]
+    InvalidContact {
+        /// Zero-based index of the contact in its input.
+        index: usize,
+        /// What is wrong with it.
+        detail: String,
+    },
+
     /// Two objects could not be aligned.
     #[error("cannot align: {detail}")]
     CannotAlign {

@@ -9,6 +9,7 @@
 //!
 //! - [`io`]: triangle meshes from OBJ, STL and PLY files, in metres; contact sets from JSON.
 //! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
+//! - [`warp`]: warping source contacts onto the target (Sec. II-B).
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
@@ -46,5 +47,6 @@ pub mod inspect;
 pub mod io;
 pub mod quality;
 pub mod render;
+pub mod warp;
 
 pub use error::{Error, MeshError, Result};

@@ -187,3 +187,42 @@ fn align_prints_a_transform_and_the_overlap() {
     let text = stdout(&warpgrasp(&args[..3]));
     assert!(text.contains("overlap") && text.contains("mean shift"), "{text}");
 }
+
+#[test]
+fn warp_moves_contacts_from_one_drill_to_another() {
+    use warpgrasp::geometry::{SampleSize, SamplingConfig, sample_surface};
+    use warpgrasp::io::{LoadOptions, load_mesh};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mesh =
+        load_mesh(root.join("datasets/default/drill_00.ply"), &LoadOptions::default()).unwrap();
+    let samples =
+        sample_surface(&mesh, &SamplingConfig { size: SampleSize::Count(3), seed: 2 }).unwrap();
+    let contacts: Vec<_> = samples
+        .surflets
+        .iter()
+        .map(|s| serde_json::json!({ "point": [s.point.x, s.point.y, s.point.z], "normal": [s.normal.x, s.normal.y, s.normal.z], "link": "thumb_distal" }))
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("contacts.json");
+    std::fs::write(&file, serde_json::to_string(&contacts).unwrap()).unwrap();
+    let output = warpgrasp(&[
+        "warp",
+        "--source",
+        "datasets/default/drill_00.ply",
+        "--target",
+        "datasets/default/drill_01.ply",
+        "--contacts",
+        file.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let warped = report["warp"]["contacts"].as_array().unwrap();
+    assert_eq!(warped.len(), 3);
+    for c in warped {
+        assert_eq!(c["link"], "thumb_distal");
+        assert_eq!(c["weight"], 1.0);
+        assert!(!c["alternatives"].as_array().unwrap().is_empty());
+    }
+    assert!(!report["warp"]["variants"].as_array().unwrap().is_empty());
+}

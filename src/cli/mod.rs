@@ -15,6 +15,7 @@ mod align;
 mod dataset;
 mod inspect;
 mod quality;
+mod warp;
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -49,6 +50,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Grasp quality of a contact set: force closure, Ferrari-Canny epsilon, wrench-space volume.
     Quality(quality::Args),
+    /// Warp source contacts onto a target object (after aligning the two).
+    Warp(warp::Args),
 }
 
 /// Output settings every verb shares.
@@ -67,6 +70,7 @@ pub fn main() -> ExitCode {
         Command::Dataset(args) => dataset::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),
+        Command::Warp(args) => warp::run(args, output),
     };
     match result {
         Ok(code) => code,

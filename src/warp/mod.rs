@@ -1,0 +1,17 @@
+//! Warping source contacts onto the target (the paper's Sec. II-B): for each contact, the target
+//! surflet and the turn about its normal that minimise the distance D of eq. 4, which weighs the
+//! position change, the orientation change and the shape difference of the surrounding patches
+//! (eq. 5, an optimal assignment). Several position weights alpha give each contact its
+//! alternatives, and their combinations are the grasp's contact variants.
+
+mod config;
+mod contact;
+mod search;
+mod shape;
+mod variants;
+
+pub use config::{WarpConfig, WarpSearch};
+pub use contact::{SourceContact, load_source_contacts};
+pub use search::{Alternative, WarpResult, WarpStats, WarpedContact, warp_contacts};
+pub use shape::{assignment_distance, assignment_lower_bound};
+pub use variants::Variant;

@@ -1,0 +1,297 @@
+//! The search for each contact's minimisers of eq. 4, exact, with pruning by lower bounds.
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion, UnitVector3, Vector3};
+use serde::Serialize;
+
+use super::config::{WarpConfig, WarpSearch};
+use super::contact::SourceContact;
+use super::shape::{assignment_distance, assignment_lower_bound};
+use super::variants::{Variant, best_variants};
+use crate::error::{Error, Result};
+use crate::geometry::{Surflet, SurfletCloud};
+
+/// One minimiser of eq. 4 for a contact: where the contact goes on the target and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Alternative {
+    /// Index of the chosen target surflet.
+    pub target_index: usize,
+    /// The warped contact point on the target (m, target object frame).
+    pub point: Point3<f64>,
+    /// The target's outward normal there.
+    pub normal: UnitVector3<f64>,
+    /// The turn phi about the target normal (rad).
+    pub turn: f64,
+    /// |p - A(c)| (m).
+    pub position_distance: f64,
+    /// The angle of the rotation beyond the alignment (rad).
+    pub angle: f64,
+    /// Delta of eq. 5 (m).
+    pub shape_distance: f64,
+    /// The alphas (1/m) whose minimiser this is.
+    pub alphas: Vec<f64>,
+    /// D of eq. 4 under the first of those alphas.
+    pub distance: f64,
+}
+
+/// A source contact with its alternatives on the target.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WarpedContact {
+    /// Index of the source contact in the input.
+    pub source_index: usize,
+    /// The source contact's hand link.
+    pub link: Option<String>,
+    /// The source contact's weight kappa.
+    pub weight: f64,
+    /// The source contact moved by the alignment, A(c) (target frame, m).
+    pub aligned_point: Point3<f64>,
+    /// Its alternatives, in the order of the alphas that found them.
+    pub alternatives: Vec<Alternative>,
+}
+
+/// Work done by a warp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WarpStats {
+    /// Candidate (target surflet, turn) pairs over all contacts.
+    pub candidates: usize,
+    /// Assignments solved.
+    pub assignments: usize,
+    /// Fraction of candidates whose assignment was skipped.
+    pub skipped_fraction: f64,
+    /// Time (us).
+    pub time_us: u64,
+}
+
+/// The result of [`warp_contacts`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WarpResult {
+    /// Every contact with its alternatives.
+    pub contacts: Vec<WarpedContact>,
+    /// Combinations of alternatives, lowest total D first, at most `max_variants`.
+    pub variants: Vec<Variant>,
+    /// Work done.
+    pub stats: WarpStats,
+}
+
+/// Warps `contacts` (source object frame) onto the target through the alignment `alignment`
+/// (source frame to target frame). Errors if a contact is farther than
+/// `config.max_contact_distance` from every source surflet, naming its index.
+pub fn warp_contacts(
+    source: &SurfletCloud,
+    target: &SurfletCloud,
+    alignment: &Isometry3<f64>,
+    contacts: &[SourceContact],
+    config: &WarpConfig,
+) -> Result<WarpResult> {
+    let start = Instant::now();
+    let mut stats = WarpStats { candidates: 0, assignments: 0, skipped_fraction: 0.0, time_us: 0 };
+    let mut warped = Vec::with_capacity(contacts.len());
+    for (index, contact) in contacts.iter().enumerate() {
+        let normal = UnitVector3::try_new(contact.normal, 1e-12).ok_or(Error::InvalidContact {
+            index,
+            detail: "its normal is zero or not finite".into(),
+        })?;
+        let gap = source.k_nearest(&contact.point, 1).first().map_or(f64::INFINITY, |n| n.distance);
+        if gap.is_nan() || gap > config.max_contact_distance {
+            return Err(Error::InvalidContact {
+                index,
+                detail: format!(
+                    "it is {:.1} mm from the source surface (at most {:.1} mm allowed)",
+                    gap * 1e3,
+                    config.max_contact_distance * 1e3
+                ),
+            });
+        }
+        let c = Surflet::new(contact.point, normal);
+        warped.push(warp_one(source, target, alignment, index, contact, &c, config, &mut stats));
+    }
+    let variants = best_variants(&warped, config.max_variants);
+    stats.skipped_fraction = 1.0 - stats.assignments as f64 / stats.candidates.max(1) as f64;
+    stats.time_us = start.elapsed().as_micros() as u64;
+    Ok(WarpResult { contacts: warped, variants, stats })
+}
+
+/// The cheap terms of one candidate (target surflet `k`, turn `t`).
+struct Candidate {
+    k: usize,
+    turn: usize,
+    position: f64,
+    angle: f64,
+    rotation: UnitQuaternion<f64>,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn warp_one(
+    source: &SurfletCloud,
+    target: &SurfletCloud,
+    alignment: &Isometry3<f64>,
+    index: usize,
+    contact: &SourceContact,
+    c: &Surflet,
+    config: &WarpConfig,
+    stats: &mut WarpStats,
+) -> WarpedContact {
+    let aligned = Surflet::new(alignment * c.point, alignment.rotation * c.normal);
+    // The source patch, moved by the alignment and centred on A(c).
+    let patch: Vec<Vector3<f64>> = source
+        .within_radius(&c.point, config.patch_radius)
+        .iter()
+        .map(|n| alignment * source.surflets()[n.index].point - aligned.point)
+        .collect();
+    let nearest = target.k_nearest_surflets(&aligned, config.candidates);
+    let targets: Vec<&Surflet> = nearest.iter().map(|n| &target.surflets()[n.index]).collect();
+    let target_patches: Vec<Vec<Point3<f64>>> = targets
+        .iter()
+        .map(|t| {
+            target
+                .within_radius(&t.point, config.patch_radius)
+                .iter()
+                .map(|n| target.surflets()[n.index].point)
+                .collect()
+        })
+        .collect();
+
+    let mut candidates = Vec::with_capacity(targets.len() * config.turns.len());
+    for (k, t) in targets.iter().enumerate() {
+        let align =
+            UnitQuaternion::rotation_between(&aligned.normal, &t.normal).unwrap_or_else(|| {
+                // Opposite normals: half a turn about any perpendicular axis.
+                let axis = aligned.normal.cross(&Vector3::x());
+                let axis =
+                    if axis.norm() > 1e-6 { axis } else { aligned.normal.cross(&Vector3::y()) };
+                UnitQuaternion::from_axis_angle(
+                    &UnitVector3::new_normalize(axis),
+                    std::f64::consts::PI,
+                )
+            });
+        for (turn, &phi) in config.turns.iter().enumerate() {
+            let rotation = UnitQuaternion::from_axis_angle(&t.normal, phi) * align;
+            let position = (t.point - aligned.point).norm();
+            candidates.push(Candidate { k, turn, position, angle: rotation.angle(), rotation });
+        }
+    }
+    stats.candidates += candidates.len();
+
+    let mut shapes = Shapes {
+        patch: &patch,
+        targets: &targets,
+        target_patches: &target_patches,
+        exact: vec![None; candidates.len()],
+        lower: vec![None; candidates.len()],
+        moved: Vec::new(),
+        costs: Vec::new(),
+        assignments: 0,
+    };
+    let mut alternatives: Vec<Alternative> = Vec::new();
+    for &alpha in &config.alphas {
+        let cheap = |c: &Candidate| alpha * c.position + config.beta * c.angle;
+        // The minimiser, ties to the lower candidate index.
+        let mut best: Option<(f64, usize)> = None;
+        let better = |d: f64, i: usize, best: &Option<(f64, usize)>| {
+            best.is_none_or(|(bd, bi)| d < bd || (d == bd && i < bi))
+        };
+        match config.search {
+            WarpSearch::BruteForce => {
+                for (i, c) in candidates.iter().enumerate() {
+                    let d = cheap(c) + config.gamma * shapes.exact(i, c);
+                    if better(d, i, &best) {
+                        best = Some((d, i));
+                    }
+                }
+            }
+            WarpSearch::Pruned => {
+                let mut order: Vec<usize> = (0..candidates.len()).collect();
+                order.sort_by(|&a, &b| {
+                    cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
+                });
+                for i in order {
+                    let c = &candidates[i];
+                    let base = cheap(c);
+                    // Sorted by the cheap terms, which alone bound D from below: nothing later wins.
+                    if best.is_some_and(|(bd, _)| base > bd) {
+                        break;
+                    }
+                    if best.is_some_and(|(bd, _)| base + config.gamma * shapes.lower(i, c) > bd) {
+                        continue;
+                    }
+                    let d = base + config.gamma * shapes.exact(i, c);
+                    if better(d, i, &best) {
+                        best = Some((d, i));
+                    }
+                }
+            }
+        }
+        let Some((distance, i)) = best else { continue };
+        let c = &candidates[i];
+        let t = targets[c.k];
+        if let Some(same) =
+            alternatives.iter_mut().find(|a| (a.point - t.point).norm() <= config.distinct_distance)
+        {
+            same.alphas.push(alpha);
+            continue;
+        }
+        alternatives.push(Alternative {
+            target_index: nearest[c.k].index,
+            point: t.point,
+            normal: t.normal,
+            turn: config.turns[c.turn],
+            position_distance: c.position,
+            angle: c.angle,
+            shape_distance: shapes.exact[i].expect("the winner's assignment was solved"),
+            alphas: vec![alpha],
+            distance,
+        });
+    }
+    stats.assignments += shapes.assignments;
+    WarpedContact {
+        source_index: index,
+        link: contact.link.clone(),
+        weight: contact.weight,
+        aligned_point: aligned.point,
+        alternatives,
+    }
+}
+
+/// Delta of eq. 5 and its lower bound per candidate, computed on demand and kept.
+struct Shapes<'a> {
+    /// The aligned source patch, relative to A(c).
+    patch: &'a [Vector3<f64>],
+    targets: &'a [&'a Surflet],
+    target_patches: &'a [Vec<Point3<f64>>],
+    exact: Vec<Option<f64>>,
+    lower: Vec<Option<f64>>,
+    moved: Vec<Point3<f64>>,
+    costs: Vec<f64>,
+    assignments: usize,
+}
+
+impl Shapes<'_> {
+    /// M_phi applied to the source patch: onto the target surflet, turned.
+    fn move_patch(&mut self, c: &Candidate) {
+        let centre = self.targets[c.k].point;
+        self.moved.clear();
+        self.moved.extend(self.patch.iter().map(|d| centre + c.rotation * d));
+    }
+
+    fn exact(&mut self, i: usize, c: &Candidate) -> f64 {
+        if let Some(value) = self.exact[i] {
+            return value;
+        }
+        self.move_patch(c);
+        self.assignments += 1;
+        let value = assignment_distance(&self.moved, &self.target_patches[c.k], &mut self.costs);
+        self.exact[i] = Some(value);
+        value
+    }
+
+    fn lower(&mut self, i: usize, c: &Candidate) -> f64 {
+        if let Some(value) = self.exact[i].or(self.lower[i]) {
+            return value;
+        }
+        self.move_patch(c);
+        let value = assignment_lower_bound(&self.moved, &self.target_patches[c.k]);
+        self.lower[i] = Some(value);
+        value
+    }
+}
