@@ -5,7 +5,7 @@ use std::path::Path;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 fn one() -> f64 {
     1.0
@@ -30,12 +30,9 @@ pub struct SourceContact {
 /// Reads source contacts as a JSON list of `{"point": [x, y, z], "normal": [x, y, z], "link":
 /// "name", "weight": 1.0}` (link and weight optional).
 pub fn load_source_contacts(path: impl AsRef<Path>) -> Result<Vec<SourceContact>> {
-    let path = path.as_ref();
-    let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?;
-    serde_json::from_str(&text).map_err(|e| Error::InvalidFile {
-        path: path.into(),
-        kind: "contacts",
-        detail: format!("{e}; expected a list of {{\"point\": [x, y, z], \"normal\": [x, y, z], \"link\": \"...\", \"weight\": 1.0}}"),
-    })
+    crate::io::load_json(
+        path.as_ref(),
+        "contacts",
+        r#"a list of {"point": [x, y, z], "normal": [x, y, z], "link": "...", "weight": 1.0}"#,
+    )
 }
