@@ -10,6 +10,7 @@
 //! - [`io`]: triangle meshes from OBJ, STL and PLY files, in metres; contact sets from JSON.
 //! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
 //! - [`warp`]: warping source contacts onto the target (Sec. II-B).
+//! - [`hand`]: hand models from URDF, forward kinematics and Jacobians.
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
@@ -43,6 +44,7 @@ pub mod align;
 pub mod datasets;
 pub mod error;
 pub mod geometry;
+pub mod hand;
 pub mod inspect;
 pub mod io;
 pub mod quality;

@@ -1,0 +1,91 @@
+//! Forward kinematics and analytic point Jacobians, allocation-free after construction.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use super::model::{HandModel, JointKind};
+
+/// Link poses for one hand configuration, kept in a reusable buffer (one per thread).
+#[derive(Debug, Clone)]
+pub struct Kinematics {
+    /// Pose of every link in the object frame.
+    poses: Vec<Isometry3<f64>>,
+    /// For every link, the joint whose child it is (`None` for the root).
+    parent_joint: Vec<Option<usize>>,
+}
+
+impl Kinematics {
+    /// A workspace for `model` (poses start at the identity).
+    pub fn new(model: &HandModel) -> Self {
+        let mut parent_joint = vec![None; model.links.len()];
+        for (j, joint) in model.joints.iter().enumerate() {
+            parent_joint[joint.child] = Some(j);
+        }
+        Self { poses: vec![Isometry3::identity(); model.links.len()], parent_joint }
+    }
+
+    /// Computes every link's pose in the object frame for the hand pose `pose` (hand frame to
+    /// object frame) and the actuated joint values `q` (rad or m, `model.dof()` of them).
+    pub fn update(&mut self, model: &HandModel, pose: &Isometry3<f64>, q: &[f64]) {
+        debug_assert_eq!(q.len(), model.dof());
+        self.poses[0] = *pose;
+        for joint in &model.joints {
+            self.poses[joint.child] =
+                self.poses[joint.parent] * joint.origin * joint.motion(joint.value(q));
+        }
+    }
+
+    /// The pose of link `link` in the object frame, as of the last update.
+    pub fn link_pose(&self, link: usize) -> &Isometry3<f64> {
+        &self.poses[link]
+    }
+
+    /// A point given in link `link`'s frame, in the object frame.
+    pub fn point(&self, link: usize, local: &Point3<f64>) -> Point3<f64> {
+        self.poses[link] * local
+    }
+}
+
+/// The Jacobian of a point fixed in link `link` (`local`, link frame), as of the last
+/// `kinematics.update`: `out[k]` is the derivative of the point's object-frame position with
+/// respect to parameter k, where parameters 0..3 are a translation of the hand (m), 3..6 a
+/// rotation of the hand about the object-frame origin (rad; the hand pose is perturbed as
+/// `exp(delta) * T`), and 6.. the actuated joints in q order. `out` must hold `6 + dof` entries.
+pub fn point_jacobian(
+    model: &HandModel,
+    kinematics: &Kinematics,
+    link: usize,
+    local: &Point3<f64>,
+    out: &mut [Vector3<f64>],
+) {
+    debug_assert_eq!(out.len(), 6 + model.dof());
+    let p = kinematics.point(link, local);
+    out[0] = Vector3::x();
+    out[1] = Vector3::y();
+    out[2] = Vector3::z();
+    // d(w x p)/dw = -[p]x: column k is e_k x p.
+    out[3] = Vector3::x().cross(&p.coords);
+    out[4] = Vector3::y().cross(&p.coords);
+    out[5] = Vector3::z().cross(&p.coords);
+    for column in &mut out[6..] {
+        *column = Vector3::zeros();
+    }
+    let mut current = link;
+    while let Some(j) = kinematics.parent_joint[current] {
+        let joint = &model.joints[j];
+        let frame = &kinematics.poses[joint.child];
+        let axis = frame.rotation * joint.axis.into_inner();
+        let along = match joint.kind {
+            JointKind::Revolute | JointKind::Continuous => {
+                axis.cross(&(p - Point3::from(frame.translation.vector)))
+            }
+            JointKind::Prismatic => axis,
+            JointKind::Fixed => Vector3::zeros(),
+        };
+        match (joint.dof, joint.mimic) {
+            (Some(i), _) => out[6 + i] += along,
+            (None, Some((leader, multiplier, _))) => out[6 + leader] += along * multiplier,
+            _ => {}
+        }
+        current = joint.parent;
+    }
+}

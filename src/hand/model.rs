@@ -1,0 +1,246 @@
+//! The kinematic tree of a hand, read from URDF with urdf-rs.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, UnitVector3, Vector3};
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+
+/// How a joint moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JointKind {
+    /// Rotation about the axis (rad), within limits.
+    Revolute,
+    /// Rotation about the axis (rad), unlimited.
+    Continuous,
+    /// Translation along the axis (m), within limits.
+    Prismatic,
+    /// No motion.
+    Fixed,
+}
+
+/// One joint of the tree.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HandJoint {
+    /// The URDF name.
+    pub name: String,
+    /// How it moves.
+    pub kind: JointKind,
+    /// Index of the parent link.
+    pub parent: usize,
+    /// Index of the child link.
+    pub child: usize,
+    /// Child frame in the parent frame at zero joint value.
+    pub origin: Isometry3<f64>,
+    /// Unit axis in the joint (child) frame.
+    pub axis: UnitVector3<f64>,
+    /// Lower and upper limit (rad or m); infinite for continuous and fixed joints.
+    pub limits: (f64, f64),
+    /// For a mimic joint: (index into `HandModel::dofs` of the leader, multiplier, offset).
+    pub mimic: Option<(usize, f64, f64)>,
+    /// For an actuated joint: its index into the joint vector q.
+    pub dof: Option<usize>,
+}
+
+impl HandJoint {
+    /// The joint value for the actuated values `q`: its own, its leader's (mimic), or 0.
+    #[inline]
+    pub fn value(&self, q: &[f64]) -> f64 {
+        match (self.dof, self.mimic) {
+            (Some(i), _) => q[i],
+            (None, Some((leader, multiplier, offset))) => multiplier * q[leader] + offset,
+            _ => 0.0,
+        }
+    }
+
+    /// The motion of the joint at `value`, in the child frame.
+    #[inline]
+    pub fn motion(&self, value: f64) -> Isometry3<f64> {
+        match self.kind {
+            JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&self.axis, value),
+            ),
+            JointKind::Prismatic => Isometry3::translation(
+                self.axis.x * value,
+                self.axis.y * value,
+                self.axis.z * value,
+            ),
+            JointKind::Fixed => Isometry3::identity(),
+        }
+    }
+}
+
+/// A hand's kinematic tree: links by index (root first), joints in parent-before-child order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HandModel {
+    /// The robot's name in the URDF.
+    pub name: String,
+    /// Link names; index 0 is the root (the hand frame).
+    pub links: Vec<String>,
+    /// Joints, each after the joint of its parent link.
+    pub joints: Vec<HandJoint>,
+    /// The actuated joints (indices into `joints`), in URDF order: q's layout.
+    pub dofs: Vec<usize>,
+}
+
+impl HandModel {
+    /// Number of actuated joints.
+    pub fn dof(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// The index of a link by name.
+    pub fn link(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l == name)
+    }
+}
+
+/// Loads the kinematic tree of a URDF hand. Errors name the file and the joint or link: unreadable
+/// or malformed XML, a joint whose parent or child link does not exist, a link with two parents
+/// or a cycle, more than one root, lower limit above upper, a mimic of an unknown joint.
+pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
+    let path = path.as_ref();
+    let bad = |detail: String| Error::InvalidFile { path: path.into(), kind: "URDF", detail };
+    if !path.exists() {
+        return Err(Error::Io {
+            path: path.into(),
+            source: std::io::Error::from(std::io::ErrorKind::NotFound),
+        });
+    }
+    let robot = urdf_rs::read_file(path)
+        .map_err(|e| bad(e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+    let link_index: HashMap<&str, usize> =
+        robot.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
+    let find = |name: &str, joint: &str, role: &str| {
+        link_index.get(name).copied().ok_or_else(|| {
+            bad(format!("joint {joint:?} names {role} link {name:?}, which does not exist"))
+        })
+    };
+    // Parent of each link through its joint.
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    for (j, joint) in robot.joints.iter().enumerate() {
+        let child = find(&joint.child.link, &joint.name, "child")?;
+        find(&joint.parent.link, &joint.name, "parent")?;
+        if parent_joint[child].replace(j).is_some() {
+            return Err(bad(format!("link {:?} is the child of two joints", joint.child.link)));
+        }
+    }
+    let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
+    let root = match roots.as_slice() {
+        [root] => *root,
+        [] => return Err(bad("every link has a parent: the joints form a cycle".into())),
+        many => {
+            let names: Vec<_> = many.iter().map(|&l| robot.links[l].name.as_str()).collect();
+            return Err(bad(format!(
+                "{} root links ({}); a hand has one",
+                many.len(),
+                names.join(", ")
+            )));
+        }
+    };
+    // Breadth-first from the root: links renumbered, joints in tree order.
+    let mut order = vec![root];
+    let mut joint_order = Vec::new();
+    let mut k = 0;
+    while k < order.len() {
+        let link = order[k];
+        for (j, joint) in robot.joints.iter().enumerate() {
+            if link_index[joint.parent.link.as_str()] == link {
+                order.push(link_index[joint.child.link.as_str()]);
+                joint_order.push(j);
+            }
+        }
+        k += 1;
+    }
+    if order.len() != robot.links.len() {
+        return Err(bad(
+            "some links are not reachable from the root: the joints form a cycle".into()
+        ));
+    }
+    let new_index: HashMap<usize, usize> =
+        order.iter().enumerate().map(|(new, &old)| (old, new)).collect();
+    let links = order.iter().map(|&l| robot.links[l].name.clone()).collect();
+
+    // Actuated joints in URDF order.
+    let actuated: Vec<usize> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.mimic.is_none() && !matches!(j.joint_type, urdf_rs::JointType::Fixed))
+        .map(|(i, _)| i)
+        .collect();
+    let mut joints = Vec::with_capacity(joint_order.len());
+    for &j in &joint_order {
+        let joint = &robot.joints[j];
+        let kind = match &joint.joint_type {
+            urdf_rs::JointType::Revolute => JointKind::Revolute,
+            urdf_rs::JointType::Continuous => JointKind::Continuous,
+            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+            urdf_rs::JointType::Fixed => JointKind::Fixed,
+            other => {
+                return Err(bad(format!(
+                    "joint {:?} is {other:?}; hands use revolute, continuous, prismatic or fixed joints",
+                    joint.name
+                )));
+            }
+        };
+        let limits = match kind {
+            JointKind::Revolute | JointKind::Prismatic => (joint.limit.lower, joint.limit.upper),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        };
+        if limits.0 > limits.1 {
+            return Err(bad(format!(
+                "joint {:?} has lower limit {} above upper limit {}",
+                joint.name, limits.0, limits.1
+            )));
+        }
+        let xyz = Vector3::from(joint.origin.xyz.0);
+        let [r, p, y] = joint.origin.rpy.0;
+        let origin = Isometry3::from_parts(
+            Translation3::from(xyz),
+            UnitQuaternion::from_euler_angles(r, p, y),
+        );
+        let axis = UnitVector3::try_new(Vector3::from(joint.axis.xyz.0), 1e-12)
+            .ok_or_else(|| bad(format!("joint {:?} has a zero axis", joint.name)))?;
+        let mimic = match &joint.mimic {
+            Some(m) => {
+                let leader =
+                    robot.joints.iter().position(|o| o.name == m.joint).ok_or_else(|| {
+                        bad(format!(
+                            "joint {:?} mimics {:?}, which does not exist",
+                            joint.name, m.joint
+                        ))
+                    })?;
+                let dof = actuated.iter().position(|&a| a == leader).ok_or_else(|| {
+                    bad(format!(
+                        "joint {:?} mimics {:?}, which is not actuated",
+                        joint.name, m.joint
+                    ))
+                })?;
+                Some((dof, m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)))
+            }
+            None => None,
+        };
+        joints.push(HandJoint {
+            name: joint.name.clone(),
+            kind,
+            parent: new_index[&link_index[joint.parent.link.as_str()]],
+            child: new_index[&link_index[joint.child.link.as_str()]],
+            origin,
+            axis,
+            limits,
+            mimic,
+            dof: actuated.iter().position(|&a| a == j),
+        });
+    }
+    // q's layout follows URDF order; map each dof to its position in `joints`.
+    let dofs = actuated
+        .iter()
+        .map(|&a| joint_order.iter().position(|&j| j == a).expect("every joint is in the tree"))
+        .collect();
+    Ok(HandModel { name: robot.name.clone(), links, joints, dofs })
+}

@@ -1,0 +1,197 @@
+//! Hand models: URDF loading, forward kinematics against hand computation, Jacobians against
+//! finite differences, the Allegro hand, and bad URDFs.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use warpgrasp::Error;
+use warpgrasp::hand::{Kinematics, load_hand, point_jacobian};
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// A planar chain in the xy plane: base -> l1 (0.3 m) -> l2 (0.2 m) -> l3, joints about z, the
+/// third mimicking the second with multiplier `m` and offset `o`.
+fn planar_chain(m: f64, o: f64) -> String {
+    format!(
+        r#"<robot name="planar">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.3 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.2 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="j2" multiplier="{m}" offset="{o}"/></joint>
+</robot>"#
+    )
+}
+
+#[test]
+fn a_planar_chain_with_a_mimic_joint_matches_the_hand_computation() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = load_hand(write(dir.path(), "planar.urdf", &planar_chain(0.5, 0.1))).unwrap();
+    assert_eq!(model.dof(), 2);
+    assert_eq!(model.links, ["base", "l1", "l2", "l3"]);
+    let mut kinematics = Kinematics::new(&model);
+    let (t1, t2) = (0.4, -0.7);
+    kinematics.update(&model, &Isometry3::identity(), &[t1, t2]);
+    // A point 0.1 m along l3's x axis: l3 is turned by t1 + t2 + (0.5 t2 + 0.1).
+    let t3 = 0.5 * t2 + 0.1;
+    let tip = kinematics.point(model.link("l3").unwrap(), &Point3::new(0.1, 0.0, 0.0));
+    let expected = Point3::new(
+        0.3 * t1.cos() + 0.2 * (t1 + t2).cos() + 0.1 * (t1 + t2 + t3).cos(),
+        0.3 * t1.sin() + 0.2 * (t1 + t2).sin() + 0.1 * (t1 + t2 + t3).sin(),
+        0.0,
+    );
+    assert!((tip - expected).norm() < 1e-12, "{tip} vs {expected}");
+    // The hand pose moves everything rigidly.
+    let pose = Isometry3::from_parts(
+        Translation3::new(1.0, 2.0, 3.0),
+        UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1),
+    );
+    kinematics.update(&model, &pose, &[t1, t2]);
+    let moved = kinematics.point(model.link("l3").unwrap(), &Point3::new(0.1, 0.0, 0.0));
+    assert!((moved - pose * expected).norm() < 1e-12);
+}
+
+/// The Jacobian columns by central differences, same parameterisation as `point_jacobian`.
+fn numeric_jacobian(
+    model: &warpgrasp::hand::HandModel,
+    pose: &Isometry3<f64>,
+    q: &[f64],
+    link: usize,
+    local: &Point3<f64>,
+) -> Vec<Vector3<f64>> {
+    let h = 1e-6;
+    let mut kinematics = Kinematics::new(model);
+    let mut at = |pose: &Isometry3<f64>, q: &[f64]| {
+        kinematics.update(model, pose, q);
+        kinematics.point(link, local)
+    };
+    let mut columns = Vec::new();
+    for k in 0..6 {
+        let delta = |s: f64| {
+            let mut v = Vector3::zeros();
+            let mut w = Vector3::zeros();
+            if k < 3 {
+                v[k] = s
+            } else {
+                w[k - 3] = s
+            }
+            Isometry3::from_parts(Translation3::from(v), UnitQuaternion::from_scaled_axis(w)) * pose
+        };
+        columns.push((at(&delta(h), q) - at(&delta(-h), q)) / (2.0 * h));
+    }
+    for i in 0..q.len() {
+        let (mut plus, mut minus) = (q.to_vec(), q.to_vec());
+        plus[i] += h;
+        minus[i] -= h;
+        columns.push((at(pose, &plus) - at(pose, &minus)) / (2.0 * h));
+    }
+    columns
+}
+
+fn allegro() -> Option<PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/hands/allegro_hand/allegro_hand_right.urdf");
+    if path.exists() {
+        Some(path)
+    } else {
+        eprintln!("skipped: {} not found", path.display());
+        None
+    }
+}
+
+#[test]
+fn the_allegro_hand_loads_with_16_dof_and_its_jacobians_match_finite_differences() {
+    let Some(path) = allegro() else { return };
+    let model = load_hand(&path).unwrap();
+    assert_eq!(model.dof(), 16);
+    assert_eq!(model.joints.len(), 22);
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.05, -0.02, 0.3),
+        UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1),
+    );
+    let q: Vec<f64> = (0..16).map(|i| 0.1 + 0.05 * i as f64).collect();
+    let mut kinematics = Kinematics::new(&model);
+    kinematics.update(&model, &pose, &q);
+    let mut analytic = vec![Vector3::zeros(); 22];
+    for link in 1..model.links.len() {
+        let local = Point3::new(0.01, -0.005, 0.02);
+        point_jacobian(&model, &kinematics, link, &local, &mut analytic);
+        let numeric = numeric_jacobian(&model, &pose, &q, link, &local);
+        for (k, (a, n)) in analytic.iter().zip(&numeric).enumerate() {
+            let scale = n.norm().max(1e-3);
+            assert!(
+                (a - n).norm() / scale < 1e-6,
+                "link {}, parameter {k}: {a} vs {n}",
+                model.links[link]
+            );
+        }
+    }
+}
+
+#[test]
+fn mimic_joints_enter_the_jacobian_through_their_leader() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = load_hand(write(dir.path(), "planar.urdf", &planar_chain(1.0, 0.0))).unwrap();
+    let mut kinematics = Kinematics::new(&model);
+    let q = [0.2, 0.5];
+    kinematics.update(&model, &Isometry3::identity(), &q);
+    let link = model.link("l3").unwrap();
+    let local = Point3::new(0.1, 0.0, 0.0);
+    let mut analytic = vec![Vector3::zeros(); 8];
+    point_jacobian(&model, &kinematics, link, &local, &mut analytic);
+    for (a, n) in
+        analytic.iter().zip(numeric_jacobian(&model, &Isometry3::identity(), &q, link, &local))
+    {
+        assert!((a - n).norm() < 1e-8, "{a} vs {n}");
+    }
+}
+
+#[test]
+fn bad_urdfs_name_the_file_and_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let missing = load_hand(d.join("none.urdf")).unwrap_err();
+    assert!(matches!(missing, Error::Io { .. }), "{missing}");
+    let cases = [
+        ("broken.urdf", "<robot name=\"x\"><link name=\"a\"></robot>".to_string(), "broken.urdf"),
+        (
+            "parent.urdf",
+            planar_chain(1.0, 0.0).replace("<parent link=\"l1\"/>", "<parent link=\"nope\"/>"),
+            "does not exist",
+        ),
+        (
+            "limits.urdf",
+            planar_chain(1.0, 0.0).replacen(
+                "lower=\"-3\" upper=\"3\"",
+                "lower=\"1\" upper=\"-1\"",
+                1,
+            ),
+            "above upper",
+        ),
+        (
+            "mimic.urdf",
+            planar_chain(1.0, 0.0).replace("mimic joint=\"j2\"", "mimic joint=\"j9\""),
+            "mimics \"j9\"",
+        ),
+        (
+            "cycle.urdf",
+            planar_chain(1.0, 0.0).replace(
+                "<parent link=\"base\"/><child link=\"l1\"/>",
+                "<parent link=\"l3\"/><child link=\"l1\"/>",
+            ),
+            "cycle",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let message = load_hand(write(d, name, &text)).unwrap_err().to_string();
+        assert!(message.contains(name), "{message}");
+        assert!(message.contains(expected), "{name}: {message}");
+    }
+}
