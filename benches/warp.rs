@@ -36,11 +36,8 @@ fn bench(c: &mut Criterion) {
             })
             .collect();
     // The instances share a canonical frame before their poses; use the true relative pose.
-    let info = |name: &str| -> warpgrasp::datasets::InstanceInfo {
-        serde_json::from_str(
-            &std::fs::read_to_string(root.join("datasets/default").join(name)).unwrap(),
-        )
-        .unwrap()
+    let info = |name: &str| {
+        warpgrasp::datasets::InstanceInfo::load(root.join("datasets/default").join(name)).unwrap()
     };
     let alignment: Isometry3<f64> =
         info("drill_01.json").pose() * info("drill_00.json").pose().inverse();

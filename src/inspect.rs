@@ -60,11 +60,8 @@ pub struct PartSummary {
 /// The part labels of a mesh's `part` attribute, named from the sidecar `path.json` if present.
 fn parts(mesh: &crate::geometry::Mesh, path: &Path) -> Vec<PartSummary> {
     let Some(labels) = mesh.attribute("part") else { return Vec::new() };
-    let names = std::fs::read_to_string(path.with_extension("json"))
-        .ok()
-        .and_then(|text| serde_json::from_str::<InstanceInfo>(&text).ok())
-        .map(|info| info.parts)
-        .unwrap_or_default();
+    let names =
+        InstanceInfo::load(path.with_extension("json")).map(|info| info.parts).unwrap_or_default();
     let mut counts = std::collections::BTreeMap::new();
     for &label in labels {
         *counts.entry(label as u32).or_insert(0) += 1;

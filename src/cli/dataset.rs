@@ -135,11 +135,7 @@ fn sheet(args: SheetArgs, output: Output) -> anyhow::Result<ExitCode> {
     let mut rows: Vec<(String, Vec<Mesh>)> = Vec::new();
     for path in &files {
         let mesh = load_mesh(path, &LoadOptions::default())?;
-        let sidecar = path.with_extension("json");
-        let text = std::fs::read_to_string(&sidecar)
-            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", sidecar.display()))?;
-        let info: InstanceInfo = serde_json::from_str(&text)
-            .map_err(|e| anyhow::anyhow!("{}: invalid sidecar: {e}", sidecar.display()))?;
+        let info = InstanceInfo::load(path.with_extension("json"))?;
         let mesh = mesh.transformed(&info.pose().inverse());
         match rows.iter_mut().find(|(c, _)| *c == info.category) {
             Some((_, row)) => row.push(mesh),

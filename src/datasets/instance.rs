@@ -44,6 +44,15 @@ pub struct InstanceInfo {
 }
 
 impl InstanceInfo {
+    /// Reads a sidecar (the `.json` next to an instance's PLY).
+    pub fn load(path: impl AsRef<std::path::Path>) -> crate::Result<Self> {
+        crate::io::load_json(
+            path.as_ref(),
+            "instance sidecar",
+            "the JSON sidecar `warpgrasp dataset` writes",
+        )
+    }
+
     /// The rigid pose (canonical frame to the instance's object frame).
     pub fn pose(&self) -> Isometry3<f64> {
         let [w, x, y, z] = self.rotation_wxyz;
