@@ -226,3 +226,20 @@ fn warp_moves_contacts_from_one_drill_to_another() {
     }
     assert!(!report["warp"]["variants"].as_array().unwrap().is_empty());
 }
+
+#[test]
+fn hand_describes_the_dlr_hit_hand() {
+    let output = warpgrasp(&["hand", "datasets/hands/dlr_hit2/dlr_hit2.urdf"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = stdout(&output);
+    assert!(text.contains("15 DOF"), "{text}");
+    assert!(text.contains("index_j3") && text.contains("= 1 x index_j2"), "{text}");
+    assert!(text.contains("reference points: 15"), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&stdout(&warpgrasp(&[
+        "hand",
+        "datasets/hands/dlr_hit2/dlr_hit2.toml",
+        "--json",
+    ])))
+    .unwrap();
+    assert_eq!(json["hand"]["fingers"].as_array().unwrap().len(), 5);
+}

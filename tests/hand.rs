@@ -195,3 +195,84 @@ fn bad_urdfs_name_the_file_and_the_problem() {
         assert!(message.contains(expected), "{name}: {message}");
     }
 }
+
+fn dlr() -> warpgrasp::hand::Hand {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/hands/dlr_hit2/dlr_hit2.toml");
+    warpgrasp::hand::load_hand_description(path).unwrap()
+}
+
+#[test]
+fn the_dlr_hit_hand_has_15_dof_five_fingers_and_a_reference_point_per_phalanx() {
+    let hand = dlr();
+    assert_eq!(hand.model.dof(), 15);
+    assert_eq!(hand.model.joints.iter().filter(|j| j.mimic.is_some()).count(), 5);
+    assert_eq!(hand.fingers.len(), 5);
+    assert_eq!(hand.reference_points.len(), 15);
+    assert_eq!(hand.model.links[hand.palm], "palm");
+}
+
+#[test]
+fn a_straight_dlr_finger_is_105_mm_long_and_closing_curls_it_towards_the_palm_front() {
+    // At q = 0 every finger is straight: the fingertip (25 mm along the distal link's y axis) is
+    // 55 + 25 + 25 mm from the knuckle, along the finger base's x axis (the notes' DH rows; the
+    // abduction joint turns about the base z axis, perpendicular to the finger).
+    let hand = dlr();
+    let model = &hand.model;
+    let mut kinematics = Kinematics::new(model);
+    kinematics.update(model, &Isometry3::identity(), &[0.0; 15]);
+    let tips: Vec<_> = ["index", "middle", "ring", "little", "thumb"]
+        .iter()
+        .map(|f| {
+            let tip = kinematics
+                .point(model.link(&format!("{f}_distal")).unwrap(), &Point3::new(0.0, 0.025, 0.0));
+            let base = kinematics.link_pose(model.link(&format!("{f}_base")).unwrap());
+            let along = base.rotation * Vector3::x();
+            (
+                (tip - Point3::from(base.translation.vector)).norm(),
+                (tip - Point3::from(base.translation.vector)).normalize().dot(&along),
+            )
+        })
+        .collect();
+    for (length, alignment) in &tips {
+        assert!((length - 0.105).abs() < 1e-9, "{length}");
+        assert!((alignment - 1.0).abs() < 1e-9, "{alignment}");
+    }
+    // Closing (j1, j2 and the mimicked j3 at 0.9 rad) brings the four fingertips in front of the
+    // palm (+x) and the thumb tip towards the fingers.
+    let q: Vec<f64> = (0..15).map(|i| if i % 3 == 0 { 0.0 } else { 0.9 }).collect();
+    kinematics.update(model, &Isometry3::identity(), &q);
+    for f in ["index", "middle", "ring", "little"] {
+        let tip = kinematics
+            .point(model.link(&format!("{f}_distal")).unwrap(), &Point3::new(0.0, 0.025, 0.0));
+        assert!(tip.x > 0.06, "{f}: {tip}");
+    }
+    let thumb =
+        kinematics.point(model.link("thumb_distal").unwrap(), &Point3::new(0.0, 0.025, 0.0));
+    assert!(thumb.x.abs() < 0.03 && thumb.y.abs() < 0.03, "thumb {thumb}");
+}
+
+#[test]
+fn the_mimic_distal_joint_turns_with_the_medial_joint() {
+    let hand = dlr();
+    let model = &hand.model;
+    let mut kinematics = Kinematics::new(model);
+    let mut q = vec![0.0; 15];
+    q[5] = 0.4; // index j2 (each finger has j0, j1, j2 actuated)
+    kinematics.update(model, &Isometry3::identity(), &q);
+    let (medial, distal) =
+        (model.link("index_medial").unwrap(), model.link("index_distal").unwrap());
+    let j2_angle = kinematics
+        .link_pose(model.link("index_proximal").unwrap())
+        .rotation
+        .angle_to(&kinematics.link_pose(medial).rotation);
+    // The distal frame's turn relative to the medial frame, less its fixed -pi/2 offset at zero.
+    let mut zero = Kinematics::new(model);
+    zero.update(model, &Isometry3::identity(), &[0.0; 15]);
+    let relative =
+        |k: &Kinematics| k.link_pose(medial).rotation.inverse() * k.link_pose(distal).rotation;
+    let j3_angle = relative(&zero).angle_to(&relative(&kinematics));
+    assert!(
+        (j2_angle - 0.4).abs() < 1e-12 && (j3_angle - 0.4).abs() < 1e-12,
+        "{j2_angle} {j3_angle}"
+    );
+}

@@ -13,6 +13,7 @@ macro_rules! outln {
 
 mod align;
 mod dataset;
+mod hand;
 mod inspect;
 mod quality;
 mod warp;
@@ -46,6 +47,8 @@ enum Command {
     Align(align::Args),
     /// Procedural object categories with ground-truth correspondence: list, generate.
     Dataset(dataset::Args),
+    /// Describe a hand model: links, DOF, limits, fingers, reference points.
+    Hand(hand::Args),
     /// Summarise mesh files: size, area, volume, watertightness, centre of mass, surflets.
     Inspect(inspect::Args),
     /// Grasp quality of a contact set: force closure, Ferrari-Canny epsilon, wrench-space volume.
@@ -68,6 +71,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Align(args) => align::run(args, output),
         Command::Dataset(args) => dataset::run(args, output),
+        Command::Hand(args) => hand::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),
         Command::Warp(args) => warp::run(args, output),

@@ -1,0 +1,90 @@
+//! `warpgrasp hand HAND`: what a hand model holds (links, DOF, limits, fingers, reference points).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use warpgrasp::hand::{Hand, load_hand, load_hand_description};
+
+use super::Output;
+
+/// Arguments of `warpgrasp hand`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The hand: its description (.toml) or its URDF (the description next to it, same name with
+    /// .toml, is used where it exists).
+    hand: PathBuf,
+}
+
+/// Prints the hand's summary.
+pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
+    let description = if args.hand.extension().is_some_and(|e| e == "toml") {
+        Some(args.hand.clone())
+    } else {
+        let sidecar = args.hand.with_extension("toml");
+        sidecar.exists().then_some(sidecar)
+    };
+    let hand: Option<Hand> = description.map(load_hand_description).transpose()?;
+    let model = match &hand {
+        Some(hand) => hand.model.clone(),
+        None => load_hand(&args.hand)?,
+    };
+    if output.json {
+        outln!("{}", serde_json::json!({ "model": model, "hand": hand }));
+        return Ok(ExitCode::SUCCESS);
+    }
+    outln!(
+        "{} ({}): {} links, {} joints, {} DOF",
+        args.hand.display(),
+        model.name,
+        model.links.len(),
+        model.joints.len(),
+        model.dof()
+    );
+    for &j in &model.dofs {
+        let joint = &model.joints[j];
+        outln!(
+            "  {:20} {:?} [{:.3}, {:.3}] moves {}",
+            joint.name,
+            joint.kind,
+            joint.limits.0,
+            joint.limits.1,
+            model.links[joint.child]
+        );
+    }
+    for joint in model.joints.iter().filter(|j| j.mimic.is_some()) {
+        let (leader, multiplier, offset) = joint.mimic.expect("filtered");
+        outln!(
+            "  {:20} = {multiplier} x {} + {offset}",
+            joint.name,
+            model.joints[model.dofs[leader]].name
+        );
+    }
+    match &hand {
+        Some(hand) => {
+            outln!("  palm: {}", model.links[hand.palm]);
+            for f in &hand.fingers {
+                let joints: Vec<&str> =
+                    f.joints.iter().map(|&j| model.joints[j].name.as_str()).collect();
+                outln!("  finger {}: {} (closing {:?})", f.name, joints.join(", "), f.closing);
+            }
+            outln!("  reference points: {}", hand.reference_points.len());
+            for r in &hand.reference_points {
+                outln!(
+                    "    {:18} at ({:.4}, {:.4}, {:.4}) normal ({:.2}, {:.2}, {:.2}) weight {}",
+                    model.links[r.link],
+                    r.point.x,
+                    r.point.y,
+                    r.point.z,
+                    r.normal.x,
+                    r.normal.y,
+                    r.normal.z,
+                    r.weight
+                );
+            }
+        }
+        None => outln!(
+            "  no hand description (.toml) next to the URDF: palm, fingers and reference points unknown"
+        ),
+    }
+    Ok(ExitCode::SUCCESS)
+}
