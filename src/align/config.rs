@@ -38,7 +38,7 @@ pub struct AlignConfig {
     pub refine_iterations: usize,
     /// How many of the best-scoring modes are refined and rescored. Default 3.
     pub refine_modes: usize,
-    /// Source surflets used for the overlap score (a fixed random subset). Default 600.
+    /// Source surflets used for the overlap score (a fixed random sample, with replacement). Default 600.
     pub overlap_points: usize,
     /// Seed of every random choice. Default 0.
     pub seed: u64,

@@ -276,7 +276,8 @@ fn sample_pairs(
     pairs
 }
 
-/// A deterministic random subset of `count` surflets (all of them if fewer).
+/// `count` surflets drawn at random with replacement, deterministically (all of them if there
+/// are no more than `count`).
 fn overlap_subset(surflets: &[Surflet], count: usize, rng: &mut ChaCha8Rng) -> Vec<Surflet> {
     if surflets.len() <= count {
         return surflets.to_vec();

@@ -45,7 +45,7 @@ pub struct Cli {
 enum Command {
     /// Align a source mesh to a target mesh (surflet-pair pose clustering, overlap score).
     Align(align::Args),
-    /// Procedural object categories with ground-truth correspondence: list, generate.
+    /// Procedural object categories with ground-truth correspondence: list, generate, sheet.
     Dataset(dataset::Args),
     /// Describe a hand model: links, DOF, limits, fingers, reference points.
     Hand(hand::Args),
