@@ -276,3 +276,36 @@ fn the_mimic_distal_joint_turns_with_the_medial_joint() {
         "{j2_angle} {j3_angle}"
     );
 }
+
+#[test]
+fn reference_points_generated_from_the_collision_geometry_match_the_authored_ones() {
+    // The DLR description lists its reference points, reasoned from the link frames by hand
+    // (scripts/make_dlr_hit2.py); without them they are generated from the capsules and the
+    // closing motion. The two must agree.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/hands/dlr_hit2");
+    let authored = dlr();
+    let text = std::fs::read_to_string(root.join("dlr_hit2.toml")).unwrap();
+    let stripped = text.split("[[reference_point]]").next().unwrap().replace(
+        "urdf = \"dlr_hit2.urdf\"",
+        &format!("urdf = {:?}", root.join("dlr_hit2.urdf").to_str().unwrap()),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let generated =
+        warpgrasp::hand::load_hand_description(write(dir.path(), "dlr.toml", &stripped)).unwrap();
+    assert_eq!(generated.reference_points.len(), 15);
+    for r in &authored.reference_points {
+        let g = generated
+            .reference_points
+            .iter()
+            .find(|g| g.link == r.link)
+            .expect("a point on every phalanx");
+        assert!(
+            (g.point - r.point).norm() < 1e-9,
+            "{}: {} vs {}",
+            authored.model.links[r.link],
+            g.point,
+            r.point
+        );
+        assert!((g.normal.into_inner() - r.normal.into_inner()).norm() < 1e-9);
+    }
+}

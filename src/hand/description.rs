@@ -5,10 +5,11 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use nalgebra::{Point3, UnitVector3, Vector3};
+use nalgebra::{Isometry3, Point3, UnitVector3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::model::{HandModel, load_hand};
+use super::kinematics::{Kinematics, point_jacobian};
+use super::model::{CollisionGeometry, HandModel, load_hand};
 use crate::error::{Error, Result};
 
 #[derive(Debug, Deserialize)]
@@ -86,6 +87,8 @@ pub struct Hand {
 }
 
 /// Loads a hand from its description (TOML); the URDF path in it is relative to the TOML file.
+/// Without `[[reference_point]]` entries the reference points are generated from the collision
+/// geometry (see `generated_reference_points`).
 /// Errors name the file and the key: unknown links or joints, closing lists of the wrong
 /// length, open values outside the joint limits, zero normals, negative weights.
 pub fn load_hand_description(path: impl AsRef<Path>) -> Result<Hand> {
@@ -148,5 +151,75 @@ pub fn load_hand_description(path: impl AsRef<Path>) -> Result<Hand> {
             weight: r.weight,
         });
     }
+    if reference_points.is_empty() {
+        reference_points = generated_reference_points(&model, &fingers, &open);
+    }
     Ok(Hand { model, palm, fingers, open, reference_points })
+}
+
+/// Reference points from the collision geometry, for a description that lists none: for every
+/// finger link with a box, capsule, cylinder or sphere, the point of the primitive's surface
+/// that faces the direction its centre moves in when the finger closes (from the open
+/// configuration), with that face's normal. For a box that is the centre of the face most
+/// aligned with the motion; for a capsule or cylinder the mid-axis point on its radius.
+fn generated_reference_points(
+    model: &HandModel,
+    fingers: &[Finger],
+    open: &[f64],
+) -> Vec<ReferencePoint> {
+    let mut kinematics = Kinematics::new(model);
+    kinematics.update(model, &Isometry3::identity(), open);
+    let mut jacobian = vec![Vector3::zeros(); 6 + model.dof()];
+    let mut points = Vec::new();
+    for finger in fingers {
+        // The actuated joints that close this finger, with their directions.
+        let closing: Vec<(usize, f64)> = finger
+            .joints
+            .iter()
+            .zip(&finger.closing)
+            .filter_map(|(&j, &c)| model.joints[j].dof.filter(|_| c != 0.0).map(|dof| (dof, c)))
+            .collect();
+        for &j in &finger.joints {
+            let link = model.joints[j].child;
+            let link_pose = *kinematics.link_pose(link);
+            for shape in &model.collisions[link] {
+                let centre = shape.origin * Point3::origin();
+                point_jacobian(model, &kinematics, link, &centre, &mut jacobian);
+                let motion: Vector3<f64> =
+                    closing.iter().map(|&(dof, c)| jacobian[6 + dof] * c).sum();
+                let local = (link_pose * shape.origin).rotation.inverse() * motion;
+                let Some((point, normal)) = support(&shape.geometry, &local) else { continue };
+                points.push(ReferencePoint {
+                    link,
+                    point: shape.origin * point,
+                    normal: UnitVector3::new_normalize(shape.origin.rotation * normal),
+                    weight: 1.0,
+                });
+            }
+        }
+    }
+    points
+}
+
+/// The surface point of a primitive facing `direction` (shape frame) and its normal, or `None`
+/// when there is no such direction (no motion, or motion along a capsule's axis, or a mesh).
+fn support(
+    geometry: &CollisionGeometry,
+    direction: &Vector3<f64>,
+) -> Option<(Point3<f64>, Vector3<f64>)> {
+    let d = direction.try_normalize(1e-12)?;
+    match geometry {
+        CollisionGeometry::Box { half_extents } => {
+            let k = (0..3).max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()))?;
+            let mut normal = Vector3::zeros();
+            normal[k] = d[k].signum();
+            Some((Point3::from(normal * half_extents[k]), normal))
+        }
+        CollisionGeometry::Capsule { radius, .. } | CollisionGeometry::Cylinder { radius, .. } => {
+            let radial = Vector3::new(d.x, d.y, 0.0).try_normalize(1e-9)?;
+            Some((Point3::from(radial * *radius), radial))
+        }
+        CollisionGeometry::Sphere { radius } => Some((Point3::from(d * *radius), d)),
+        CollisionGeometry::Mesh { .. } => None,
+    }
 }

@@ -12,4 +12,4 @@ mod model;
 
 pub use description::{Finger, Hand, ReferencePoint, load_hand_description};
 pub use kinematics::{Kinematics, point_jacobian};
-pub use model::{HandJoint, HandModel, JointKind, load_hand};
+pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKind, load_hand};

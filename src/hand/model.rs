@@ -74,6 +74,52 @@ impl HandJoint {
     }
 }
 
+/// A collision primitive of a link, in the link frame (m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CollisionGeometry {
+    /// A box with these half extents.
+    Box {
+        /// Half extents along the shape frame's x, y and z.
+        half_extents: Vector3<f64>,
+    },
+    /// A capsule along the shape frame's z axis (URDF's convention).
+    Capsule {
+        /// Radius.
+        radius: f64,
+        /// Half the length of its cylindrical part.
+        half_length: f64,
+    },
+    /// A cylinder along the shape frame's z axis.
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Half its length.
+        half_length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius.
+        radius: f64,
+    },
+    /// A mesh file (as named in the URDF) and its scale; loaded by the collision stage.
+    Mesh {
+        /// The URDF's filename attribute.
+        filename: String,
+        /// Per-axis scale.
+        scale: Vector3<f64>,
+    },
+}
+
+/// A collision primitive placed in its link's frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CollisionShape {
+    /// The shape frame in the link frame.
+    pub origin: Isometry3<f64>,
+    /// The primitive.
+    pub geometry: CollisionGeometry,
+}
+
 /// A hand's kinematic tree: links by index (root first), joints in parent-before-child order.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HandModel {
@@ -81,6 +127,8 @@ pub struct HandModel {
     pub name: String,
     /// Link names; index 0 is the root (the hand frame).
     pub links: Vec<String>,
+    /// Each link's collision shapes.
+    pub collisions: Vec<Vec<CollisionShape>>,
     /// Joints, each after the joint of its parent link.
     pub joints: Vec<HandJoint>,
     /// The actuated joints (indices into `joints`), in URDF order: q's layout.
@@ -164,6 +212,10 @@ pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
     let new_index: HashMap<usize, usize> =
         order.iter().enumerate().map(|(new, &old)| (old, new)).collect();
     let links = order.iter().map(|&l| robot.links[l].name.clone()).collect();
+    let collisions = order
+        .iter()
+        .map(|&l| robot.links[l].collision.iter().map(collision_shape).collect())
+        .collect();
 
     // Actuated joints in URDF order.
     let actuated: Vec<usize> = robot
@@ -242,5 +294,34 @@ pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
         .iter()
         .map(|&a| joint_order.iter().position(|&j| j == a).expect("every joint is in the tree"))
         .collect();
-    Ok(HandModel { name: robot.name.clone(), links, joints, dofs })
+    Ok(HandModel { name: robot.name.clone(), links, collisions, joints, dofs })
+}
+
+/// A URDF origin (xyz, roll-pitch-yaw) as an isometry.
+fn pose(origin: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [r, p, y] = origin.rpy.0;
+    Isometry3::from_parts(
+        Translation3::from(Vector3::from(origin.xyz.0)),
+        UnitQuaternion::from_euler_angles(r, p, y),
+    )
+}
+
+fn collision_shape(collision: &urdf_rs::Collision) -> CollisionShape {
+    let geometry = match &collision.geometry {
+        urdf_rs::Geometry::Box { size } => {
+            CollisionGeometry::Box { half_extents: Vector3::from(size.0) * 0.5 }
+        }
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            CollisionGeometry::Capsule { radius: *radius, half_length: 0.5 * length }
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            CollisionGeometry::Cylinder { radius: *radius, half_length: 0.5 * length }
+        }
+        urdf_rs::Geometry::Sphere { radius } => CollisionGeometry::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => CollisionGeometry::Mesh {
+            filename: filename.clone(),
+            scale: scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0)),
+        },
+    };
+    CollisionShape { origin: pose(&collision.origin), geometry }
 }
