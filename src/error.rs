@@ -8,6 +8,11 @@ use std::path::PathBuf;
 
 use crate::io::MeshFormat;
 
+/// A third-party message on one line: runs of whitespace (newlines, tabs) become one space.
+pub(crate) fn one_line(message: impl std::fmt::Display) -> String {
+    message.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 /// The result type of every fallible warpgrasp function.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 

@@ -95,14 +95,17 @@ pub fn align(
             target.len()
         ));
     }
-    for (name, cloud) in [("source", source), ("target", target)] {
-        if is_collinear(cloud.surflets()) {
+    let (centre, radius) = centre_and_radius(source.surflets());
+    let target_centre = centre_and_radius(target.surflets()).0;
+    for (name, cloud, cloud_centre) in
+        [("source", source, centre), ("target", target, target_centre)]
+    {
+        if is_collinear(cloud.surflets(), &cloud_centre) {
             return cannot(format!(
                 "the {name} surflets lie on a line, which fixes no rotation about it"
             ));
         }
     }
-    let (centre, radius) = centre_and_radius(source.surflets());
     let diameter = 2.0 * radius;
     let (distance_bin, angle_bin) = bins(config, diameter);
     let range = (config.min_pair_distance * diameter, config.max_pair_distance * diameter);
@@ -234,11 +237,11 @@ fn sort_modes(modes: &mut [Mode]) {
     });
 }
 
-/// Whether the points lie on a line (or a point): the second principal variance is negligible.
-fn is_collinear(surflets: &[Surflet]) -> bool {
-    let (centre, _) = centre_and_radius(surflets);
+/// Whether the points lie on a line (or a point) about their centroid `centre`: the second
+/// principal variance is negligible.
+fn is_collinear(surflets: &[Surflet], centre: &Point3<f64>) -> bool {
     let covariance: nalgebra::Matrix3<f64> =
-        surflets.iter().map(|s| (s.point - centre) * (s.point - centre).transpose()).sum();
+        surflets.iter().map(|s| (s.point - *centre) * (s.point - *centre).transpose()).sum();
     let mut eigen: Vec<f64> = covariance.symmetric_eigenvalues().iter().copied().collect();
     eigen.sort_by(|a, b| b.total_cmp(a));
     eigen[1] <= 1e-9 * eigen[0].max(f64::MIN_POSITIVE)

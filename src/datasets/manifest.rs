@@ -32,13 +32,7 @@ impl DatasetManifest {
     /// Reads a manifest, checking every category name.
     pub fn load(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| Error::Io { path: path.into(), source })?;
-        let manifest: Self = toml::from_str(&text).map_err(|e| Error::InvalidFile {
-            path: path.into(),
-            kind: "dataset manifest",
-            detail: e.to_string().trim().replace('\n', " "),
-        })?;
+        let manifest: Self = crate::io::load_toml(path, "dataset manifest")?;
         for set in &manifest.set {
             super::category(&set.category).map_err(|e| Error::InvalidFile {
                 path: path.into(),

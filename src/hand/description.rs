@@ -95,10 +95,7 @@ pub fn load_hand_description(path: impl AsRef<Path>) -> Result<Hand> {
     let path = path.as_ref();
     let bad =
         |detail: String| Error::InvalidFile { path: path.into(), kind: "hand description", detail };
-    let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?;
-    let file: DescriptionFile =
-        toml::from_str(&text).map_err(|e| bad(e.to_string().trim().replace('\n', " ")))?;
+    let file: DescriptionFile = crate::io::load_toml(path, "hand description")?;
     let model = load_hand(path.parent().unwrap_or(Path::new(".")).join(&file.urdf))?;
     let link = |name: &str, key: &str| {
         model.link(name).ok_or_else(|| bad(format!("{key}: no link {name:?} in the URDF")))

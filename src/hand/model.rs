@@ -159,8 +159,7 @@ pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
             source: std::io::Error::from(std::io::ErrorKind::NotFound),
         });
     }
-    let robot = urdf_rs::read_file(path)
-        .map_err(|e| bad(e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+    let robot = urdf_rs::read_file(path).map_err(|e| bad(crate::error::one_line(e)))?;
     let link_index: HashMap<&str, usize> =
         robot.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
     let find = |name: &str, joint: &str, role: &str| {

@@ -17,7 +17,7 @@ mod ply_write;
 mod stl;
 
 pub use contacts::load_contacts;
-pub(crate) use contacts::load_json;
+pub(crate) use contacts::{load_json, load_toml};
 pub use format::MeshFormat;
 pub use load::{load_mesh, load_mesh_from_bytes};
 pub use options::{LoadOptions, Orientation, Units};

@@ -15,7 +15,7 @@ use crate::geometry::RawMesh;
 pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
     let ply = Parser::<DefaultElement>::new()
         .read_ply(&mut Cursor::new(bytes))
-        .map_err(|e| e.to_string().split_whitespace().collect::<Vec<_>>().join(" "))?;
+        .map_err(crate::error::one_line)?;
     for (name, element) in &ply.header.elements {
         let found = ply.payload.get(name).map_or(0, Vec::len);
         if found != element.count {

@@ -146,5 +146,5 @@ fn subset_hull(wrenches: &[Wrench], subset: &[usize]) -> Result<Qh<'static>, Str
         .map_err(|e| e.to_string())?
         .compute(true)
         .build_from_iter(subset.iter().map(|&i| wrenches[i].iter().copied().collect::<Vec<_>>()))
-        .map_err(|e| e.to_string().split_whitespace().collect::<Vec<_>>().join(" "))
+        .map_err(crate::error::one_line)
 }

@@ -33,7 +33,7 @@ pub fn hull_quality(wrenches: &[Wrench]) -> Result<HullQuality, String> {
         .map_err(|e| e.to_string())?
         .compute(true)
         .build_from_iter(wrenches.iter().map(|w| w.iter().copied().collect::<Vec<_>>()))
-        .map_err(|e| e.to_string().split_whitespace().collect::<Vec<_>>().join(" "))?;
+        .map_err(crate::error::one_line)?;
     let centroid: Wrench = wrenches.iter().sum::<Wrench>() / wrenches.len() as f64;
     let mut epsilon = f64::INFINITY;
     let mut volume = 0.0;
