@@ -1,14 +1,19 @@
-//! Forward kinematics of a whole hand (the Allegro, 22 joints, 16 DOF) and one point Jacobian.
-//! Run: `cargo bench --bench hand`. Skips where ../shared/hands/ is absent.
+//! Hand kinematics and collision: forward kinematics of a whole hand (the Allegro, 22 joints,
+//! 16 DOF) and one point Jacobian; finger closing and collision removal of the DLR/HIT hand
+//! around a 16k-face YCB mesh (the mustard bottle). Run: `cargo bench --bench hand`. Parts skip
+//! where ../shared/ is absent.
 
 use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{Isometry3, Point3, Vector3};
-use warpgrasp::hand::{Kinematics, load_hand, point_jacobian};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use warpgrasp::hand::{
+    ClosingConfig, HandShapes, Kinematics, ObjectCollider, Push, RemovalConfig, close_fingers,
+    load_hand, load_hand_description, point_jacobian, remove_collisions,
+};
 
-fn bench(c: &mut Criterion) {
+fn kinematics(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/hands/allegro_hand/allegro_hand_right.urdf");
     let Ok(model) = load_hand(&path) else {
@@ -37,5 +42,77 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+fn collision(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mesh_path = root.join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+    let Ok(mesh) = warpgrasp::io::load_mesh(&mesh_path, &Default::default()) else {
+        eprintln!("skipped: {} not found", mesh_path.display());
+        return;
+    };
+    let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let object = ObjectCollider::new(&mesh).unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let centre = mesh.bounds().centre();
+    // Palm (its front is +x, fingers along +z) facing the bottle's side, fingers along its axis,
+    // 2 cm into it; removal pushes it out, closing wraps the fingers.
+    let penetrating = Isometry3::from_parts(
+        Translation3::new(centre.x - 0.04, centre.y, centre.z - 0.08),
+        UnitQuaternion::identity(),
+    );
+    let removal_config = RemovalConfig::default();
+    let removal = remove_collisions(
+        &hand,
+        &shapes,
+        &object,
+        &penetrating,
+        &hand.open,
+        &Push::Free,
+        &removal_config,
+        &mut kinematics,
+    );
+    assert!(removal.resolved);
+    let config = ClosingConfig::default();
+    let closing =
+        close_fingers(&hand, &shapes, &object, &removal.pose, &hand.open, &config, &mut kinematics);
+    eprintln!(
+        "removal moved the palm {:.1} mm in {} iterations; closing made {} contacts in {} iterations",
+        removal.translation * 1000.0,
+        removal.iterations,
+        closing.contacts.len(),
+        closing.iterations
+    );
+    c.bench_function("hand/dlr_close_fingers_ycb16k", |b| {
+        b.iter(|| {
+            close_fingers(
+                &hand,
+                &shapes,
+                &object,
+                black_box(&removal.pose),
+                &hand.open,
+                &config,
+                &mut kinematics,
+            )
+        })
+    });
+    c.bench_function("hand/dlr_remove_collisions_ycb16k", |b| {
+        b.iter(|| {
+            remove_collisions(
+                &hand,
+                &shapes,
+                &object,
+                black_box(&penetrating),
+                &hand.open,
+                &Push::Free,
+                &removal_config,
+                &mut kinematics,
+            )
+        })
+    });
+    c.bench_function("hand/collider_build_ycb16k", |b| {
+        b.iter(|| ObjectCollider::new(black_box(&mesh)))
+    });
+}
+
+criterion_group!(benches, kinematics, collision);
 criterion_main!(benches);

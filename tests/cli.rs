@@ -1,5 +1,6 @@
 //! The `warpgrasp` binary as a user runs it.
 
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn warpgrasp(args: &[&str]) -> Output {
@@ -242,4 +243,23 @@ fn hand_describes_the_dlr_hit_hand() {
     ])))
     .unwrap();
     assert_eq!(json["hand"]["fingers"].as_array().unwrap().len(), 5);
+    assert_eq!(json["open_self_collision"], serde_json::json!([]));
+    assert!(text.contains("open configuration: free of self-collision"), "{text}");
+}
+
+#[test]
+fn hand_fails_when_the_open_configuration_self_collides() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/hands/dlr_hit2");
+    let text = std::fs::read_to_string(root.join("dlr_hit2.toml")).unwrap();
+    // The thumb curled fully into the palm.
+    let text = text
+        .replace("urdf = \"dlr_hit2.urdf\"", &format!("urdf = {:?}", root.join("dlr_hit2.urdf")))
+        .replace("[open]", "[open]\nthumb_j1 = 1.48\nthumb_j2 = 1.13");
+    let path = dir.path().join("curled.toml");
+    std::fs::write(&path, text).unwrap();
+    let output = warpgrasp(&["hand", path.to_str().unwrap()]);
+    assert!(!output.status.success());
+    let text = stdout(&output);
+    assert!(text.contains("SELF-COLLIDES") && text.contains("palm and thumb_distal"), "{text}");
 }

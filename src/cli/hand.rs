@@ -3,7 +3,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use warpgrasp::hand::{Hand, load_hand, load_hand_description};
+use nalgebra::Isometry3;
+use warpgrasp::hand::{
+    Hand, HandShapes, Kinematics, load_hand, load_hand_description, self_penetrations,
+};
 
 use super::Output;
 
@@ -28,9 +31,35 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         Some(hand) => hand.model.clone(),
         None => load_hand(&args.hand)?,
     };
+    // The open configuration must not self-collide (all zeros without a description).
+    let self_collisions: Vec<(String, String, f64)> = match &hand {
+        Some(hand) => {
+            let shapes = HandShapes::new(hand)?;
+            let mut kinematics = Kinematics::new(&hand.model);
+            kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
+            let mut found = Vec::new();
+            self_penetrations(&shapes, &kinematics, 0.0, &mut found);
+            found
+                .iter()
+                .map(|p| {
+                    let other = p.other.map_or(0, |o| o.0);
+                    (model.links[p.link].clone(), model.links[other].clone(), p.depth)
+                })
+                .collect()
+        }
+        None => Vec::new(),
+    };
     if output.json {
-        outln!("{}", serde_json::json!({ "model": model, "hand": hand }));
-        return Ok(ExitCode::SUCCESS);
+        let checked = hand.is_some();
+        outln!(
+            "{}",
+            serde_json::json!({
+                "model": model,
+                "hand": hand,
+                "open_self_collision": checked.then_some(&self_collisions),
+            })
+        );
+        return Ok(if self_collisions.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE });
     }
     outln!(
         "{} ({}): {} links, {} joints, {} DOF",
@@ -85,6 +114,17 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         None => outln!(
             "  no hand description (.toml) next to the URDF: palm, fingers and reference points unknown"
         ),
+    }
+    if hand.is_some() {
+        if self_collisions.is_empty() {
+            outln!("  open configuration: free of self-collision");
+        } else {
+            outln!("  open configuration SELF-COLLIDES (fix [open] or self_collision_ignore):");
+            for (a, b, depth) in &self_collisions {
+                outln!("    {a} and {b}, {:.1} mm deep", depth * 1000.0);
+            }
+            return Ok(ExitCode::FAILURE);
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -96,6 +96,30 @@ pub fn icosphere(radius: f64, subdivisions: u32) -> Mesh {
     Mesh::new(vertices, triangles).expect("the icosphere is valid")
 }
 
+/// A closed cylinder of `radius` and `length` (m) along z, centred at the origin, its round side
+/// made of `segments` flat quads (`4 * segments` triangles; the side's inscribed radius is
+/// `radius * cos(pi / segments)`).
+pub fn cylinder(radius: f64, length: f64, segments: u32) -> Mesh {
+    let n = segments.max(3);
+    let h = 0.5 * length;
+    let mut vertices = Vec::with_capacity(2 * n as usize + 2);
+    for i in 0..n {
+        let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+        vertices.push(Point3::new(radius * a.cos(), radius * a.sin(), -h));
+        vertices.push(Point3::new(radius * a.cos(), radius * a.sin(), h));
+    }
+    let (bottom, top) = (2 * n, 2 * n + 1);
+    vertices.push(Point3::new(0.0, 0.0, -h));
+    vertices.push(Point3::new(0.0, 0.0, h));
+    let mut triangles = Vec::with_capacity(4 * n as usize);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        let (b0, t0, b1, t1) = (2 * i, 2 * i + 1, 2 * j, 2 * j + 1);
+        triangles.extend([[b0, b1, t1], [b0, t1, t0], [bottom, b1, b0], [top, t0, t1]]);
+    }
+    Mesh::new(vertices, triangles).expect("the cylinder is valid")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

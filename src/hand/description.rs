@@ -22,6 +22,8 @@ struct DescriptionFile {
     open: BTreeMap<String, f64>,
     #[serde(default)]
     reference_point: Vec<ReferencePointFile>,
+    #[serde(default)]
+    self_collision_ignore: Vec<[String; 2]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -84,6 +86,9 @@ pub struct Hand {
     pub open: Vec<f64>,
     /// The reference points.
     pub reference_points: Vec<ReferencePoint>,
+    /// Link pairs never checked for self-collision (besides neighbours), from the description's
+    /// `self_collision_ignore = [["link_a", "link_b"], ...]`.
+    pub self_collision_ignore: Vec<(usize, usize)>,
 }
 
 /// Loads a hand from its description (TOML); the URDF path in it is relative to the TOML file.
@@ -151,7 +156,12 @@ pub fn load_hand_description(path: impl AsRef<Path>) -> Result<Hand> {
     if reference_points.is_empty() {
         reference_points = generated_reference_points(&model, &fingers, &open);
     }
-    Ok(Hand { model, palm, fingers, open, reference_points })
+    let self_collision_ignore = file
+        .self_collision_ignore
+        .iter()
+        .map(|[a, b]| Ok((link(a, "self_collision_ignore")?, link(b, "self_collision_ignore")?)))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Hand { model, palm, fingers, open, reference_points, self_collision_ignore })
 }
 
 /// Reference points from the collision geometry, for a description that lists none: for every

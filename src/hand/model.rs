@@ -1,7 +1,7 @@
 //! The kinematic tree of a hand, read from URDF with urdf-rs.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 use serde::Serialize;
@@ -102,10 +102,13 @@ pub enum CollisionGeometry {
         /// Radius.
         radius: f64,
     },
-    /// A mesh file (as named in the URDF) and its scale; loaded by the collision stage.
+    /// A mesh file and its scale; the collision stage uses its convex hull.
     Mesh {
         /// The URDF's filename attribute.
         filename: String,
+        /// The file it resolved to: relative to the URDF's folder, or for `package://NAME/REST`
+        /// the first of `REST` and `NAME/REST` found in the URDF's folder or one of its parents.
+        path: PathBuf,
         /// Per-axis scale.
         scale: Vector3<f64>,
     },
@@ -211,10 +214,19 @@ pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
     let new_index: HashMap<usize, usize> =
         order.iter().enumerate().map(|(new, &old)| (old, new)).collect();
     let links = order.iter().map(|&l| robot.links[l].name.clone()).collect();
-    let collisions = order
-        .iter()
-        .map(|&l| robot.links[l].collision.iter().map(collision_shape).collect())
-        .collect();
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut collisions = Vec::with_capacity(order.len());
+    for &l in &order {
+        let link = &robot.links[l];
+        let shapes = link
+            .collision
+            .iter()
+            .map(|c| {
+                collision_shape(c, folder).map_err(|e| bad(format!("link {:?}: {e}", link.name)))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        collisions.push(shapes);
+    }
 
     // Actuated joints in URDF order.
     let actuated: Vec<usize> = robot
@@ -305,7 +317,10 @@ fn pose(origin: &urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
-fn collision_shape(collision: &urdf_rs::Collision) -> CollisionShape {
+fn collision_shape(
+    collision: &urdf_rs::Collision,
+    folder: &Path,
+) -> std::result::Result<CollisionShape, String> {
     let geometry = match &collision.geometry {
         urdf_rs::Geometry::Box { size } => {
             CollisionGeometry::Box { half_extents: Vector3::from(size.0) * 0.5 }
@@ -319,8 +334,28 @@ fn collision_shape(collision: &urdf_rs::Collision) -> CollisionShape {
         urdf_rs::Geometry::Sphere { radius } => CollisionGeometry::Sphere { radius: *radius },
         urdf_rs::Geometry::Mesh { filename, scale } => CollisionGeometry::Mesh {
             filename: filename.clone(),
+            path: resolve_mesh(filename, folder)?,
             scale: scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0)),
         },
     };
-    CollisionShape { origin: pose(&collision.origin), geometry }
+    Ok(CollisionShape { origin: pose(&collision.origin), geometry })
+}
+
+/// Finds a URDF mesh file: a plain or `file://` path relative to the URDF's folder, or a
+/// `package://NAME/REST` path looked up as `REST` and `NAME/REST` in the URDF's folder and
+/// each of its parents.
+fn resolve_mesh(filename: &str, folder: &Path) -> std::result::Result<PathBuf, String> {
+    let candidates: Vec<PathBuf> = if let Some(rest) = filename.strip_prefix("package://") {
+        let inside = rest.split_once('/').map_or(rest, |(_, inside)| inside);
+        folder.ancestors().flat_map(|dir| [dir.join(inside), dir.join(rest)]).collect()
+    } else {
+        vec![folder.join(filename.strip_prefix("file://").unwrap_or(filename))]
+    };
+    candidates.iter().find(|c| c.is_file()).cloned().ok_or_else(|| {
+        format!(
+            "collision mesh {filename:?} not found (looked for {}); put the mesh there or fix \
+             the filename",
+            candidates[0].display()
+        )
+    })
 }

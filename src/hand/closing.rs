@@ -1,0 +1,218 @@
+//! Finger closing (the paper's "fingers are closed around the object", after GraspIt!'s
+//! autograsp): every finger's closing joints turn together until a link touches the object;
+//! the joints that move a touching link stop, the ones distal to it keep closing; joints stop at
+//! their limits. Motion is by conservative advancement: each step is as large as the distance
+//! of the moving links to the object allows under a bound on their speed, so no link passes
+//! through the surface however thin it is.
+
+use nalgebra::{Isometry3, Point3, UnitVector3};
+
+use super::collision::{HandShapes, ObjectCollider, link_distance, surface_contact};
+use super::{Hand, Kinematics};
+
+/// Settings of [`close_fingers`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosingConfig {
+    /// A link touches the object once it is closer than this (m). Default 0.5 mm.
+    pub contact_distance: f64,
+    /// The largest joint step of one iteration (rad, or m for prismatic joints). Default 0.2.
+    pub max_step: f64,
+    /// The most iterations per finger. Default 400.
+    pub max_iterations: usize,
+}
+
+impl Default for ClosingConfig {
+    fn default() -> Self {
+        Self { contact_distance: 5e-4, max_step: 0.2, max_iterations: 400 }
+    }
+}
+
+/// A contact between a hand link and the object after closing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandContact {
+    /// The touching link.
+    pub link: usize,
+    /// The object's surface point (object frame, m).
+    pub point: Point3<f64>,
+    /// The object's outward unit normal there.
+    pub normal: UnitVector3<f64>,
+    /// The gap between link and object (m): 0 when touching or penetrating.
+    pub distance: f64,
+    /// The reference point of `link` nearest to the contact (index into
+    /// `Hand::reference_points`), if the link has one.
+    pub reference_point: Option<usize>,
+}
+
+/// The result of [`close_fingers`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Closing {
+    /// The closed joint values.
+    pub q: Vec<f64>,
+    /// Every link closer to the object than the contact distance, with its contact point.
+    pub contacts: Vec<HandContact>,
+    /// Iterations used, over all fingers.
+    pub iterations: usize,
+}
+
+/// How an actuated joint drives a link: the joint's DOF, its closing rate (the finger's closing
+/// direction times a mimic multiplier), and a bound on the distance of any point of the link from
+/// the joint's axis, valid in every configuration.
+#[derive(Debug, Clone, Copy)]
+struct Drive {
+    dof: usize,
+    rate: f64,
+    lever: f64,
+}
+
+/// Closes every finger of `hand` from `q` at hand pose `pose` (hand frame to object frame) and
+/// returns the final joints and the hand-object contacts. `kinematics` is a workspace for the
+/// hand's model.
+pub fn close_fingers(
+    hand: &Hand,
+    shapes: &HandShapes,
+    object: &ObjectCollider,
+    pose: &Isometry3<f64>,
+    q: &[f64],
+    config: &ClosingConfig,
+    kinematics: &mut Kinematics,
+) -> Closing {
+    let model = &hand.model;
+    let mut q = q.to_vec();
+    let mut iterations = 0;
+    for finger in &hand.fingers {
+        let mut closing: Vec<(usize, f64)> = finger
+            .joints
+            .iter()
+            .zip(&finger.closing)
+            .filter(|&(_, &c)| c != 0.0)
+            .filter_map(|(&j, &c)| model.joints[j].dof.map(|dof| (dof, c.signum())))
+            .collect();
+        let drives = finger_drives(hand, shapes, &closing);
+        for _ in 0..config.max_iterations {
+            if closing.is_empty() {
+                break;
+            }
+            iterations += 1;
+            kinematics.update(model, pose, &q);
+            let mut step = config.max_step;
+            let mut touching = Vec::new();
+            for (link, link_drives) in &drives {
+                let active: f64 = link_drives
+                    .iter()
+                    .filter(|d| closing.iter().any(|&(dof, _)| dof == d.dof))
+                    .map(|d| d.rate.abs() * d.lever)
+                    .sum();
+                if active == 0.0 {
+                    continue;
+                }
+                let gap =
+                    link_distance(shapes, kinematics, object, *link, 4.0 * config.contact_distance);
+                if gap < config.contact_distance {
+                    touching.push(*link);
+                } else {
+                    step = step.min((gap - 0.25 * config.contact_distance) / active);
+                }
+            }
+            // A touching link stops every joint that moves it.
+            closing.retain(|&(dof, _)| !touching.iter().any(|l| drives_link(&drives, *l, dof)));
+            // Each joint stops at its limit.
+            for &(dof, direction) in &closing {
+                let (lo, hi) = model.joints[model.dofs[dof]].limits;
+                let room = if direction > 0.0 { hi - q[dof] } else { q[dof] - lo };
+                step = step.min(room.max(0.0));
+            }
+            if closing.is_empty() {
+                break;
+            }
+            for &(dof, direction) in &closing {
+                let (lo, hi) = model.joints[model.dofs[dof]].limits;
+                q[dof] = (q[dof] + direction * step).clamp(lo, hi);
+            }
+            closing.retain(|&(dof, direction)| {
+                let (lo, hi) = model.joints[model.dofs[dof]].limits;
+                if direction > 0.0 { q[dof] < hi } else { q[dof] > lo }
+            });
+        }
+    }
+    kinematics.update(model, pose, &q);
+    let mut contacts = Vec::new();
+    for link in 0..model.links.len() {
+        let Some(found) =
+            surface_contact(shapes, kinematics, object, link, config.contact_distance)
+        else {
+            continue;
+        };
+        let reference_point = hand
+            .reference_points
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.link == link)
+            .min_by(|(_, a), (_, b)| {
+                let da = (kinematics.point(link, &a.point) - found.link_point).norm();
+                let db = (kinematics.point(link, &b.point) - found.link_point).norm();
+                da.total_cmp(&db)
+            })
+            .map(|(i, _)| i);
+        contacts.push(HandContact {
+            link,
+            point: found.surface,
+            normal: found.normal,
+            distance: found.distance,
+            reference_point,
+        });
+    }
+    Closing { q, contacts, iterations }
+}
+
+fn drives_link(drives: &[(usize, Vec<Drive>)], link: usize, dof: usize) -> bool {
+    drives.iter().any(|(l, ds)| *l == link && ds.iter().any(|d| d.dof == dof))
+}
+
+/// For every link with shapes that one of the finger's closing DOFs moves: how each moves it.
+fn finger_drives(
+    hand: &Hand,
+    shapes: &HandShapes,
+    closing: &[(usize, f64)],
+) -> Vec<(usize, Vec<Drive>)> {
+    let model = &hand.model;
+    let mut parent_joint = vec![None; model.links.len()];
+    for (j, joint) in model.joints.iter().enumerate() {
+        parent_joint[joint.child] = Some(j);
+    }
+    let mut result = Vec::new();
+    for (link, _) in model.links.iter().enumerate() {
+        let extent = shapes
+            .of_link(link)
+            .iter()
+            .map(|s| s.centre.coords.norm() + s.radius)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if extent == f64::NEG_INFINITY {
+            continue;
+        }
+        // Walk towards the root; `reach` bounds the distance from the current joint's origin.
+        let mut drives = Vec::new();
+        let mut reach = extent;
+        let mut current = link;
+        while let Some(j) = parent_joint[current] {
+            let joint = &model.joints[j];
+            let (dof, multiplier) = match (joint.dof, joint.mimic) {
+                (Some(d), _) => (Some(d), 1.0),
+                (None, Some((leader, m, _))) => (Some(leader), m),
+                _ => (None, 0.0),
+            };
+            if let Some(&(d, direction)) = dof.and_then(|d| closing.iter().find(|c| c.0 == d)) {
+                let lever = match joint.kind {
+                    super::JointKind::Prismatic => 1.0,
+                    _ => reach,
+                };
+                drives.push(Drive { dof: d, rate: direction * multiplier, lever });
+            }
+            reach += joint.origin.translation.vector.norm();
+            current = joint.parent;
+        }
+        if !drives.is_empty() {
+            result.push((link, drives));
+        }
+    }
+    result
+}

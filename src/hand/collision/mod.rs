@@ -1,0 +1,17 @@
+//! Collision between the hand and the object and within the hand, with parry3d-f64 (the only
+//! module that uses parry). The object is an oriented triangle mesh whose BVH is built once and
+//! shared read-only; the hand's links are convex shapes (URDF primitives, meshes as their convex
+//! hulls) placed by [`Kinematics`](super::Kinematics).
+
+mod contact;
+mod convert;
+mod object;
+mod penetration;
+mod shapes;
+
+pub use contact::{SurfaceContact, surface_contact};
+pub use object::{ObjectCollider, SurfacePoint};
+pub use penetration::{
+    Exactness, Penetration, link_distance, object_penetrations, self_penetrations,
+};
+pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};

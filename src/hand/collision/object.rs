@@ -1,0 +1,139 @@
+//! The object as parry sees it: a triangle mesh with its BVH and pseudo-normals, built once and
+//! shared read-only across threads.
+
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::{Point3, UnitVector3, Vector3};
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::{PointQuery, PointQueryWithLocation};
+use parry3d_f64::shape::{TriMesh, TriMeshFlags};
+
+use super::convert::{to_nalgebra, to_point, to_vector};
+use crate::error::{Error, Result};
+use crate::geometry::Mesh;
+
+/// A closed, outward-oriented object mesh ready for collision queries (object frame, m).
+/// `Send + Sync`: build it once per object and share it (by reference or `Arc`).
+pub struct ObjectCollider {
+    pub(crate) mesh: TriMesh,
+    /// The mesh's vertices and triangle centroids, for finding the surface inside a link box.
+    points: Vec<Point3<f64>>,
+    tree: ImmutableKdTree<f64, 3>,
+    /// The centre of the bounding box and the radius of the ball about it holding the mesh.
+    centre: Point3<f64>,
+    radius: f64,
+}
+
+impl std::fmt::Debug for ObjectCollider {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ObjectCollider").field("triangles", &self.mesh.num_triangles()).finish()
+    }
+}
+
+/// The point of the object's surface nearest to a query point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    /// The surface point (object frame, m).
+    pub point: Point3<f64>,
+    /// The outward unit normal of the triangle it lies on.
+    pub normal: UnitVector3<f64>,
+    /// Whether the query point is inside the object (by the pseudo-normals).
+    pub query_inside: bool,
+}
+
+impl ObjectCollider {
+    /// Builds the collider of `mesh`, whose faces must point outward (as `io::load_mesh` leaves
+    /// them by default): inside tests use the angle-weighted pseudo-normals.
+    pub fn new(mesh: &Mesh) -> Result<Self> {
+        let mut points = mesh.vertices().to_vec();
+        points.extend((0..mesh.triangles().len()).map(|f| {
+            let [a, b, c] = mesh.corners(f);
+            Point3::from((a.coords + b.coords + c.coords) / 3.0)
+        }));
+        let coordinates: Vec<[f64; 3]> = points.iter().map(|p| p.coords.into()).collect();
+        let tree = ImmutableKdTree::new_from_slice(&coordinates).map_err(|e| {
+            Error::InvalidParameter { name: "object mesh", detail: format!("cannot index it: {e}") }
+        })?;
+        let vertices = mesh.vertices().iter().map(to_vector).collect();
+        let trimesh = TriMesh::with_flags(
+            vertices,
+            mesh.triangles().to_vec(),
+            TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES,
+        )
+        .map_err(|e| Error::InvalidParameter {
+            name: "object mesh",
+            detail: format!("parry cannot build its collision mesh: {e}"),
+        })?;
+        let bounds = mesh.bounds();
+        let (centre, radius) = (bounds.centre(), 0.5 * bounds.diagonal());
+        Ok(Self { mesh: trimesh, points, tree, centre, radius })
+    }
+
+    /// The centre of the object's bounding box (object frame, m).
+    pub fn centre(&self) -> Point3<f64> {
+        self.centre
+    }
+
+    /// The radius of the ball about [`centre`](Self::centre) that holds the object (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Whether `point` (object frame) is inside the object.
+    pub fn contains(&self, point: &Point3<f64>) -> bool {
+        self.mesh.contains_local_point(to_vector(point))
+    }
+
+    /// The surface point nearest to `point`, its normal, and whether `point` is inside.
+    pub fn nearest(&self, point: &Point3<f64>) -> SurfacePoint {
+        let (projection, (triangle, _)) =
+            self.mesh.project_local_point_and_get_location(to_vector(point), false);
+        self.surface_point(projection.point, triangle, projection.is_inside)
+    }
+
+    /// [`nearest`](Self::nearest), if the surface is within `max` (m) of `point`.
+    pub fn nearest_within(&self, point: &Point3<f64>, max: f64) -> Option<SurfacePoint> {
+        let p = to_vector(point);
+        let (projection, (triangle, _)) =
+            self.mesh.project_local_point_and_get_location_with_max_dist(p, false, max)?;
+        Some(self.surface_point(projection.point, triangle, projection.is_inside))
+    }
+
+    fn surface_point(&self, point: Vector, triangle: u32, query_inside: bool) -> SurfacePoint {
+        let normal = self
+            .mesh
+            .triangle(triangle)
+            .normal()
+            .map(to_nalgebra)
+            .and_then(|n| UnitVector3::try_new(n, 1e-12))
+            .unwrap_or(Vector3::z_axis());
+        SurfacePoint { point: to_point(point), normal, query_inside }
+    }
+
+    /// The distance (m) from `point` to the surface if it is at most `max`, and whether `point`
+    /// is inside; `None` when the surface is farther than `max` (inside or out).
+    pub fn distance_within(&self, point: &Point3<f64>, max: f64) -> Option<(f64, bool)> {
+        let p = to_vector(point);
+        let projection = self.mesh.project_local_point_with_max_dist(p, false, max)?;
+        Some(((projection.point - p).length(), projection.is_inside))
+    }
+
+    /// Calls `visit` with every surface sample (vertices and triangle centroids) within
+    /// `radius` (m) of `point`.
+    pub fn visit_surface_within(
+        &self,
+        point: &Point3<f64>,
+        radius: f64,
+        mut visit: impl FnMut(&Point3<f64>),
+    ) {
+        self.tree
+            .query(&point.coords.into())
+            .within::<SquaredEuclidean<f64>>(radius * radius)
+            .unsorted()
+            .visit(|r| visit(&self.points[r.item as usize]));
+    }
+
+    /// The object's pose in its own frame (the identity), for parry's pairwise queries.
+    pub(crate) fn pose() -> Pose {
+        Pose::IDENTITY
+    }
+}

@@ -1,0 +1,303 @@
+//! Where the hand penetrates the object or itself, for one configuration: the deepest point of
+//! each colliding link shape, the way it must move to get out, and how far.
+
+use nalgebra::{Point3, UnitVector3, Vector3};
+use parry3d_f64::query::contact;
+
+use super::convert::{to_nalgebra, to_point, to_pose, to_vector};
+use super::object::ObjectCollider;
+use super::shapes::{HandShapes, LinkShape};
+use crate::hand::Kinematics;
+
+/// One penetration of a link shape into the object or into another link (object frame, m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penetration {
+    /// The penetrating link.
+    pub link: usize,
+    /// The deepest point of `link` (object frame).
+    pub point: Point3<f64>,
+    /// For self-collision: the other link and the deepest point of it; `None` for the object.
+    pub other: Option<(usize, Point3<f64>)>,
+    /// The unit direction `link` must move in (relative to `other`) to separate.
+    pub direction: UnitVector3<f64>,
+    /// How far it must move along `direction` (m, positive).
+    pub depth: f64,
+}
+
+/// The world pose of a link shape, its centre, and the parry pose.
+fn placed(kinematics: &Kinematics, shape: &LinkShape) -> (parry3d_f64::math::Pose, Point3<f64>) {
+    let link = kinematics.link_pose(shape.link);
+    (to_pose(&(link * shape.origin)), link * shape.centre)
+}
+
+/// Distance from `point` to the object's bounding box (0 inside it).
+fn box_distance(object: &ObjectCollider, point: &Point3<f64>) -> f64 {
+    let aabb = object.mesh.local_aabb();
+    let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
+    let outside = Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
+    outside.norm()
+}
+
+/// How exactly [`object_penetrations`] measures boxes and meshes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exactness {
+    /// From the object's surface samples (vertices and triangle centroids) inside a box: fast,
+    /// but a box edge pressed between samples can go unseen by up to about a millimetre.
+    Sampled,
+    /// parry's GJK/EPA contact with every triangle the shape overlaps: exact, slow for big
+    /// shapes on dense meshes.
+    Exact,
+}
+
+/// Appends the penetrations deeper than `tolerance` (m) of every link shape into the object, as
+/// of the last `kinematics.update`. A shape whose centre is inside gets the push along the
+/// outward normal of the surface point nearest its centre that clears the shape's far side;
+/// capsules and spheres are measured at their probes; boxes as `exactness` says; meshes by
+/// parry's contact query. At most one per shape.
+pub fn object_penetrations(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    tolerance: f64,
+    exactness: Exactness,
+    out: &mut Vec<Penetration>,
+) {
+    for shape in &shapes.shapes {
+        if let Some(p) = shape_penetration(shape, kinematics, object, exactness)
+            && p.depth > tolerance
+        {
+            out.push(p);
+        }
+    }
+}
+
+/// The penetration of one shape into the object, if any (see [`object_penetrations`]).
+pub(crate) fn shape_penetration(
+    shape: &LinkShape,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    exactness: Exactness,
+) -> Option<Penetration> {
+    let (pose, centre) = placed(kinematics, shape);
+    if box_distance(object, &centre) > shape.radius {
+        return None;
+    }
+    if shape.probes_exact
+        && let Some(p) = probe_penetration(shape, kinematics, object)
+    {
+        return Some(p);
+    }
+    let surface = object.nearest(&centre);
+    if surface.query_inside {
+        // Push along the outward normal until the shape's far side passes the surface point.
+        let normal = surface.normal;
+        let away = to_vector(&Point3::from(-normal.into_inner()));
+        let deepest = to_point(shape.shape.as_support_map()?.support_point(&pose, away));
+        let depth = normal.dot(&(surface.point - deepest)).max(0.0);
+        return Some(Penetration {
+            link: shape.link,
+            point: deepest,
+            other: None,
+            direction: normal,
+            depth,
+        });
+    }
+    if shape.probes_exact {
+        return None;
+    }
+    if let (Some(half_extents), Exactness::Sampled) = (shape.half_extents, exactness) {
+        return box_penetration(shape, &half_extents, kinematics, object);
+    }
+    let found = contact(&pose, shape.shape.as_ref(), &ObjectCollider::pose(), &object.mesh, 0.0)
+        .ok()
+        .flatten()?;
+    let direction = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)?;
+    Some(Penetration {
+        link: shape.link,
+        point: to_point(found.point1),
+        other: None,
+        direction,
+        depth: -found.dist,
+    })
+}
+
+/// The deepest penetration of a box whose centre is outside, from the object's surface samples
+/// inside it: each is pushed out through the nearest face. parry's contact query would run
+/// GJK and EPA on every triangle the box overlaps, thousands for a palm on a dense mesh.
+fn box_penetration(
+    shape: &LinkShape,
+    half_extents: &Vector3<f64>,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+) -> Option<Penetration> {
+    let frame = kinematics.link_pose(shape.link) * shape.origin;
+    let inverse = frame.inverse();
+    let mut deepest: Option<(f64, Vector3<f64>, Point3<f64>)> = None;
+    object.visit_surface_within(&(frame * Point3::origin()), shape.radius, |p| {
+        let local = inverse * p;
+        let slack = half_extents - local.coords.abs();
+        let (k, depth) = slack.argmin();
+        if depth > 0.0 && deepest.is_none_or(|d| depth > d.0) {
+            let mut face = local;
+            face[k] = half_extents[k].copysign(local[k]);
+            let mut out = Vector3::zeros();
+            out[k] = -local[k].signum();
+            deepest = Some((depth, out, face));
+        }
+    });
+    let (depth, out, face) = deepest?;
+    Some(Penetration {
+        link: shape.link,
+        point: frame * face,
+        other: None,
+        direction: UnitVector3::new_normalize(frame.rotation * out),
+        depth,
+    })
+}
+
+/// The deepest penetration of a capsule or sphere by its probes: a probe ball of radius r whose
+/// centre lies at distance d outside the surface penetrates by r - d, one inside by r + d; the
+/// way out is along the line to the nearest surface point. `None` when no probe is within its
+/// radius of the surface (the shape is clear of it, or its axis is wholly inside).
+fn probe_penetration(
+    shape: &LinkShape,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+) -> Option<Penetration> {
+    let link_pose = kinematics.link_pose(shape.link);
+    let mut deepest: Option<Penetration> = None;
+    for probe in &shape.probes {
+        let c = link_pose * probe.centre;
+        let Some(surface) = object.nearest_within(&c, probe.inner) else { continue };
+        let offset = c - surface.point;
+        let d = offset.norm();
+        let (depth, direction) = if surface.query_inside {
+            (probe.inner + d, UnitVector3::try_new(-offset, 1e-12).unwrap_or(surface.normal))
+        } else {
+            (probe.inner - d, UnitVector3::try_new(offset, 1e-12).unwrap_or(surface.normal))
+        };
+        if deepest.is_none_or(|p| depth > p.depth) {
+            let point = c - direction.into_inner() * probe.inner;
+            deepest = Some(Penetration { link: shape.link, point, other: None, direction, depth });
+        }
+    }
+    deepest
+}
+
+/// Appends the self-penetrations deeper than `tolerance` (m) between the link pairs of
+/// `shapes.self_pairs`, as of the last `kinematics.update`.
+pub fn self_penetrations(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    tolerance: f64,
+    out: &mut Vec<Penetration>,
+) {
+    for &(a, b) in &shapes.self_pairs {
+        for sa in shapes.of_link(a) {
+            let (pose_a, centre_a) = placed(kinematics, sa);
+            for sb in shapes.of_link(b) {
+                let (pose_b, centre_b) = placed(kinematics, sb);
+                if (centre_a - centre_b).norm() > sa.radius + sb.radius {
+                    continue;
+                }
+                let Ok(Some(found)) =
+                    contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
+                else {
+                    continue;
+                };
+                let Some(direction) = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)
+                else {
+                    continue;
+                };
+                if -found.dist > tolerance {
+                    out.push(Penetration {
+                        link: a,
+                        point: to_point(found.point1),
+                        other: Some((b, to_point(found.point2))),
+                        direction,
+                        depth: -found.dist,
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// The smallest distance (m) between link `link`'s shapes and the object, as of the last
+/// `kinematics.update`: 0 when one touches or penetrates it, infinite for a link without
+/// shapes. Below `exact_below` (m) it is exact (within [`PROBE_ACCURACY`](super::PROBE_ACCURACY) of a capsule's
+/// radius); above, it may be a lower bound, which is what conservative advancement needs.
+///
+/// Capsules and spheres are measured by point queries at their probes. Other shapes near the
+/// surface get parry's contact query with `exact_below` as its prediction distance; parry's
+/// plain shape-mesh distance visits every triangle near the shape's bounding box (0.7 ms on a
+/// 16k-face mesh), so it is not used.
+pub fn link_distance(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    link: usize,
+    exact_below: f64,
+) -> f64 {
+    let link_pose = kinematics.link_pose(link);
+    let mut best = f64::INFINITY;
+    for shape in shapes.of_link(link) {
+        let (lower, upper) = probe_bounds(shape, link_pose, object, exact_below);
+        if lower >= exact_below.min(best) {
+            best = best.min(lower);
+        } else if shape.probes_exact {
+            best = best.min(upper.max(0.0));
+        } else {
+            let pose = to_pose(&(link_pose * shape.origin));
+            let centre = link_pose * shape.centre;
+            let exact = match contact(
+                &pose,
+                shape.shape.as_ref(),
+                &ObjectCollider::pose(),
+                &object.mesh,
+                exact_below,
+            ) {
+                Ok(Some(found)) => found.dist.max(0.0),
+                // Farther than `exact_below` from every triangle: outside, or wholly inside.
+                _ if object.contains(&centre) => 0.0,
+                _ => lower.max(exact_below),
+            };
+            best = best.min(exact);
+        }
+    }
+    best
+}
+
+/// Lower and upper bounds of a shape's distance from its probes; exact where they meet. Probes
+/// whose surface is farther than `exact_below` plus their radius count as that far.
+fn probe_bounds(
+    shape: &LinkShape,
+    link_pose: &nalgebra::Isometry3<f64>,
+    object: &ObjectCollider,
+    exact_below: f64,
+) -> (f64, f64) {
+    let (mut lower, mut upper) = (f64::INFINITY, f64::INFINITY);
+    let mut any_near = false;
+    for probe in &shape.probes {
+        let c = link_pose * probe.centre;
+        let far = box_distance(object, &c);
+        if far > probe.outer + exact_below {
+            lower = lower.min(far - probe.outer);
+            continue;
+        }
+        match object.distance_within(&c, probe.outer + exact_below) {
+            Some((_, true)) => return (0.0, 0.0),
+            Some((d, false)) => {
+                any_near = true;
+                lower = lower.min(d - probe.outer);
+                upper = upper.min(d - probe.inner);
+            }
+            None => lower = lower.min(exact_below),
+        }
+    }
+    // Every probe far from the surface but inside the box: the shape may be wholly inside.
+    if !any_near && lower <= exact_below && object.contains(&(link_pose * shape.centre)) {
+        return (0.0, 0.0);
+    }
+    (lower, upper)
+}

@@ -1,0 +1,445 @@
+//! Hand-object collision, finger closing and collision removal, checked against analytic
+//! geometry (a cylinder) and against parry's exact shape-mesh contact queries, which the
+//! library's own probe-based queries do not use.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use parry3d_f64::math::{Pose, Rotation, Vector};
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{SharedShape, TriMesh, TriMeshFlags};
+use rand::{RngExt, SeedableRng};
+use warpgrasp::geometry::{Mesh, primitives};
+use warpgrasp::hand::*;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn dlr() -> Hand {
+    load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()
+}
+
+/// The Allegro hand, or `None` where ../shared/hands is absent.
+fn allegro() -> Option<Hand> {
+    let urdf = repo("../shared/hands/allegro_hand/allegro_hand_right.urdf");
+    if !urdf.exists() {
+        eprintln!("skipped: {} not found", urdf.display());
+        return None;
+    }
+    Some(load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap())
+}
+
+/// A cylinder of radius 0.03 m and `length` along the object frame's y axis through `(x, 0, z)`.
+fn cylinder(x: f64, z: f64, length: f64) -> Mesh {
+    let along_y = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+    primitives::cylinder(0.03, length, 64)
+        .transformed(&Isometry3::from_parts(Translation3::new(x, 0.0, z), along_y))
+}
+
+/// Points on the surface of every collision shape of the hand (object frame): rings on
+/// capsules and cylinders, grids on box faces, vertices of meshes, about 1 mm apart.
+fn surface_points(hand: &Hand, kinematics: &Kinematics) -> Vec<(usize, Point3<f64>)> {
+    let mut points = Vec::new();
+    for (link, shapes) in hand.model.collisions.iter().enumerate() {
+        for shape in shapes {
+            let frame = kinematics.link_pose(link) * shape.origin;
+            let mut local = Vec::new();
+            match &shape.geometry {
+                CollisionGeometry::Capsule { radius, half_length }
+                | CollisionGeometry::Cylinder { radius, half_length } => {
+                    let rings = (2.0 * half_length / 0.001).ceil() as usize;
+                    for i in 0..=rings {
+                        let z = -half_length + 2.0 * half_length * i as f64 / rings as f64;
+                        for k in 0..64 {
+                            let a = std::f64::consts::TAU * k as f64 / 64.0;
+                            local.push(Point3::new(radius * a.cos(), radius * a.sin(), z));
+                        }
+                    }
+                    if let CollisionGeometry::Capsule { .. } = shape.geometry {
+                        for k in 0..200 {
+                            let d = fibonacci(k, 200);
+                            let cap = if d.z > 0.0 { *half_length } else { -half_length };
+                            local.push(Point3::from(d * *radius + Vector3::z() * cap));
+                        }
+                    }
+                }
+                CollisionGeometry::Box { half_extents: h } => {
+                    for axis in 0..3 {
+                        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+                        let (nu, nv) = ((h[u] / 0.0005) as usize, (h[v] / 0.0005) as usize);
+                        for side in [-1.0, 1.0] {
+                            for i in 0..=nu {
+                                for j in 0..=nv {
+                                    let mut p = Point3::origin();
+                                    p[axis] = side * h[axis];
+                                    p[u] = -h[u] + 2.0 * h[u] * i as f64 / nu as f64;
+                                    p[v] = -h[v] + 2.0 * h[v] * j as f64 / nv as f64;
+                                    local.push(p);
+                                }
+                            }
+                        }
+                    }
+                }
+                CollisionGeometry::Sphere { radius } => {
+                    local.extend((0..400).map(|k| Point3::from(fibonacci(k, 400) * *radius)));
+                }
+                CollisionGeometry::Mesh { path, scale, .. } => {
+                    let mesh = warpgrasp::io::load_mesh(path, &Default::default()).unwrap();
+                    local.extend(
+                        mesh.vertices().iter().map(|v| Point3::from(v.coords.component_mul(scale))),
+                    );
+                }
+            }
+            points.extend(local.into_iter().map(|p| (link, frame * p)));
+        }
+    }
+    points
+}
+
+/// The k-th of n points spread evenly over the unit sphere.
+fn fibonacci(k: usize, n: usize) -> Vector3<f64> {
+    let z = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
+    let a = k as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let r = (1.0 - z * z).sqrt();
+    Vector3::new(r * a.cos(), r * a.sin(), z)
+}
+
+/// Closes `hand` at the identity pose around a cylinder through (x, 0, z) and checks every
+/// finger touches it, nothing penetrates it and the contacts lie on it.
+fn closes_around_a_cylinder(hand: &Hand, x: f64, z: f64) {
+    let shapes = HandShapes::new(hand).unwrap();
+    let object = ObjectCollider::new(&cylinder(x, z, 0.25)).unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let config = ClosingConfig::default();
+    let closing = close_fingers(
+        hand,
+        &shapes,
+        &object,
+        &Isometry3::identity(),
+        &hand.open,
+        &config,
+        &mut kinematics,
+    );
+    let axis_distance = |p: &Point3<f64>| ((p.x - x).powi(2) + (p.z - z).powi(2)).sqrt();
+    // The 64-gon's flat sides lie between these radii.
+    let (inscribed, outer) = (0.03 * (std::f64::consts::PI / 64.0).cos(), 0.03);
+    for finger in &hand.fingers {
+        let touched = closing.contacts.iter().any(|c| {
+            finger.joints.iter().any(|&j| {
+                let child = hand.model.joints[j].child;
+                c.link == child
+                    || hand.model.joints.iter().any(|f| f.parent == child && f.child == c.link)
+            })
+        });
+        assert!(
+            touched,
+            "{}: finger {} makes no contact: {:?}",
+            hand.model.name, finger.name, closing.contacts
+        );
+    }
+    for c in &closing.contacts {
+        let r = axis_distance(&c.point);
+        assert!((inscribed - 1e-9..=outer + 1e-9).contains(&r), "contact off the surface: r = {r}");
+        assert!(c.distance <= config.contact_distance);
+        // The outward normal of a cylinder points away from its axis.
+        let radial = Vector3::new(c.point.x - x, 0.0, c.point.z - z).normalize();
+        assert!(c.normal.dot(&radial) > 0.99, "normal {:?} at {:?}", c.normal, c.point);
+    }
+    kinematics.update(&hand.model, &Isometry3::identity(), &closing.q);
+    for (link, p) in surface_points(hand, &kinematics) {
+        if p.y.abs() < 0.12 {
+            let r = axis_distance(&p);
+            assert!(
+                r > inscribed - config.contact_distance,
+                "{}: {} penetrates the cylinder by {:.5} m",
+                hand.model.name,
+                hand.model.links[link],
+                inscribed - r
+            );
+        }
+    }
+    for (j, &v) in closing.q.iter().enumerate() {
+        let (lo, hi) = hand.model.joints[hand.model.dofs[j]].limits;
+        assert!((lo..=hi).contains(&v));
+    }
+}
+
+#[test]
+fn every_dlr_finger_closes_onto_a_cylinder_held_in_the_palm() {
+    closes_around_a_cylinder(&dlr(), 0.05, 0.15);
+}
+
+#[test]
+fn every_allegro_finger_closes_onto_a_cylinder_held_in_the_palm() {
+    let Some(hand) = allegro() else { return };
+    closes_around_a_cylinder(&hand, 0.045, 0.0);
+}
+
+#[test]
+fn without_an_object_fingers_close_to_their_limits() {
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let far = ObjectCollider::new(
+        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
+    )
+    .unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let closing = close_fingers(
+        &hand,
+        &shapes,
+        &far,
+        &Isometry3::identity(),
+        &hand.open,
+        &ClosingConfig::default(),
+        &mut kinematics,
+    );
+    assert!(closing.contacts.is_empty());
+    for finger in &hand.fingers {
+        for (&j, &c) in finger.joints.iter().zip(&finger.closing) {
+            if let (Some(dof), true) = (hand.model.joints[j].dof, c > 0.0) {
+                assert_eq!(
+                    closing.q[dof], hand.model.joints[j].limits.1,
+                    "{}",
+                    hand.model.joints[j].name
+                );
+            }
+        }
+    }
+}
+
+/// parry's exact view of the hand against a mesh: the deepest penetration of any link shape
+/// (by GJK/EPA contact with the triangles, or the shape's depth when its centre is inside).
+struct ExactCheck {
+    mesh: TriMesh,
+}
+
+impl ExactCheck {
+    fn new(mesh: &Mesh) -> Self {
+        let vertices = mesh.vertices().iter().map(|v| Vector::new(v.x, v.y, v.z)).collect();
+        let mesh = TriMesh::with_flags(
+            vertices,
+            mesh.triangles().to_vec(),
+            TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES,
+        )
+        .unwrap();
+        Self { mesh }
+    }
+
+    fn depth(&self, hand: &Hand, kinematics: &Kinematics) -> f64 {
+        let mut deepest = 0.0f64;
+        for (link, shapes) in hand.model.collisions.iter().enumerate() {
+            for shape in shapes {
+                let frame = kinematics.link_pose(link) * shape.origin;
+                let (parry, frame) = match &shape.geometry {
+                    CollisionGeometry::Box { half_extents: h } => {
+                        (SharedShape::cuboid(h.x, h.y, h.z), frame)
+                    }
+                    CollisionGeometry::Capsule { radius, half_length } => {
+                        (SharedShape::capsule_z(*half_length, *radius), frame)
+                    }
+                    CollisionGeometry::Sphere { radius } => (SharedShape::ball(*radius), frame),
+                    CollisionGeometry::Cylinder { radius, half_length } => (
+                        SharedShape::cylinder(*half_length, *radius),
+                        frame
+                            * UnitQuaternion::from_axis_angle(
+                                &Vector3::x_axis(),
+                                std::f64::consts::FRAC_PI_2,
+                            ),
+                    ),
+                    CollisionGeometry::Mesh { path, scale, .. } => {
+                        let mesh = warpgrasp::io::load_mesh(path, &Default::default()).unwrap();
+                        let points: Vec<_> = mesh
+                            .vertices()
+                            .iter()
+                            .map(|v| Vector::new(v.x * scale.x, v.y * scale.y, v.z * scale.z))
+                            .collect();
+                        (SharedShape::convex_hull(&points).unwrap(), frame)
+                    }
+                };
+                let q = frame.rotation.quaternion();
+                let t = frame.translation.vector;
+                let pose = Pose::from_parts(
+                    Vector::new(t.x, t.y, t.z),
+                    Rotation::from_xyzw(q.i, q.j, q.k, q.w),
+                );
+                if let Ok(Some(c)) = parry3d_f64::query::contact(
+                    &pose,
+                    parry.as_ref(),
+                    &Pose::IDENTITY,
+                    &self.mesh,
+                    0.0,
+                ) {
+                    deepest = deepest.max(-c.dist);
+                }
+                if self.mesh.contains_local_point(Vector::new(t.x, t.y, t.z)) {
+                    deepest = f64::INFINITY;
+                }
+            }
+        }
+        deepest
+    }
+}
+
+#[test]
+fn collision_removal_frees_100_random_penetrating_poses_around_a_ycb_bottle() {
+    let path = repo("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+    if !path.exists() {
+        eprintln!("skipped: {} not found", path.display());
+        return;
+    }
+    let mesh = warpgrasp::io::load_mesh(&path, &Default::default()).unwrap();
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let object = ObjectCollider::new(&mesh).unwrap();
+    let exact = ExactCheck::new(&mesh);
+    let config = RemovalConfig::default();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let centre = mesh.bounds().centre();
+    let mut moves = Vec::new();
+    while moves.len() < 100 {
+        let axis = Vector3::from_fn(|_, _| rng.random::<f64>() - 0.5).normalize();
+        let rotation = UnitQuaternion::from_scaled_axis(axis * rng.random::<f64>() * 3.0);
+        let offset = Vector3::from_fn(|_, _| rng.random::<f64>() - 0.5) * 0.1;
+        let palm_centre = Vector3::new(0.0, 0.0, 0.05);
+        let pose = Isometry3::from_parts(
+            Translation3::from(centre.coords + offset - rotation * palm_centre),
+            rotation,
+        );
+        kinematics.update(&hand.model, &pose, &hand.open);
+        if exact.depth(&hand, &kinematics) <= config.tolerance {
+            continue;
+        }
+        let removal = remove_collisions(
+            &hand,
+            &shapes,
+            &object,
+            &pose,
+            &hand.open,
+            &Push::Free,
+            &config,
+            &mut kinematics,
+        );
+        if !removal.resolved {
+            kinematics.update(&hand.model, &removal.pose, &removal.q);
+            let mut left = Vec::new();
+            object_penetrations(&shapes, &kinematics, &object, 0.0, Exactness::Exact, &mut left);
+            let names: Vec<_> = left
+                .iter()
+                .map(|p| (hand.model.links[p.link].as_str(), p.depth, p.point))
+                .collect();
+            panic!("unresolved, depth {}: {names:?} {removal:?}", removal.depth);
+        }
+        kinematics.update(&hand.model, &removal.pose, &removal.q);
+        let left = exact.depth(&hand, &kinematics);
+        assert!(left <= config.tolerance + 2e-4, "parry still finds a penetration of {left} m");
+        let mut self_left = Vec::new();
+        self_penetrations(&shapes, &kinematics, config.tolerance, &mut self_left);
+        assert!(self_left.is_empty());
+        moves.push(removal.translation);
+    }
+    moves.sort_by(f64::total_cmp);
+    let (median, max) = (moves[50], moves[99]);
+    eprintln!("palm moved: median {median:.4} m, max {max:.4} m");
+    // The bottle is 0.19 m tall: no push needs more than its size plus the hand's.
+    assert!(max < 0.35, "moved {max} m");
+    assert!(median < 0.08, "median move {median} m");
+}
+
+#[test]
+fn a_thumb_curled_into_the_palm_self_collides_and_removal_separates_them() {
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
+    let mut found = Vec::new();
+    self_penetrations(&shapes, &kinematics, 0.0, &mut found);
+    assert!(found.is_empty(), "the open hand self-collides: {found:?}");
+    // The thumb curled fully into the palm.
+    let mut curled = hand.open.clone();
+    for &j in &hand.fingers[0].joints {
+        if let Some(dof) = hand.model.joints[j].dof {
+            curled[dof] = hand.model.joints[j].limits.1;
+        }
+    }
+    kinematics.update(&hand.model, &Isometry3::identity(), &curled);
+    self_penetrations(&shapes, &kinematics, 0.0, &mut found);
+    let names: Vec<_> = found
+        .iter()
+        .map(|p| (hand.model.links[p.link].as_str(), hand.model.links[p.other.unwrap().0].as_str()))
+        .collect();
+    assert!(names.contains(&("palm", "thumb_distal")), "{names:?}");
+    let far = ObjectCollider::new(
+        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
+    )
+    .unwrap();
+    let config = RemovalConfig::default();
+    let removal = remove_collisions(
+        &hand,
+        &shapes,
+        &far,
+        &Isometry3::identity(),
+        &curled,
+        &Push::Free,
+        &config,
+        &mut kinematics,
+    );
+    assert!(removal.resolved, "{removal:?}");
+    kinematics.update(&hand.model, &removal.pose, &removal.q);
+    found.clear();
+    self_penetrations(&shapes, &kinematics, config.tolerance, &mut found);
+    assert!(found.is_empty(), "{found:?}");
+}
+
+#[test]
+fn a_directed_push_moves_only_along_the_given_direction() {
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    // A box in front of the palm that the palm overlaps by 5 mm.
+    let object = ObjectCollider::new(
+        &primitives::cuboid([0.02, 0.2, 0.2]).transformed(&Isometry3::translation(0.02, 0.0, 0.05)),
+    )
+    .unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let mut back = vec![0.0; 6 + hand.model.dof()];
+    back[0] = -1.0;
+    let removal = remove_collisions(
+        &hand,
+        &shapes,
+        &object,
+        &Isometry3::identity(),
+        &hand.open,
+        &Push::Along(back),
+        &RemovalConfig::default(),
+        &mut kinematics,
+    );
+    assert!(removal.resolved);
+    let t = removal.pose.translation.vector;
+    assert!(
+        t.y.abs() < 1e-12 && t.z.abs() < 1e-12 && removal.rotation < 1e-9 && removal.joints == 0.0
+    );
+    // The palm's front face is at x = 0.015 and the box starts at x = 0.01: 5 mm to go.
+    assert!((-t.x - 0.005).abs() < 0.001, "moved {} m", -t.x);
+}
+
+#[test]
+fn a_urdf_with_a_missing_collision_mesh_names_the_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("hand.urdf");
+    std::fs::write(&urdf, r#"<robot name="h"><link name="palm"><collision><geometry><mesh filename="package://h/meshes/tip.stl"/></geometry></collision></link></robot>"#).unwrap();
+    let message = load_hand(&urdf).unwrap_err().to_string();
+    assert!(
+        message.contains("hand.urdf") && message.contains("palm") && message.contains("tip.stl"),
+        "{message}"
+    );
+    std::fs::create_dir_all(dir.path().join("meshes")).unwrap();
+    let mesh = primitives::cuboid([0.01; 3]);
+    warpgrasp::io::write_ply(dir.path().join("meshes/tip.ply"), &mesh, &[]).unwrap();
+    let text = std::fs::read_to_string(&urdf).unwrap().replace("tip.stl", "tip.ply");
+    std::fs::write(&urdf, text).unwrap();
+    let model = load_hand(&urdf).unwrap();
+    assert!(
+        matches!(&model.collisions[0][0].geometry, CollisionGeometry::Mesh { path, .. } if path.ends_with("meshes/tip.ply"))
+    );
+}
