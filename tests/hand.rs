@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::Error;
-use warpgrasp::hand::{Kinematics, load_hand, point_jacobian};
+use warpgrasp::hand::{Kinematics, direction_jacobian, load_hand, point_jacobian};
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
@@ -307,5 +307,64 @@ fn reference_points_generated_from_the_collision_geometry_match_the_authored_one
             r.point
         );
         assert!((g.normal.into_inner() - r.normal.into_inner()).norm() < 1e-9);
+    }
+}
+
+#[test]
+fn reference_normal_jacobians_match_finite_differences_with_mimic_joints() {
+    let hand = dlr();
+    let model = &hand.model;
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.05, -0.02, 0.3),
+        UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1),
+    );
+    let q: Vec<f64> = (0..model.dof()).map(|i| 0.05 + 0.03 * i as f64).collect();
+    let mut kinematics = Kinematics::new(model);
+    let h = 1e-6;
+    let mut normal_at = |pose: &Isometry3<f64>, q: &[f64], link: usize, local: &Vector3<f64>| {
+        kinematics.update(model, pose, q);
+        kinematics.link_pose(link).rotation * local
+    };
+    let mut analytic = vec![Vector3::zeros(); 6 + model.dof()];
+    for r in &hand.reference_points {
+        let n = r.normal.into_inner();
+        let mut numeric = Vec::new();
+        for k in 0..6 {
+            let delta = |s: f64| {
+                let mut v = Vector3::zeros();
+                let mut w = Vector3::zeros();
+                if k < 3 {
+                    v[k] = s
+                } else {
+                    w[k - 3] = s
+                }
+                Isometry3::from_parts(Translation3::from(v), UnitQuaternion::from_scaled_axis(w))
+                    * pose
+            };
+            numeric.push(
+                (normal_at(&delta(h), &q, r.link, &n) - normal_at(&delta(-h), &q, r.link, &n))
+                    / (2.0 * h),
+            );
+        }
+        for i in 0..q.len() {
+            let (mut plus, mut minus) = (q.clone(), q.clone());
+            plus[i] += h;
+            minus[i] -= h;
+            numeric.push(
+                (normal_at(&pose, &plus, r.link, &n) - normal_at(&pose, &minus, r.link, &n))
+                    / (2.0 * h),
+            );
+        }
+        let mut k2 = Kinematics::new(model);
+        k2.update(model, &pose, &q);
+        direction_jacobian(model, &k2, r.link, &n, &mut analytic);
+        for (k, (a, b)) in analytic.iter().zip(&numeric).enumerate() {
+            let scale = b.norm().max(1e-3);
+            assert!(
+                (a - b).norm() / scale < 1e-6,
+                "{}, parameter {k}: {a} vs {b}",
+                model.links[r.link]
+            );
+        }
     }
 }

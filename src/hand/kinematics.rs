@@ -89,3 +89,38 @@ pub fn point_jacobian(
         current = joint.parent;
     }
 }
+
+/// The Jacobian of a direction fixed in link `link` (`local`, link frame; a reference point's
+/// normal), as of the last `kinematics.update`, with the parameters of [`point_jacobian`]:
+/// translations do not turn it, a rotation `w` of the hand or of a revolute joint about axis `a`
+/// turns it at `w x d` or `a x d`. `out` must hold `6 + dof` entries.
+pub fn direction_jacobian(
+    model: &HandModel,
+    kinematics: &Kinematics,
+    link: usize,
+    local: &Vector3<f64>,
+    out: &mut [Vector3<f64>],
+) {
+    debug_assert_eq!(out.len(), 6 + model.dof());
+    let d = kinematics.poses[link].rotation * local;
+    for column in out.iter_mut() {
+        *column = Vector3::zeros();
+    }
+    out[3] = Vector3::x().cross(&d);
+    out[4] = Vector3::y().cross(&d);
+    out[5] = Vector3::z().cross(&d);
+    let mut current = link;
+    while let Some(j) = kinematics.parent_joint[current] {
+        let joint = &model.joints[j];
+        if matches!(joint.kind, JointKind::Revolute | JointKind::Continuous) {
+            let axis = kinematics.poses[joint.child].rotation * joint.axis.into_inner();
+            let along = axis.cross(&d);
+            match (joint.dof, joint.mimic) {
+                (Some(i), _) => out[6 + i] += along,
+                (None, Some((leader, multiplier, _))) => out[6 + leader] += along * multiplier,
+                _ => {}
+            }
+        }
+        current = joint.parent;
+    }
+}

@@ -44,6 +44,6 @@ pub use collision::{
     surface_contact,
 };
 pub use description::{Finger, Hand, ReferencePoint, load_hand_description};
-pub use kinematics::{Kinematics, point_jacobian};
+pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};
 pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKind, load_hand};
 pub use removal::{Push, Removal, RemovalConfig, remove_collisions};
