@@ -7,7 +7,9 @@
 
 use nalgebra::{Isometry3, Point3, UnitVector3};
 
-use super::collision::{HandShapes, ObjectCollider, link_distance, surface_contact};
+use super::collision::{
+    HandShapes, ObjectCollider, link_clearance, link_distance, surface_contact,
+};
 use super::{Hand, Kinematics};
 
 /// Settings of [`close_fingers`].
@@ -88,7 +90,7 @@ pub fn close_fingers(
             .filter_map(|(&j, &c)| model.joints[j].dof.map(|dof| (dof, c.signum())))
             .collect();
         let drives = finger_drives(hand, shapes, &closing);
-        for _ in 0..config.max_iterations {
+        for step_index in 0..config.max_iterations {
             if closing.is_empty() {
                 break;
             }
@@ -105,8 +107,13 @@ pub fn close_fingers(
                 if active == 0.0 {
                     continue;
                 }
-                let gap =
-                    link_distance(shapes, kinematics, object, *link, 4.0 * config.contact_distance);
+                // Checked with inside tests once; conservative steps keep a link outside.
+                let exact_below = 4.0 * config.contact_distance;
+                let gap = if step_index == 0 {
+                    link_distance(shapes, kinematics, object, *link, exact_below)
+                } else {
+                    link_clearance(shapes, kinematics, object, *link, exact_below)
+                };
                 if gap < config.contact_distance {
                     touching.push(*link);
                 } else {

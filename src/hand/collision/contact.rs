@@ -32,8 +32,33 @@ pub fn surface_contact(
     distance: f64,
 ) -> Option<SurfaceContact> {
     let mut best: Option<SurfaceContact> = None;
+    let link_pose = kinematics.link_pose(link);
     for shape in shapes.of_link(link) {
-        let link_pose = kinematics.link_pose(link);
+        if shape.probes_exact {
+            // The probe nearest the surface, within the probes' accuracy: parry's contact query
+            // would run GJK on every triangle near the shape's bounding box.
+            for probe in &shape.probes {
+                let c = link_pose * probe.centre;
+                let Some(surface) = object.nearest_within(&c, probe.inner + distance) else {
+                    continue;
+                };
+                let offset = c - surface.point;
+                let gap =
+                    if surface.query_inside { 0.0 } else { (offset.norm() - probe.inner).max(0.0) };
+                if best.is_some_and(|b| b.distance <= gap) {
+                    continue;
+                }
+                let towards = UnitVector3::try_new(-offset, 1e-12)
+                    .map_or(-surface.normal.into_inner(), |d| d.into_inner());
+                best = Some(SurfaceContact {
+                    surface: surface.point,
+                    normal: surface.normal,
+                    distance: gap,
+                    link_point: c + towards * probe.inner,
+                });
+            }
+            continue;
+        }
         let pose = to_pose(&(link_pose * shape.origin));
         let Ok(Some(found)) =
             contact(&pose, shape.shape.as_ref(), &ObjectCollider::pose(), &object.mesh, distance)

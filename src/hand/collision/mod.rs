@@ -5,6 +5,7 @@
 
 mod contact;
 mod convert;
+mod grid;
 mod object;
 mod penetration;
 mod shapes;
@@ -12,6 +13,6 @@ mod shapes;
 pub use contact::{SurfaceContact, surface_contact};
 pub use object::{ObjectCollider, SurfacePoint};
 pub use penetration::{
-    Exactness, Penetration, link_distance, object_penetrations, self_penetrations,
+    Exactness, Penetration, link_clearance, link_distance, object_penetrations, self_penetrations,
 };
 pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};

@@ -1,6 +1,8 @@
 //! The object as parry sees it: a triangle mesh with its BVH and pseudo-normals, built once and
 //! shared read-only across threads.
 
+use std::sync::OnceLock;
+
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, UnitVector3, Vector3};
 use parry3d_f64::math::{Pose, Vector};
@@ -8,6 +10,7 @@ use parry3d_f64::query::{PointQuery, PointQueryWithLocation};
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
 use super::convert::{to_nalgebra, to_point, to_vector};
+use super::grid::DistanceGrid;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 
@@ -18,9 +21,14 @@ pub struct ObjectCollider {
     /// The mesh's vertices and triangle centroids, for finding the surface inside a link box.
     points: Vec<Point3<f64>>,
     tree: ImmutableKdTree<f64, 3>,
+    /// Every surface point lies within this distance (m) of a sample: the largest distance from
+    /// a triangle's centroid to its corners.
+    sample_gap: f64,
     /// The centre of the bounding box and the radius of the ball about it holding the mesh.
     centre: Point3<f64>,
     radius: f64,
+    /// Lower bounds of the distance on a coarse grid, built on first use.
+    grid: OnceLock<DistanceGrid>,
 }
 
 impl std::fmt::Debug for ObjectCollider {
@@ -45,9 +53,15 @@ impl ObjectCollider {
     /// them by default): inside tests use the angle-weighted pseudo-normals.
     pub fn new(mesh: &Mesh) -> Result<Self> {
         let mut points = mesh.vertices().to_vec();
+        let mut sample_gap = 0.0f64;
         points.extend((0..mesh.triangles().len()).map(|f| {
-            let [a, b, c] = mesh.corners(f);
-            Point3::from((a.coords + b.coords + c.coords) / 3.0)
+            let corners = mesh.corners(f);
+            let centroid =
+                Point3::from(corners.iter().map(|c| c.coords).sum::<Vector3<f64>>() / 3.0);
+            for c in &corners {
+                sample_gap = sample_gap.max((c - centroid).norm());
+            }
+            centroid
         }));
         let coordinates: Vec<[f64; 3]> = points.iter().map(|p| p.coords.into()).collect();
         let tree = ImmutableKdTree::new_from_slice(&coordinates).map_err(|e| {
@@ -65,7 +79,7 @@ impl ObjectCollider {
         })?;
         let bounds = mesh.bounds();
         let (centre, radius) = (bounds.centre(), 0.5 * bounds.diagonal());
-        Ok(Self { mesh: trimesh, points, tree, centre, radius })
+        Ok(Self { mesh: trimesh, points, tree, sample_gap, centre, radius, grid: OnceLock::new() })
     }
 
     /// The centre of the object's bounding box (object frame, m).
@@ -115,6 +129,33 @@ impl ObjectCollider {
         let p = to_vector(point);
         let projection = self.mesh.project_local_point_with_max_dist(p, false, max)?;
         Some(((projection.point - p).length(), projection.is_inside))
+    }
+
+    /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
+    /// coarse grid (built on the first call: about 35k k-d tree queries over the bounding box
+    /// grown by 3 cm), or from the bounding box beyond it. It says nothing about whether `point`
+    /// is inside, and it is loose (by up to a grid cell, about 1/48 of the box's diagonal)
+    /// near the surface.
+    pub fn distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
+        let grid = self.grid.get_or_init(|| {
+            let aabb = self.mesh.local_aabb();
+            DistanceGrid::new(to_point(aabb.mins), to_point(aabb.maxs), 0.03, |p| {
+                self.sample_distance_lower_bound(p)
+            })
+        });
+        grid.lower_bound(point).unwrap_or_else(|| {
+            let aabb = self.mesh.local_aabb();
+            let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
+            Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0)).norm()
+        })
+    }
+
+    /// A lower bound of the distance (m) from `point` to the surface from the nearest surface
+    /// sample (one k-d tree query).
+    fn sample_distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
+        let nearest =
+            self.tree.query(&point.coords.into()).nearest_one::<SquaredEuclidean<f64>>().execute();
+        (nearest.distance.sqrt() - self.sample_gap).max(0.0)
     }
 
     /// Calls `visit` with every surface sample (vertices and triangle centroids) within

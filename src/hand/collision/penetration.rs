@@ -239,10 +239,65 @@ pub fn link_distance(
     link: usize,
     exact_below: f64,
 ) -> f64 {
+    distance(shapes, kinematics, object, link, exact_below, Side::Unknown)
+}
+
+/// [`link_distance`] for a link known to be outside the object (as conservative advancement
+/// keeps it): far from the surface it bounds the distance from the object's surface samples
+/// alone, with no inside test.
+pub fn link_clearance(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    link: usize,
+    exact_below: f64,
+) -> f64 {
+    distance(shapes, kinematics, object, link, exact_below, Side::Outside)
+}
+
+/// What is known of which side of the surface a link is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Unknown,
+    Outside,
+}
+
+fn distance(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    link: usize,
+    exact_below: f64,
+    side: Side,
+) -> f64 {
     let link_pose = kinematics.link_pose(link);
     let mut best = f64::INFINITY;
     for shape in shapes.of_link(link) {
+        let coarse = match side {
+            Side::Unknown => coarse_bound(shape, link_pose, object),
+            Side::Outside => {
+                let bound = |centre: &Point3<f64>, radius: f64| {
+                    (object.distance_lower_bound(&(link_pose * centre)) - radius).max(0.0)
+                };
+                // The bounding ball first: one query settles a link far from the surface.
+                let ball = bound(&shape.centre, shape.radius);
+                if ball >= exact_below {
+                    ball
+                } else {
+                    shape
+                        .coarse
+                        .iter()
+                        .map(|p| bound(&p.centre, p.outer))
+                        .fold(f64::INFINITY, f64::min)
+                }
+            }
+        };
+        if coarse >= exact_below.min(best) {
+            best = best.min(coarse);
+            continue;
+        }
         let (lower, upper) = probe_bounds(shape, link_pose, object, exact_below);
+        let lower = lower.max(coarse);
         if lower >= exact_below.min(best) {
             best = best.min(lower);
         } else if shape.probes_exact {
@@ -266,6 +321,41 @@ pub fn link_distance(
         }
     }
     best
+}
+
+/// How far the coarse bound looks for the surface (m): it never reports more than this.
+const COARSE_REACH: f64 = 0.02;
+
+/// A lower bound of a shape's distance from its coarse probes, at most [`COARSE_REACH`] (0 when
+/// a probe centre is inside the object).
+fn coarse_bound(
+    shape: &LinkShape,
+    link_pose: &nalgebra::Isometry3<f64>,
+    object: &ObjectCollider,
+) -> f64 {
+    let mut lower = f64::INFINITY;
+    let mut unseen = None;
+    for probe in &shape.coarse {
+        let c = link_pose * probe.centre;
+        let far = box_distance(object, &c);
+        if far > probe.outer + COARSE_REACH {
+            lower = lower.min(far - probe.outer);
+            continue;
+        }
+        match object.distance_within(&c, probe.outer + COARSE_REACH) {
+            Some((_, true)) => return 0.0,
+            Some((d, false)) => lower = lower.min((d - probe.outer).max(0.0)),
+            None => {
+                lower = lower.min(COARSE_REACH);
+                unseen = Some(c);
+            }
+        }
+    }
+    // A probe with no surface nearby may be deep inside.
+    match unseen {
+        Some(c) if object.contains(&c) => 0.0,
+        _ => lower,
+    }
 }
 
 /// Lower and upper bounds of a shape's distance from its probes; exact where they meet. Probes

@@ -27,6 +27,9 @@ pub struct LinkShape {
     /// lie inside it, so point queries at their centres bound the shape's distance to the
     /// object from below and above.
     pub probes: Vec<Probe>,
+    /// Fewer, larger probes (spaced about a radius apart) for a quick lower bound far from the
+    /// object; the same as `probes` for shapes other than capsules.
+    pub coarse: Vec<Probe>,
     /// Whether the probes bound the distance within [`PROBE_ACCURACY`] times the shape's size
     /// (capsules and spheres), so that no exact shape query is needed.
     pub probes_exact: bool,
@@ -92,14 +95,19 @@ impl HandShapes {
                     c.geometry,
                     CollisionGeometry::Capsule { .. } | CollisionGeometry::Sphere { .. }
                 );
-                let probes = probes(&c.geometry)
-                    .unwrap_or_else(|| {
-                        let centre = Point3::new(centre_local.x, centre_local.y, centre_local.z);
-                        vec![Probe { centre, inner: 0.0, outer: radius }]
-                    })
-                    .into_iter()
-                    .map(|p| Probe { centre: c.origin * p.centre, ..p })
-                    .collect();
+                let place = |probes: Option<Vec<Probe>>| -> Vec<Probe> {
+                    probes
+                        .unwrap_or_else(|| {
+                            let centre =
+                                Point3::new(centre_local.x, centre_local.y, centre_local.z);
+                            vec![Probe { centre, inner: 0.0, outer: radius }]
+                        })
+                        .into_iter()
+                        .map(|p| Probe { centre: c.origin * p.centre, ..p })
+                        .collect()
+                };
+                let probes = place(self::probes(&c.geometry, 0.25));
+                let coarse = place(self::probes(&c.geometry, 1.0));
                 let half_extents = match c.geometry {
                     CollisionGeometry::Box { half_extents } => Some(half_extents),
                     _ => None,
@@ -110,6 +118,7 @@ impl HandShapes {
                     centre,
                     radius,
                     probes,
+                    coarse,
                     probes_exact,
                     half_extents,
                     shape,
@@ -150,9 +159,9 @@ fn parry_shape(
     })
 }
 
-/// The probes of a primitive, in the URDF shape frame; `None` for meshes (one ball about the
-/// hull's centre serves).
-fn probes(geometry: &CollisionGeometry) -> Option<Vec<Probe>> {
+/// The probes of a primitive, in the URDF shape frame, spaced at most `spacing` times the radius
+/// along a capsule; `None` for meshes (one ball about the hull's centre serves).
+fn probes(geometry: &CollisionGeometry, spacing: f64) -> Option<Vec<Probe>> {
     // `n` points spaced evenly over [-h, h] (the centre alone for n = 1).
     let spaced = |h: f64, n: usize| {
         (0..n).map(move |i| if n == 1 { 0.0 } else { -h + 2.0 * h * i as f64 / (n - 1) as f64 })
@@ -162,8 +171,8 @@ fn probes(geometry: &CollisionGeometry) -> Option<Vec<Probe>> {
             vec![Probe { centre: Point3::origin(), inner: radius, outer: radius }]
         }
         CollisionGeometry::Capsule { radius, half_length } => {
-            // Spaced at most radius / 4: outer = radius * sqrt(1 + 1/64).
-            let n = (8.0 * half_length / radius).ceil() as usize + 1;
+            // Spaced at most radius / 4, outer = radius * sqrt(1 + 1/64), for the fine probes.
+            let n = (2.0 * half_length / (spacing * radius)).ceil() as usize + 1;
             let gap = 2.0 * half_length / (n - 1).max(1) as f64;
             let outer = radius.hypot(0.5 * gap);
             spaced(half_length, n)

@@ -1,0 +1,58 @@
+//! A coarse grid of lower bounds of the distance to the object's surface, for O(1) bounds in
+//! conservative advancement far from the surface.
+
+use nalgebra::{Point3, Vector3};
+
+/// Distances (m) from grid nodes to the nearest surface sample, less the samples' gap, over the
+/// object's bounding box grown by a margin. The distance to the surface is 1-Lipschitz, so a
+/// node's value minus the distance to the node bounds it from below anywhere.
+#[derive(Debug, Clone)]
+pub(crate) struct DistanceGrid {
+    origin: Point3<f64>,
+    cell: f64,
+    dims: [usize; 3],
+    values: Vec<f64>,
+}
+
+impl DistanceGrid {
+    /// A grid over `lo..hi` grown by `margin` (m), about 48 cells along the box's diagonal and
+    /// no finer than 2 mm; `lower_bound(point)` gives a node's lower bound.
+    pub(crate) fn new(
+        lo: Point3<f64>,
+        hi: Point3<f64>,
+        margin: f64,
+        lower_bound: impl Fn(&Point3<f64>) -> f64,
+    ) -> Self {
+        let origin = lo - Vector3::repeat(margin);
+        let size = hi - lo + Vector3::repeat(2.0 * margin);
+        let cell = (size.norm() / 48.0).max(0.002);
+        let dims = [0, 1, 2].map(|k| (size[k] / cell).ceil() as usize + 1);
+        let mut values = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+        for i in 0..dims[0] {
+            for j in 0..dims[1] {
+                for k in 0..dims[2] {
+                    let node = origin + Vector3::new(i as f64, j as f64, k as f64) * cell;
+                    values.push(lower_bound(&node));
+                }
+            }
+        }
+        Self { origin, cell, dims, values }
+    }
+
+    /// A lower bound of the distance from `point` to the surface, or `None` outside the grid.
+    pub(crate) fn lower_bound(&self, point: &Point3<f64>) -> Option<f64> {
+        let local = (point - self.origin) / self.cell;
+        let mut index = [0; 3];
+        for k in 0..3 {
+            let n = local[k].round();
+            if n < 0.0 || n >= self.dims[k] as f64 {
+                return None;
+            }
+            index[k] = n as usize;
+        }
+        let node = self.origin
+            + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
+        let value = self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
+        Some((value - (point - node).norm()).max(0.0))
+    }
+}
