@@ -10,9 +10,11 @@
 //! - [`io`]: triangle meshes from OBJ, STL and PLY files, in metres; contact sets from JSON.
 //! - [`geometry`]: meshes, mass properties, surflet sampling and nearest-neighbour search.
 //! - [`warp`]: warping source contacts onto the target (Sec. II-B).
-//! - [`hand`]: hand models from URDF, forward kinematics and Jacobians.
+//! - [`hand`]: hand models from URDF, forward kinematics and Jacobians, collision, finger
+//!   closing and collision removal.
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
+//! - [`replan`]: grasp replanning (Sec. III, Algorithm 1) and the naive baseline.
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
 //! - [`render`]: software rendering of meshes to PNG.
@@ -49,6 +51,7 @@ pub mod inspect;
 pub mod io;
 pub mod quality;
 pub mod render;
+pub mod replan;
 pub mod warp;
 
 pub use error::{Error, MeshError, Result};

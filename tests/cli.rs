@@ -263,3 +263,56 @@ fn hand_fails_when_the_open_configuration_self_collides() {
     let text = stdout(&output);
     assert!(text.contains("SELF-COLLIDES") && text.contains("palm and thumb_distal"), "{text}");
 }
+
+#[test]
+fn transfer_replans_a_grasp_onto_a_target_and_reports_per_stage_counts() {
+    let args = [
+        "transfer",
+        "--source",
+        "datasets/demo/bottle.obj",
+        "--target",
+        "datasets/demo/bottle.obj",
+        "--grasp",
+        "datasets/demo/bottle_grasp.toml",
+        "--variants",
+        "1",
+        "--pose-samples",
+        "10",
+    ];
+    let output = warpgrasp(&args);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = stdout(&output);
+    assert!(
+        text.contains("variant 0") && text.contains("feasibility") && text.contains("best:"),
+        "{text}"
+    );
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let json: serde_json::Value = serde_json::from_str(&stdout(&warpgrasp(&json_args))).unwrap();
+    let candidates = json["runs"][0]["replan"]["candidates"].as_array().unwrap();
+    assert_eq!(candidates.len(), 1 + 10 + 9);
+    let best = json["best"]["candidate"].as_u64().unwrap() as usize;
+    assert_eq!(candidates[best]["status"], "ok");
+    let naive = warpgrasp(&[&args[..], &["--naive"]].concat());
+    assert!(naive.status.success(), "{}", String::from_utf8_lossy(&naive.stderr));
+    assert!(stdout(&naive).contains("naive"));
+}
+
+#[test]
+fn transfer_names_a_grasp_file_that_names_no_hand() {
+    let dir = tempfile::tempdir().unwrap();
+    let grasp = dir.path().join("grasp.toml");
+    std::fs::write(&grasp, "[pose]\ntranslation = [0.0, 0.0, 0.0]\n").unwrap();
+    let output = warpgrasp(&[
+        "transfer",
+        "--source",
+        "datasets/demo/bottle.obj",
+        "--target",
+        "datasets/demo/bottle.obj",
+        "--grasp",
+        grasp.to_str().unwrap(),
+    ]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("grasp.toml") && message.contains("--hand"), "{message}");
+}

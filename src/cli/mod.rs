@@ -16,6 +16,7 @@ mod dataset;
 mod hand;
 mod inspect;
 mod quality;
+mod transfer;
 mod warp;
 
 use std::io::IsTerminal;
@@ -53,6 +54,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Grasp quality of a contact set: force closure, Ferrari-Canny epsilon, wrench-space volume.
     Quality(quality::Args),
+    /// Transfer one source grasp onto one target object: align, warp, replan.
+    Transfer(transfer::Args),
     /// Warp source contacts onto a target object (after aligning the two).
     Warp(warp::Args),
 }
@@ -74,6 +77,7 @@ pub fn main() -> ExitCode {
         Command::Hand(args) => hand::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),
+        Command::Transfer(args) => transfer::run(args, output),
         Command::Warp(args) => warp::run(args, output),
     };
     match result {

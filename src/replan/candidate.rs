@@ -1,0 +1,109 @@
+//! Candidate records: every grasp the replanner tried, with its stage, scores and status.
+
+use nalgebra::{Isometry3, Point3, UnitVector3};
+use serde::Serialize;
+
+use crate::hand::HandContact;
+
+/// The stage of Algorithm 1 that produced a candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// Steps 1 to 5: the optimised configuration, freed of collisions.
+    Feasibility,
+    /// Steps 6 to 10: a pose sampled around the optimised one.
+    Sampling,
+    /// Steps 11 to 14: the optimised configuration pushed out along a preferred rotation.
+    Realignment,
+}
+
+impl Stage {
+    /// The name used in tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Feasibility => "feasibility",
+            Stage::Sampling => "sampling",
+            Stage::Realignment => "realignment",
+        }
+    }
+}
+
+/// Why a candidate is or is not a valid grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Collision-free and force closure: a valid grasp.
+    Ok,
+    /// Collision-free, but its contacts are not force closure.
+    NotFc,
+    /// Collision removal failed; the candidate was not closed.
+    CollisionUnresolved,
+    /// The reach optimisation failed (feasibility stage only); the candidate is its best point.
+    OptimiserFailed,
+    /// Skipped by an early-termination rule.
+    Skipped,
+}
+
+impl Status {
+    /// The name used in tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::NotFc => "not_fc",
+            Status::CollisionUnresolved => "collision_unresolved",
+            Status::OptimiserFailed => "optimiser_failed",
+            Status::Skipped => "skipped",
+        }
+    }
+}
+
+/// A contact of a closed candidate, as stored (object frame).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CandidateContact {
+    /// The hand link.
+    pub link: usize,
+    /// The object's surface point (m).
+    pub point: Point3<f64>,
+    /// The object's outward normal there.
+    pub normal: UnitVector3<f64>,
+}
+
+impl From<&HandContact> for CandidateContact {
+    fn from(c: &HandContact) -> Self {
+        Self { link: c.link, point: c.point, normal: c.normal }
+    }
+}
+
+/// One candidate grasp and everything measured about it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Candidate {
+    /// The stage that produced it.
+    pub stage: Stage,
+    /// Its index within the stage (0 for feasibility).
+    pub sample: usize,
+    /// The final hand pose (hand frame to object frame), after collision removal.
+    pub pose: Isometry3<f64>,
+    /// The final joints, after closing.
+    pub q: Vec<f64>,
+    /// The contacts after closing.
+    pub contacts: Vec<CandidateContact>,
+    /// Force closure of the contacts.
+    pub fc: bool,
+    /// Epsilon quality (largest ball in the wrench hull), where FC and computed.
+    pub epsilon: Option<f64>,
+    /// Volume of the wrench hull, where computed.
+    pub volume: Option<f64>,
+    /// f_c (eq. 7) of the configuration the candidate started from.
+    pub f_c: f64,
+    /// f_g (eq. 9): the functional distance to the warped contacts (lower is better); for the
+    /// naive method, the distance of the joint vector to the source grasp's.
+    pub f_g: f64,
+    /// How far collision removal moved the palm (m).
+    pub removal_translation: f64,
+    /// How far collision removal turned the hand (rad).
+    pub removal_rotation: f64,
+    /// Whether it is a valid grasp, and if not why.
+    pub status: Status,
+    /// Wall time spent on it (microseconds).
+    pub time_us: u64,
+}

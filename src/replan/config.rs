@@ -1,0 +1,94 @@
+//! Settings of the replanner, with the paper's values as defaults.
+
+use crate::hand::{ClosingConfig, RemovalConfig};
+use crate::quality::QualityConfig;
+
+/// Settings of [`replan`](super::replan) and [`replan_naive`](super::replan_naive).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplanConfig {
+    /// rho of eq. 7, the weight of the direction term. Default 10 (the paper's).
+    pub rho: f64,
+    /// The length unit of l_i in eq. 7 (m). Default 1 cm: the paper picks rho "to make compatible
+    /// the range of useful distances with the range of the normalized dot products", which holds
+    /// for offsets of a few centimetres measured in centimetres (|l|^2 of 1 to 10 against
+    /// rho * [0, 2]); in metres the distance term would vanish beside the direction term.
+    pub length_unit: f64,
+    /// Length (m) below which the direction term of eq. 7 is smoothed: `|l|` is replaced by
+    /// `sqrt(|l|^2 + eps^2)`, so the term and its gradient stay finite as `l -> 0`.
+    /// Default 1 mm.
+    pub direction_epsilon: f64,
+    /// The optimiser's settings.
+    pub reach: ReachConfig,
+    /// Pose samples h_p. Default 100 (the paper's).
+    pub pose_samples: usize,
+    /// Standard deviation of the sampled palm positions (m, isotropic). Default 1 cm.
+    pub position_sigma: f64,
+    /// The largest angle (rad) between a sampled orientation and the optimised one. Default
+    /// 30 degrees.
+    pub max_angle: f64,
+    /// Realignments h_r: pushes out of collision along rotations about the palm's axes, in the
+    /// order +x, -x, +y, -y, +z, -z, x+y, x+z, y+z. Default 9 (the paper's).
+    pub realignments: usize,
+    /// Collision removal.
+    pub removal: RemovalConfig,
+    /// Finger closing.
+    pub closing: ClosingConfig,
+    /// The force-closure test and quality measures.
+    pub quality: QualityConfig,
+    /// Seed of every candidate's random stream (each derived from the seed and the candidate's
+    /// stage and index, so results do not depend on scheduling). Default 0.
+    pub seed: u64,
+    /// Early termination: stop once an FC candidate has f_g at most this. Default `None` (off).
+    pub stop_below_f_g: Option<f64>,
+    /// Early termination: skip sampling and realignment when the optimised f_c exceeds this.
+    /// Default `None` (off).
+    pub skip_above_f_c: Option<f64>,
+}
+
+impl Default for ReplanConfig {
+    fn default() -> Self {
+        Self {
+            rho: 10.0,
+            length_unit: 0.01,
+            direction_epsilon: 1e-3,
+            reach: ReachConfig::default(),
+            pose_samples: 100,
+            position_sigma: 0.01,
+            max_angle: 30f64.to_radians(),
+            realignments: 9,
+            removal: RemovalConfig::default(),
+            closing: ClosingConfig::default(),
+            quality: QualityConfig::default(),
+            seed: 0,
+            stop_below_f_g: None,
+            skip_above_f_c: None,
+        }
+    }
+}
+
+/// Settings of the reach optimisation (SLSQP).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReachConfig {
+    /// Most objective evaluations. Default 200.
+    pub max_evaluations: u32,
+    /// Relative tolerance on f_c. Default 1e-6.
+    pub f_tolerance: f64,
+    /// Relative tolerance on the variables. Default 1e-6.
+    pub x_tolerance: f64,
+    /// The largest translation of the palm from its initial position (m). Default 0.1.
+    pub max_translation: f64,
+    /// The largest rotation from the initial orientation, per axis (rad). Default pi/2.
+    pub max_rotation: f64,
+}
+
+impl Default for ReachConfig {
+    fn default() -> Self {
+        Self {
+            max_evaluations: 200,
+            f_tolerance: 1e-6,
+            x_tolerance: 1e-6,
+            max_translation: 0.1,
+            max_rotation: std::f64::consts::FRAC_PI_2,
+        }
+    }
+}

@@ -1,0 +1,337 @@
+//! Algorithm 1: feasibility, pose sampling, sampled realignment and functional selection, for
+//! one contact variant; and the naive baseline of the paper's Sec. IV-D.
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::candidate::{Candidate, CandidateContact, Stage, Status};
+use super::config::ReplanConfig;
+use super::reach::{Reach, ReachProblem, optimise_reach};
+use super::select::{best_candidate, functional_distance};
+use super::target::ReachTarget;
+use crate::hand::{
+    Hand, HandShapes, Kinematics, ObjectCollider, Push, close_fingers, remove_collisions,
+};
+use crate::quality::{Contact, QualityEvaluator, WrenchFrame};
+
+/// What the replanner works on: the hand, its shapes, the target object's collider and the
+/// wrench frame of its centre of mass. Shared read-only; one per (hand, target object).
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    /// The hand.
+    pub hand: &'a Hand,
+    /// Its collision shapes.
+    pub shapes: &'a HandShapes,
+    /// The target object.
+    pub object: &'a ObjectCollider,
+    /// The target object's wrench frame (centre of mass, torque scale).
+    pub frame: WrenchFrame,
+}
+
+/// The outcome of replanning one variant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Replan {
+    /// The reach optimisation (absent for the naive method).
+    pub reach: Option<Reach>,
+    /// Every candidate, in stage order.
+    pub candidates: Vec<Candidate>,
+    /// The selected candidate (lowest f_g among the valid ones), if any is valid.
+    pub best: Option<usize>,
+    /// Wall time per stage (microseconds): reach, feasibility, sampling, realignment.
+    pub stage_us: [u64; 4],
+}
+
+/// How candidates are scored: against warped targets (f_g of eq. 9) or, for the naive method,
+/// by the distance of the closed joints to the source grasp's.
+enum Scoring<'a> {
+    Functional(&'a [ReachTarget]),
+    Joints(&'a [f64]),
+}
+
+/// Replans one contact variant (Algorithm 1): `targets` are its warped contacts, `start` the
+/// transformed source hand pose T_w.
+pub fn replan(
+    scene: &Scene,
+    targets: &[ReachTarget],
+    start: &Isometry3<f64>,
+    config: &ReplanConfig,
+) -> Replan {
+    let clock = Instant::now();
+    let reach = optimise_reach(scene.hand, targets, start, &scene.hand.open, config);
+    let reach_us = clock.elapsed().as_micros() as u64;
+    let problem = ReachProblem::new(scene.hand, targets, start, config);
+    // f_c of any configuration, re-expressed in the problem's variables.
+    let f_c_at = |pose: &Isometry3<f64>, q: &[f64]| {
+        let mut k = Kinematics::new(&scene.hand.model);
+        let mut j = vec![Vector3::zeros(); problem.dimension()];
+        let x = variables_of(&problem, start, pose, q, scene.hand);
+        problem.cost(&x, None, &mut k, &mut j)
+    };
+    let skip = config.skip_above_f_c.is_some_and(|bound| reach.cost > bound);
+    let mut result = run_stages(
+        scene,
+        &Scoring::Functional(targets),
+        &reach.pose,
+        &reach.q,
+        config,
+        !reach.converged,
+        skip,
+        &f_c_at,
+    );
+    result.stage_us[0] = reach_us;
+    result.reach = Some(reach);
+    result
+}
+
+/// The naive baseline (paper Sec. IV-D): the transformed source pose `start` with the open hand,
+/// the same collision removal, pose sampling and realignment, and selection by the smallest
+/// Euclidean distance between a candidate's closed joints and the source grasp's `source_q`.
+pub fn replan_naive(
+    scene: &Scene,
+    start: &Isometry3<f64>,
+    source_q: &[f64],
+    config: &ReplanConfig,
+) -> Replan {
+    let no_cost = |_: &Isometry3<f64>, _: &[f64]| f64::NAN;
+    run_stages(
+        scene,
+        &Scoring::Joints(source_q),
+        start,
+        &scene.hand.open,
+        config,
+        false,
+        false,
+        &no_cost,
+    )
+}
+
+/// The variables of `problem` that give `pose` and `q` (the inverse of `ReachProblem::pose`).
+fn variables_of(
+    problem: &ReachProblem,
+    start: &Isometry3<f64>,
+    pose: &Isometry3<f64>,
+    q: &[f64],
+    hand: &Hand,
+) -> Vec<f64> {
+    let mut kinematics = Kinematics::new(&hand.model);
+    kinematics.update(&hand.model, start, &hand.open);
+    let c = kinematics.point(hand.palm, &Point3::origin());
+    let rotation = pose.rotation * start.rotation.inverse();
+    let w = rotation.scaled_axis();
+    // pose = Trans(c + v) R Trans(-c) start maps the palm origin start^-1(c) to c + v.
+    let moved = pose * (start.inverse() * c);
+    let v = moved - c;
+    let mut x = vec![v.x, v.y, v.z, w.x, w.y, w.z];
+    x.extend_from_slice(q);
+    debug_assert!({
+        let back = problem.pose(&x);
+        (back.translation.vector - pose.translation.vector).norm() < 1e-9
+    });
+    x
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_stages(
+    scene: &Scene,
+    scoring: &Scoring,
+    optimised_pose: &Isometry3<f64>,
+    optimised_q: &[f64],
+    config: &ReplanConfig,
+    optimiser_failed: bool,
+    skip_local: bool,
+    f_c_at: &dyn Fn(&Isometry3<f64>, &[f64]) -> f64,
+) -> Replan {
+    let hand = scene.hand;
+    let mut kinematics = Kinematics::new(&hand.model);
+    let mut evaluator = QualityEvaluator::new(scene.frame, config.quality);
+    let mut candidates = Vec::new();
+    let mut stage_us = [0; 4];
+    let palm = {
+        kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
+        kinematics.point(hand.palm, &Point3::origin())
+    };
+    let mut done = false;
+    let mut evaluate = |stage: Stage, sample: usize, pose: Isometry3<f64>, push: Push| {
+        let clock = Instant::now();
+        let f_c = f_c_at(&pose, optimised_q);
+        // The hand must reach the pose in its pre-grasp (open) configuration without collision;
+        // the fingers then close from there (paper Sec. III-A, "feasibility of the hand motion").
+        let removal = remove_collisions(
+            hand,
+            scene.shapes,
+            scene.object,
+            &pose,
+            &hand.open,
+            &push,
+            &config.removal,
+            &mut kinematics,
+        );
+        let mut candidate = Candidate {
+            stage,
+            sample,
+            pose: removal.pose,
+            q: removal.q.clone(),
+            contacts: Vec::new(),
+            fc: false,
+            epsilon: None,
+            volume: None,
+            f_c,
+            f_g: f64::INFINITY,
+            removal_translation: removal.translation,
+            removal_rotation: removal.rotation,
+            status: Status::CollisionUnresolved,
+            time_us: 0,
+        };
+        if removal.resolved {
+            let closing = close_fingers(
+                hand,
+                scene.shapes,
+                scene.object,
+                &removal.pose,
+                &removal.q,
+                &config.closing,
+                &mut kinematics,
+            );
+            let contacts: Vec<Contact> = closing
+                .contacts
+                .iter()
+                .map(|c| Contact::new(c.point, c.normal.into_inner()))
+                .collect();
+            let quality = evaluator.evaluate(&contacts);
+            kinematics.update(&hand.model, &removal.pose, &closing.q);
+            candidate.f_g = match scoring {
+                Scoring::Functional(targets) => {
+                    functional_distance(hand, &kinematics, targets, &closing.contacts)
+                }
+                Scoring::Joints(source) => {
+                    closing.q.iter().zip(*source).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
+                }
+            };
+            candidate.fc = quality.fc;
+            candidate.epsilon = quality.epsilon;
+            candidate.volume = quality.volume;
+            candidate.status = if quality.fc { Status::Ok } else { Status::NotFc };
+            candidate.q = closing.q;
+            candidate.contacts = closing.contacts.iter().map(CandidateContact::from).collect();
+        }
+        if stage == Stage::Feasibility && optimiser_failed && candidate.status != Status::Ok {
+            candidate.status = Status::OptimiserFailed;
+        }
+        candidate.time_us = clock.elapsed().as_micros() as u64;
+        candidate
+    };
+    let stop = |c: &Candidate| {
+        config.stop_below_f_g.is_some_and(|bound| c.status == Status::Ok && c.f_g <= bound)
+    };
+
+    // Steps 1-5: the optimised configuration.
+    let clock = Instant::now();
+    let first = evaluate(Stage::Feasibility, 0, *optimised_pose, Push::Free);
+    done |= stop(&first);
+    candidates.push(first);
+    stage_us[1] = clock.elapsed().as_micros() as u64;
+
+    // Steps 6-10: pose sampling around the optimised pose (about the palm's origin).
+    let clock = Instant::now();
+    let centre = optimised_pose * palm;
+    for sample in 0..config.pose_samples {
+        if done || skip_local {
+            candidates.push(skipped(Stage::Sampling, sample, optimised_pose, optimised_q));
+            continue;
+        }
+        let mut rng = candidate_rng(config.seed, Stage::Sampling, sample);
+        let offset = Vector3::from_fn(|_, _| gaussian(&mut rng)) * config.position_sigma;
+        let turn = sample_rotation_within(&mut rng, config.max_angle);
+        let pose = Translation3::from(centre.coords + offset)
+            * turn
+            * Translation3::from(-centre.coords)
+            * optimised_pose;
+        let candidate = evaluate(Stage::Sampling, sample, pose, Push::Free);
+        done |= stop(&candidate);
+        candidates.push(candidate);
+    }
+    stage_us[2] = clock.elapsed().as_micros() as u64;
+
+    // Steps 11-14: realignment, pushing out along rotations about the palm's axes.
+    let clock = Instant::now();
+    let axes = [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+        -Vector3::z(),
+        (Vector3::x() + Vector3::y()).normalize(),
+        (Vector3::x() + Vector3::z()).normalize(),
+        (Vector3::y() + Vector3::z()).normalize(),
+    ];
+    for sample in 0..config.realignments {
+        if done || skip_local {
+            candidates.push(skipped(Stage::Realignment, sample, optimised_pose, optimised_q));
+            continue;
+        }
+        let axis = optimised_pose.rotation * axes[sample % axes.len()];
+        let mut direction = vec![0.0; 6 + hand.model.dof()];
+        direction[3..6].copy_from_slice(axis.as_slice());
+        let candidate =
+            evaluate(Stage::Realignment, sample, *optimised_pose, Push::Along(direction));
+        done |= stop(&candidate);
+        candidates.push(candidate);
+    }
+    stage_us[3] = clock.elapsed().as_micros() as u64;
+
+    let best = best_candidate(&candidates);
+    Replan { reach: None, candidates, best, stage_us }
+}
+
+fn skipped(stage: Stage, sample: usize, pose: &Isometry3<f64>, q: &[f64]) -> Candidate {
+    Candidate {
+        stage,
+        sample,
+        pose: *pose,
+        q: q.to_vec(),
+        contacts: Vec::new(),
+        fc: false,
+        epsilon: None,
+        volume: None,
+        f_c: f64::NAN,
+        f_g: f64::INFINITY,
+        removal_translation: 0.0,
+        removal_rotation: 0.0,
+        status: Status::Skipped,
+        time_us: 0,
+    }
+}
+
+/// The random stream of one candidate, from the seed and the candidate's identity only.
+fn candidate_rng(seed: u64, stage: Stage, sample: usize) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(((stage as u64) << 32) | sample as u64);
+    rng
+}
+
+/// A standard normal variate (Box-Muller).
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    let u: f64 = 1.0 - rng.random::<f64>();
+    let v: f64 = rng.random::<f64>();
+    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+}
+
+/// A uniformly random rotation (Shoemake's method, the paper's ref. \[21\]) kept only if it turns by
+/// at most `max_angle` (rad): uniform over that cap of SO(3).
+pub fn sample_rotation_within(rng: &mut ChaCha8Rng, max_angle: f64) -> UnitQuaternion<f64> {
+    loop {
+        let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        let (t2, t3) = (std::f64::consts::TAU * u2, std::f64::consts::TAU * u3);
+        let q = nalgebra::Quaternion::new(b * t3.cos(), a * t2.sin(), a * t2.cos(), b * t3.sin());
+        let rotation = UnitQuaternion::new_normalize(q);
+        if rotation.angle() <= max_angle {
+            return rotation;
+        }
+    }
+}
