@@ -14,6 +14,7 @@
 //!   closing and collision removal.
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
+//! - [`output`]: the Parquet database of candidates.
 //! - [`replan`]: grasp replanning (Sec. III, Algorithm 1) and the naive baseline.
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
@@ -49,6 +50,7 @@ pub mod geometry;
 pub mod hand;
 pub mod inspect;
 pub mod io;
+pub mod output;
 pub mod quality;
 pub mod render;
 pub mod replan;

@@ -293,6 +293,15 @@ fn transfer_replans_a_grasp_onto_a_target_and_reports_per_stage_counts() {
     assert_eq!(candidates.len(), 1 + 10 + 9);
     let best = json["best"]["candidate"].as_u64().unwrap() as usize;
     assert_eq!(candidates[best]["status"], "ok");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("transfer.parquet");
+    let written = warpgrasp(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+    assert!(written.status.success(), "{}", String::from_utf8_lossy(&written.stderr));
+    let reader =
+        parquet::file::reader::SerializedFileReader::new(std::fs::File::open(&out).unwrap())
+            .unwrap();
+    use parquet::file::reader::FileReader as _;
+    assert_eq!(reader.metadata().file_metadata().num_rows(), 20);
     let naive = warpgrasp(&[&args[..], &["--naive"]].concat());
     assert!(naive.status.success(), "{}", String::from_utf8_lossy(&naive.stderr));
     assert!(stdout(&naive).contains("naive"));

@@ -10,6 +10,7 @@ use warpgrasp::align::{AlignConfig, align};
 use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
 use warpgrasp::hand::{HandShapes, ObjectCollider, load_hand_description};
 use warpgrasp::io::{LoadOptions, Units, load_mesh};
+use warpgrasp::output::{CandidateRow, RowIds, write_candidates};
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::{
     Replan, ReplanConfig, Scene, Stage, Status, load_source_grasp, replan, replan_naive,
@@ -49,6 +50,9 @@ pub struct Args {
     /// Length unit of the meshes.
     #[arg(long, default_value = "m")]
     units: Units,
+    /// Write every candidate to this Parquet file (the database schema; see the README).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 /// Runs the transfer and prints the best grasp, per-stage counts and timings.
@@ -85,6 +89,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     };
     let prepared_ms = clock.elapsed().as_secs_f64() * 1e3;
     let mut runs: Vec<(String, Replan)> = Vec::new();
+    let mut variant_distances = Vec::new();
     if args.naive {
         runs.push(("naive".into(), replan_naive(&scene, &start, &source_q, &config)));
     } else {
@@ -97,6 +102,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         )?;
         for (k, variant) in warp.variants.iter().take(args.variants).enumerate() {
             let targets = variant_targets(&hand, &warp, variant);
+            variant_distances.push(variant.total_distance);
             runs.push((format!("variant {k}"), replan(&scene, &targets, &start, &config)));
         }
     }
@@ -105,6 +111,42 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         .enumerate()
         .filter_map(|(r, (_, run))| run.best.map(|b| (r, b, run.candidates[b].f_g)))
         .min_by(|a, b| a.2.total_cmp(&b.2));
+    if let Some(out) = &args.out {
+        let stem =
+            |p: &PathBuf| p.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+        let method = if args.naive { "naive" } else { "warped" };
+        let mut rows = Vec::new();
+        for (r, (_, run)) in runs.iter().enumerate() {
+            for (b, c) in run.candidates.iter().enumerate() {
+                rows.push(CandidateRow {
+                    ids: RowIds {
+                        category: String::new(),
+                        source_object: stem(&args.source),
+                        source_grasp: stem(&args.grasp),
+                        target_object: stem(&args.target),
+                        method,
+                        variant: r as u32,
+                    },
+                    candidate: c.clone(),
+                    contact_links: c
+                        .contacts
+                        .iter()
+                        .map(|k| hand.model.links[k.link].clone())
+                        .collect(),
+                    message: None,
+                    selected: best.is_some_and(|(br, bb, _)| (br, bb) == (r, b)),
+                    overlap: alignment.overlap,
+                    warp_distance: variant_distances.get(r).copied(),
+                });
+            }
+        }
+        let metadata = vec![
+            ("warpgrasp_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+            ("seed".to_string(), args.seed.to_string()),
+            ("hand".to_string(), hand_path.display().to_string()),
+        ];
+        write_candidates(out, &rows, &metadata)?;
+    }
     let total_ms = clock.elapsed().as_secs_f64() * 1e3;
     if output.json {
         let runs_json: Vec<_> = runs

@@ -1,0 +1,118 @@
+//! The Parquet writer, read back with parquet's own Arrow reader.
+
+use std::fs::File;
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float64Type, UInt32Type};
+use arrow_array::{Array, DictionaryArray};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, UnitVector3, Vector3};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use warpgrasp::output::{CandidateRow, CandidateWriter, RowIds, write_candidates};
+use warpgrasp::replan::{Candidate, CandidateContact, Stage, Status};
+
+fn row(sample: usize, fc: bool) -> CandidateRow {
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.1, 0.2, 0.3),
+        UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+    );
+    let contacts = (0..sample % 3)
+        .map(|k| CandidateContact {
+            link: k,
+            point: Point3::new(k as f64, 1.0, 2.0),
+            normal: UnitVector3::new_normalize(Vector3::new(0.0, 0.0, 1.0)),
+        })
+        .collect::<Vec<_>>();
+    CandidateRow {
+        ids: RowIds {
+            category: "mug".into(),
+            source_object: "mug_00".into(),
+            source_grasp: "handle".into(),
+            target_object: format!("mug_0{}", 1 + sample % 2),
+            method: "warped",
+            variant: 3,
+        },
+        contact_links: contacts.iter().map(|c| format!("link{}", c.link)).collect(),
+        candidate: Candidate {
+            stage: if sample == 0 { Stage::Feasibility } else { Stage::Sampling },
+            sample,
+            pose,
+            q: vec![0.1 * sample as f64; 4],
+            contacts,
+            fc,
+            epsilon: fc.then_some(0.05),
+            volume: None,
+            f_c: 1.5,
+            f_g: f64::INFINITY,
+            removal_translation: 0.01,
+            removal_rotation: 0.02,
+            status: if fc { Status::Ok } else { Status::NotFc },
+            time_us: 1234,
+        },
+        message: (!fc).then(|| "not force closure".to_string()),
+        selected: sample == 1,
+        overlap: 0.9,
+        warp_distance: Some(2.5),
+    }
+}
+
+#[test]
+fn rows_read_back_with_their_values_types_and_metadata() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("part.parquet");
+    let rows: Vec<_> = (0..7).map(|i| row(i, i % 2 == 1)).collect();
+    let metadata = vec![("seed".to_string(), "42".to_string())];
+    assert_eq!(write_candidates(&path, &rows, &metadata).unwrap(), 7);
+    assert!(!dir.path().join("part.parquet.partial").exists());
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap()).unwrap();
+    let kv = builder.metadata().file_metadata().key_value_metadata().unwrap();
+    assert!(kv.iter().any(|k| k.key == "seed" && k.value.as_deref() == Some("42")));
+    let batches: Vec<_> = builder.build().unwrap().map(|b| b.unwrap()).collect();
+    let batch = arrow_select_concat(&batches);
+    assert_eq!(batch.num_rows(), 7);
+    let strings = |name: &str| -> Vec<String> {
+        let column = batch.column_by_name(name).unwrap();
+        let dict: &DictionaryArray<arrow_array::types::Int32Type> = column.as_dictionary();
+        let values = dict.values().as_string::<i32>();
+        dict.keys().iter().map(|k| values.value(k.unwrap() as usize).to_string()).collect()
+    };
+    assert_eq!(
+        strings("target_object"),
+        rows.iter().map(|r| r.ids.target_object.clone()).collect::<Vec<_>>()
+    );
+    assert_eq!(strings("status")[..2], ["not_fc".to_string(), "ok".to_string()]);
+    assert_eq!(strings("stage")[0], "feasibility");
+    let samples = batch.column_by_name("sample").unwrap().as_primitive::<UInt32Type>();
+    assert_eq!(samples.values().to_vec(), (0..7).collect::<Vec<u32>>());
+    let epsilon = batch.column_by_name("epsilon").unwrap().as_primitive::<Float64Type>();
+    assert!(epsilon.is_null(0) && (epsilon.value(1) - 0.05).abs() < 1e-15);
+    // An infinite f_g (no contacts to score) is stored as null, not inf.
+    assert!(batch.column_by_name("f_g").unwrap().is_null(0));
+    let pose = batch.column_by_name("hand_pose").unwrap().as_fixed_size_list();
+    let first = pose.value(0);
+    let first = first.as_primitive::<Float64Type>();
+    let q = rows[0].candidate.pose.rotation.quaternion();
+    assert_eq!(first.values().to_vec(), vec![0.1, 0.2, 0.3, q.w, q.i, q.j, q.k]);
+    let points = batch.column_by_name("contact_points").unwrap().as_list::<i32>();
+    assert_eq!(points.value(2).len(), 2);
+    let selected = batch.column_by_name("selected").unwrap().as_boolean();
+    assert_eq!(selected.true_count(), 1);
+    let message = batch.column_by_name("message").unwrap().as_string::<i32>();
+    assert_eq!(message.value(0), "not force closure");
+    assert!(message.is_null(1));
+}
+
+#[test]
+fn an_unfinished_file_never_appears_under_its_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("part.parquet");
+    let mut writer = CandidateWriter::create(&path, &[]).unwrap();
+    writer.write(&[row(0, true)]).unwrap();
+    assert!(!path.exists());
+    drop(writer);
+    assert!(!path.exists(), "a writer dropped without finish leaves no file under the name");
+}
+
+fn arrow_select_concat(batches: &[arrow_array::RecordBatch]) -> arrow_array::RecordBatch {
+    assert_eq!(batches.len(), 1, "one batch was written");
+    batches[0].clone()
+}
