@@ -15,6 +15,7 @@
 //! - [`quality`]: friction cones, primitive wrenches, the force-closure test, Ferrari-Canny
 //!   epsilon and wrench-space volume.
 //! - [`output`]: the Parquet database of candidates.
+//! - [`pipeline`]: the category-wide generator (`warpgrasp generate`).
 //! - [`replan`]: grasp replanning (Sec. III, Algorithm 1) and the naive baseline.
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
@@ -51,6 +52,7 @@ pub mod hand;
 pub mod inspect;
 pub mod io;
 pub mod output;
+pub mod pipeline;
 pub mod quality;
 pub mod render;
 pub mod replan;

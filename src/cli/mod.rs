@@ -13,6 +13,7 @@ macro_rules! outln {
 
 mod align;
 mod dataset;
+mod generate;
 mod hand;
 mod inspect;
 mod quality;
@@ -48,6 +49,8 @@ enum Command {
     Align(align::Args),
     /// Procedural object categories with ground-truth correspondence: list, generate, sheet.
     Dataset(dataset::Args),
+    /// Generate the grasp database of a manifest (all transfers, every candidate, to Parquet).
+    Generate(generate::Args),
     /// Describe a hand model: links, DOF, limits, fingers, reference points.
     Hand(hand::Args),
     /// Summarise mesh files: size, area, volume, watertightness, centre of mass, surflets.
@@ -64,16 +67,18 @@ enum Command {
 #[derive(Debug, Clone, Copy)]
 struct Output {
     json: bool,
+    quiet: bool,
 }
 
 /// Parses the command line, runs the verb and turns failure into a message and exit code 1.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     init_logging(cli.verbose, cli.quiet);
-    let output = Output { json: cli.json };
+    let output = Output { json: cli.json, quiet: cli.quiet };
     let result = match cli.command {
         Command::Align(args) => align::run(args, output),
         Command::Dataset(args) => dataset::run(args, output),
+        Command::Generate(args) => generate::run(args, output),
         Command::Hand(args) => hand::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),

@@ -5,5 +5,7 @@
 mod parquet;
 mod row;
 
-pub use self::parquet::{CandidateWriter, candidate_schema, write_candidates};
+pub use self::parquet::{
+    CandidateWriter, candidate_schema, count_status, merge_candidate_files, write_candidates,
+};
 pub use row::{CandidateRow, RowIds};

@@ -77,7 +77,7 @@ pub fn candidate_schema() -> Schema {
         Field::new("volume", DataType::Float64, true),
         Field::new("f_c", DataType::Float64, true),
         Field::new("f_g", DataType::Float64, true),
-        Field::new("overlap", DataType::Float64, false),
+        Field::new("overlap", DataType::Float64, true),
         Field::new("warp_distance", DataType::Float64, true),
         Field::new("removal_translation", DataType::Float64, false),
         Field::new("removal_rotation", DataType::Float64, false),
@@ -144,6 +144,52 @@ pub fn write_candidates(
     let mut writer = CandidateWriter::create(path, metadata)?;
     writer.write(rows)?;
     writer.finish()
+}
+
+/// Concatenates Parquet files written by [`CandidateWriter`] (same schema) into `path`, in the
+/// given order, one record batch at a time (memory bounded by the largest batch), atomically.
+pub fn merge_candidate_files(
+    inputs: &[PathBuf],
+    path: impl AsRef<Path>,
+    metadata: &[(String, String)],
+) -> Result<usize> {
+    let mut writer = CandidateWriter::create(path, metadata)?;
+    for input in inputs {
+        let file = File::open(input).map_err(|source| Error::Io { path: input.clone(), source })?;
+        let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+            .and_then(|b| b.build())
+            .map_err(|e| failed(input, e))?;
+        for batch in reader {
+            let batch = batch.map_err(|e| failed(input, e))?;
+            writer.rows += batch.num_rows();
+            writer.writer.write(&batch).map_err(|e| failed(input, e))?;
+        }
+    }
+    writer.finish()
+}
+
+/// The number of rows of a candidate file whose status is `status`.
+pub fn count_status(path: &Path, status: &str) -> Result<usize> {
+    use arrow_array::cast::AsArray;
+    let file = File::open(path).map_err(|source| Error::Io { path: path.into(), source })?;
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+        .and_then(|b| b.build())
+        .map_err(|e| failed(path, e))?;
+    let mut count = 0;
+    for batch in reader {
+        let batch = batch.map_err(|e| failed(path, e))?;
+        let column =
+            batch.column_by_name("status").ok_or_else(|| failed(path, "no status column"))?;
+        let dictionary = column.as_dictionary::<Int32Type>();
+        let values = dictionary.values().as_string::<i32>();
+        count += dictionary
+            .keys()
+            .iter()
+            .flatten()
+            .filter(|&k| values.value(k as usize) == status)
+            .count();
+    }
+    Ok(count)
 }
 
 fn record_batch(

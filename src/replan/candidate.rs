@@ -42,6 +42,9 @@ pub enum Status {
     OptimiserFailed,
     /// Skipped by an early-termination rule.
     Skipped,
+    /// The whole unit failed before any candidate (an object that does not load or align, a
+    /// grasp that makes no contact); the row's message says why.
+    Failed,
 }
 
 impl Status {
@@ -53,6 +56,7 @@ impl Status {
             Status::CollisionUnresolved => "collision_unresolved",
             Status::OptimiserFailed => "optimiser_failed",
             Status::Skipped => "skipped",
+            Status::Failed => "failed",
         }
     }
 }

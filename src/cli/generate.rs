@@ -1,0 +1,120 @@
+//! `warpgrasp generate MANIFEST --out DIR`: the whole database, with a progress bar on a terminal
+//! and plain log lines otherwise.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use warpgrasp::pipeline::{GenerateOptions, Shard, UnitReport, all_units, generate, load_manifest};
+
+use super::Output;
+
+/// Arguments of `warpgrasp generate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The manifest (TOML; see the README).
+    manifest: PathBuf,
+    /// The output folder: part files plus checkpoints; one Parquet dataset.
+    #[arg(long)]
+    out: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Do shard I of N (0-based), e.g. `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
+    #[arg(long, default_value = "0/1")]
+    shard: Shard,
+    /// Skip the units an interrupted run already finished.
+    #[arg(long)]
+    resume: bool,
+    /// Exit with status 1 if any unit failed.
+    #[arg(long)]
+    fail_fast: bool,
+}
+
+/// Runs the generator and prints the summary.
+pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
+    let manifest = load_manifest(&args.manifest)?;
+    let options = GenerateOptions {
+        out: args.out.clone(),
+        shard: args.shard,
+        resume: args.resume,
+        threads: args.threads,
+    };
+    let total = all_units(&manifest).iter().filter(|u| args.shard.takes(u, &manifest)).count();
+    let bar = (!output.quiet && std::io::stderr().is_terminal()).then(|| {
+        let bar = ProgressBar::new(total as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} units, {msg} [{elapsed} < {eta}]")
+                .expect("a valid template"),
+        );
+        bar
+    });
+    let clock = Instant::now();
+    let candidates = Mutex::new(0usize);
+    let progress = |report: &UnitReport| {
+        let mut count = candidates.lock().expect("not poisoned");
+        *count += report.rows;
+        let rate = *count as f64 / clock.elapsed().as_secs_f64().max(1e-9);
+        match &bar {
+            Some(bar) => {
+                bar.set_position(report.done as u64);
+                bar.set_message(format!("{rate:.0} candidates/s"));
+            }
+            None if !output.quiet => eprintln!(
+                "unit {}/{} {}: {} candidates, {} valid{}{} ({rate:.0} candidates/s)",
+                report.done,
+                report.total,
+                report.key,
+                report.rows,
+                report.valid,
+                if report.failed { ", FAILED" } else { "" },
+                if report.resumed { ", resumed" } else { "" },
+            ),
+            None => {}
+        }
+    };
+    let summary = generate(&manifest, &options, &progress)?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let exit = if summary.failed == summary.units && summary.units > 0
+        || args.fail_fast && summary.failed > 0
+    {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    };
+    if output.json {
+        outln!("{}", serde_json::to_string(&summary)?);
+        return Ok(exit);
+    }
+    let per_core = summary.candidates as f64 / summary.wall_s / summary.threads as f64;
+    outln!(
+        "{}: {} units ({} resumed, {} failed)",
+        summary.part.display(),
+        summary.units,
+        summary.resumed,
+        summary.failed
+    );
+    outln!(
+        "  {} candidates, {} valid ({:.1} %); selected valid grasps: {} warped, {} naive",
+        summary.candidates,
+        summary.valid,
+        100.0 * summary.valid as f64 / summary.candidates.max(1) as f64,
+        summary.selected.0,
+        summary.selected.1
+    );
+    outln!(
+        "  {:.1} s on {} threads: {per_core:.1} candidates/s per core",
+        summary.wall_s,
+        summary.threads
+    );
+    outln!(
+        "  open it with: python3 -c \"import pandas as pd; df = pd.read_parquet('{}'); print(df)\"",
+        args.out.display()
+    );
+    Ok(exit)
+}

@@ -1,0 +1,249 @@
+//! The generation manifest (TOML): the hand, source objects with their grasps, target objects per
+//! category, stage parameters. Paths are relative to the manifest. Validation reports every
+//! problem at once, with the key, before any work starts.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ManifestFile {
+    hand: String,
+    #[serde(default)]
+    seed: u64,
+    #[serde(default)]
+    parameters: Parameters,
+    #[serde(default)]
+    source: Vec<SourceFile>,
+    #[serde(default)]
+    target: Vec<TargetFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SourceFile {
+    name: String,
+    category: String,
+    mesh: String,
+    grasps: Vec<GraspEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GraspEntry {
+    name: String,
+    file: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetFile {
+    category: String,
+    #[serde(default)]
+    meshes: Vec<String>,
+    /// `FOLDER/PREFIX*SUFFIX`: every file in FOLDER whose name matches.
+    #[serde(default)]
+    glob: Option<String>,
+}
+
+/// Stage parameters of a run, with defaults.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Parameters {
+    /// The most contact variants replanned per (grasp, target). Default 8.
+    pub variants: usize,
+    /// Pose samples per variant (h_p). Default 100.
+    pub pose_samples: usize,
+    /// Realignments per variant (h_r). Default 9.
+    pub realignments: usize,
+    /// Coulomb friction coefficient mu. Default 0.5.
+    pub friction: f64,
+    /// Edges of the linearised friction cone. Default 8.
+    pub cone_edges: usize,
+    /// Run the naive baseline too. Default true.
+    pub naive: bool,
+    /// Early termination: stop a variant once a candidate is FC with f_g at most this.
+    /// Default: off.
+    pub stop_below_f_g: Option<f64>,
+}
+
+impl Default for Parameters {
+    fn default() -> Self {
+        Self {
+            variants: 8,
+            pose_samples: 100,
+            realignments: 9,
+            friction: 0.5,
+            cone_edges: 8,
+            naive: true,
+            stop_below_f_g: None,
+        }
+    }
+}
+
+/// A source object and its grasps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SourceObject {
+    /// Its name in the database.
+    pub name: String,
+    /// Its category: it is transferred onto the targets of the same category.
+    pub category: String,
+    /// Its mesh.
+    pub mesh: PathBuf,
+    /// Its grasps: name and file.
+    pub grasps: Vec<(String, PathBuf)>,
+}
+
+/// A target object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetObject {
+    /// Its name in the database (the file stem).
+    pub name: String,
+    /// Its category.
+    pub category: String,
+    /// Its mesh.
+    pub mesh: PathBuf,
+}
+
+/// A validated manifest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GenerateManifest {
+    /// The manifest file.
+    pub path: PathBuf,
+    /// The hand description.
+    pub hand: PathBuf,
+    /// The run seed.
+    pub seed: u64,
+    /// Stage parameters.
+    pub parameters: Parameters,
+    /// Source objects.
+    pub sources: Vec<SourceObject>,
+    /// Target objects, in manifest order (globs sorted by name).
+    pub targets: Vec<TargetObject>,
+    /// A hash of the manifest's text (hex), for the database metadata.
+    pub hash: String,
+}
+
+/// Reads and validates a manifest. Every missing file, duplicate name, empty glob, category
+/// without targets and bad parameter is reported in one error, each with its key.
+pub fn load_manifest(path: impl AsRef<Path>) -> Result<GenerateManifest> {
+    let path = path.as_ref();
+    let file: ManifestFile = crate::io::load_toml(path, "manifest")?;
+    let text = std::fs::read(path).map_err(|source| Error::Io { path: path.into(), source })?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut problems = Vec::new();
+    let exists = |problems: &mut Vec<String>, key: String, p: &Path| {
+        if !p.is_file() {
+            problems.push(format!("{key}: {} does not exist", p.display()));
+        }
+    };
+    let hand = folder.join(&file.hand);
+    exists(&mut problems, "hand".into(), &hand);
+    let mut sources = Vec::new();
+    for (i, s) in file.source.iter().enumerate() {
+        let mesh = folder.join(&s.mesh);
+        exists(&mut problems, format!("source[{i}] ({}).mesh", s.name), &mesh);
+        let mut grasps = Vec::new();
+        for (j, g) in s.grasps.iter().enumerate() {
+            let grasp = folder.join(&g.file);
+            exists(
+                &mut problems,
+                format!("source[{i}] ({}).grasps[{j}] ({})", s.name, g.name),
+                &grasp,
+            );
+            grasps.push((g.name.clone(), grasp));
+        }
+        sources.push(SourceObject {
+            name: s.name.clone(),
+            category: s.category.clone(),
+            mesh,
+            grasps,
+        });
+    }
+    let mut targets = Vec::new();
+    for (i, t) in file.target.iter().enumerate() {
+        for (j, m) in t.meshes.iter().enumerate() {
+            let mesh = folder.join(m);
+            exists(&mut problems, format!("target[{i}].meshes[{j}]"), &mesh);
+            targets.push(target(&t.category, mesh));
+        }
+        if let Some(pattern) = &t.glob {
+            let matched = glob(folder, pattern);
+            if matched.is_empty() {
+                problems.push(format!("target[{i}].glob: {pattern:?} matches no file"));
+            }
+            targets.extend(matched.into_iter().map(|m| target(&t.category, m)));
+        }
+    }
+    let mut names: Vec<&str> = sources.iter().map(|s| s.name.as_str()).collect();
+    names.sort_unstable();
+    for pair in names.windows(2).filter(|p| p[0] == p[1]) {
+        problems.push(format!("source: the name {:?} is used twice", pair[0]));
+    }
+    for s in &sources {
+        if s.grasps.is_empty() {
+            problems.push(format!("source {:?}: no grasps", s.name));
+        }
+        if !targets.iter().any(|t| t.category == s.category && t.mesh != s.mesh) {
+            problems.push(format!("source {:?}: no target of category {:?}", s.name, s.category));
+        }
+    }
+    let p = &file.parameters;
+    if p.variants == 0 {
+        problems.push("parameters.variants must be at least 1".into());
+    }
+    if p.friction.is_nan() || p.friction <= 0.0 {
+        problems.push(format!("parameters.friction = {} must be positive", p.friction));
+    }
+    if p.cone_edges < 3 {
+        problems.push(format!("parameters.cone_edges = {} must be at least 3", p.cone_edges));
+    }
+    if !problems.is_empty() {
+        return Err(Error::InvalidFile {
+            path: path.into(),
+            kind: "manifest",
+            detail: format!("{} problems:\n  {}", problems.len(), problems.join("\n  ")),
+        });
+    }
+    Ok(GenerateManifest {
+        path: path.into(),
+        hand,
+        seed: file.seed,
+        parameters: file.parameters,
+        sources,
+        targets,
+        hash: format!("{:016x}", super::units::stable_hash(&[&String::from_utf8_lossy(&text)])),
+    })
+}
+
+fn target(category: &str, mesh: PathBuf) -> TargetObject {
+    let name = mesh.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+    TargetObject { name, category: category.into(), mesh }
+}
+
+/// The files matching `FOLDER/PREFIX*SUFFIX` (one `*`, in the file name only), sorted by name.
+fn glob(folder: &Path, pattern: &str) -> Vec<PathBuf> {
+    let pattern = folder.join(pattern);
+    let (Some(dir), Some(name)) = (pattern.parent(), pattern.file_name()) else {
+        return Vec::new();
+    };
+    let name = name.to_string_lossy();
+    let (prefix, suffix) = name.split_once('*').unwrap_or((&name, ""));
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    let mut found: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().map(|n| n.to_string_lossy()).is_some_and(|n| {
+                n.len() >= prefix.len() + suffix.len()
+                    && n.starts_with(prefix)
+                    && n.ends_with(suffix)
+            })
+        })
+        .collect();
+    found.sort();
+    found
+}

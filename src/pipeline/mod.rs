@@ -1,0 +1,14 @@
+//! The category-wide generator: a manifest's units (source grasp x target object x method) fanned
+//! out on rayon's work-stealing pool (variants of a unit in parallel too), rows streamed over a
+//! bounded crossbeam channel to one writer, per-unit checkpoints for resumption, one Parquet part
+//! file per shard. The only module that uses rayon and crossbeam.
+
+mod manifest;
+mod prepare;
+mod run;
+mod unit;
+mod units;
+
+pub use manifest::{GenerateManifest, Parameters, SourceObject, TargetObject, load_manifest};
+pub use run::{GenerateOptions, Summary, UnitReport, generate};
+pub use units::{Shard, Unit, all_units, stable_hash};

@@ -1,0 +1,125 @@
+//! Per-object and per-pair work computed once and shared by every unit that needs it: meshes,
+//! surflet clouds and colliders, alignments, and source grasps' contacts. Each is computed
+//! lazily by whichever thread asks first; a failure is kept as its message.
+
+use std::sync::OnceLock;
+
+use nalgebra::Isometry3;
+
+use crate::align::{AlignConfig, Alignment, align};
+use crate::geometry::{Mesh, SamplingConfig, SurfletCloud, sample_surface};
+use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
+use crate::io::load_mesh;
+use crate::replan::load_source_grasp;
+use crate::warp::SourceContact;
+
+use super::manifest::GenerateManifest;
+
+/// An object ready for every stage.
+pub(crate) struct Prepared {
+    pub(crate) mesh: Mesh,
+    pub(crate) cloud: SurfletCloud,
+    pub(crate) collider: ObjectCollider,
+}
+
+/// A source grasp's pose, closed joints and contacts on its source object.
+pub(crate) struct PreparedGrasp {
+    pub(crate) pose: Isometry3<f64>,
+    pub(crate) q: Vec<f64>,
+    pub(crate) contacts: Vec<SourceContact>,
+}
+
+type Slot<T> = OnceLock<Result<T, String>>;
+
+/// The shared caches of a run.
+pub(crate) struct Caches<'a> {
+    manifest: &'a GenerateManifest,
+    hand: &'a Hand,
+    shapes: &'a HandShapes,
+    sources: Vec<Slot<Prepared>>,
+    targets: Vec<Slot<Prepared>>,
+    alignments: Vec<Vec<Slot<Alignment>>>,
+    grasps: Vec<Vec<Slot<PreparedGrasp>>>,
+}
+
+impl<'a> Caches<'a> {
+    pub(crate) fn new(
+        manifest: &'a GenerateManifest,
+        hand: &'a Hand,
+        shapes: &'a HandShapes,
+    ) -> Self {
+        Self {
+            manifest,
+            hand,
+            shapes,
+            sources: slots(manifest.sources.len()),
+            targets: slots(manifest.targets.len()),
+            alignments: manifest.sources.iter().map(|_| slots(manifest.targets.len())).collect(),
+            grasps: manifest.sources.iter().map(|s| slots(s.grasps.len())).collect(),
+        }
+    }
+
+    pub(crate) fn shapes(&self) -> &'a HandShapes {
+        self.shapes
+    }
+
+    pub(crate) fn source(&self, s: usize) -> Result<&Prepared, String> {
+        let path = &self.manifest.sources[s].mesh;
+        self.sources[s]
+            .get_or_init(|| prepare(path, self.manifest.seed))
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    pub(crate) fn target(&self, t: usize) -> Result<&Prepared, String> {
+        let path = &self.manifest.targets[t].mesh;
+        self.targets[t]
+            .get_or_init(|| prepare(path, self.manifest.seed.wrapping_add(1)))
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    pub(crate) fn alignment(&self, s: usize, t: usize) -> Result<&Alignment, String> {
+        self.alignments[s][t]
+            .get_or_init(|| {
+                let (source, target) = (self.source(s)?, self.target(t)?);
+                let config = AlignConfig { seed: self.manifest.seed, ..Default::default() };
+                align(&source.cloud, &target.cloud, &config).map_err(|e| e.to_string())
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    pub(crate) fn grasp(&self, s: usize, g: usize) -> Result<&PreparedGrasp, String> {
+        self.grasps[s][g]
+            .get_or_init(|| {
+                let source = self.source(s)?;
+                let file = &self.manifest.sources[s].grasps[g].1;
+                let grasp = load_source_grasp(file).map_err(|e| e.to_string())?;
+                let (q, contacts) = grasp
+                    .contacts(self.hand, self.shapes, &source.collider, &ClosingConfig::default())
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
+                if contacts.is_empty() {
+                    return Err(format!(
+                        "{}: the closed hand touches the source object nowhere",
+                        file.display()
+                    ));
+                }
+                Ok(PreparedGrasp { pose: grasp.pose, q, contacts })
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+}
+
+fn slots<T>(n: usize) -> Vec<Slot<T>> {
+    (0..n).map(|_| OnceLock::new()).collect()
+}
+
+fn prepare(path: &std::path::Path, seed: u64) -> Result<Prepared, String> {
+    let mesh = load_mesh(path, &Default::default()).map_err(|e| e.to_string())?;
+    let samples = sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let collider = ObjectCollider::new(&mesh).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(Prepared { cloud: SurfletCloud::new(samples.surflets), mesh, collider })
+}

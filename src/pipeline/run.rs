@@ -1,0 +1,204 @@
+//! `generate`: every unit of a manifest (or of one shard) on a work-stealing pool, rows streamed
+//! over a bounded channel to one writer that checkpoints each finished unit, then one part file.
+//!
+//! Output folder layout: `part-I-of-N.parquet` (the shard's rows, sorted by ids; the folder is
+//! one Parquet dataset) and `.units/I-of-N/KEY.parquet`, one checkpoint per finished unit (a
+//! dot-folder, which pyarrow and pandas skip). `resume` reuses the checkpoints of a killed run.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crossbeam::channel::bounded;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::manifest::GenerateManifest;
+use super::prepare::Caches;
+use super::unit::run_unit;
+use super::units::{Shard, Unit, all_units};
+use crate::error::{Error, Result};
+use crate::hand::{HandShapes, load_hand_description};
+use crate::output::{CandidateRow, merge_candidate_files, write_candidates};
+use crate::replan::Status;
+
+/// Settings of [`generate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GenerateOptions {
+    /// The output folder (created if missing).
+    pub out: PathBuf,
+    /// The share of the work to do. Default: all.
+    pub shard: Shard,
+    /// Reuse checkpoints of finished units from an earlier, interrupted run. Default false.
+    pub resume: bool,
+    /// Worker threads; `None` for all cores.
+    pub threads: Option<usize>,
+}
+
+/// What a finished unit reports, for progress display.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnitReport {
+    /// The unit's key (ids and hash).
+    pub key: String,
+    /// Its rows.
+    pub rows: usize,
+    /// Rows with status ok.
+    pub valid: usize,
+    /// Whether it failed as a whole (a `failed` row).
+    pub failed: bool,
+    /// Whether it came from a checkpoint.
+    pub resumed: bool,
+    /// Units finished so far, of the shard's total.
+    pub done: usize,
+    /// The shard's units.
+    pub total: usize,
+}
+
+/// The end-of-run summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// The part file written.
+    pub part: PathBuf,
+    /// Units of this shard.
+    pub units: usize,
+    /// Of them, taken from checkpoints.
+    pub resumed: usize,
+    /// Of them, failed as a whole.
+    pub failed: usize,
+    /// Candidate rows written.
+    pub candidates: usize,
+    /// Of them, valid (status ok: collision-free and FC).
+    pub valid: usize,
+    /// Selected grasps that are valid, per method: (warped, naive).
+    pub selected: (usize, usize),
+    /// Wall time (s).
+    pub wall_s: f64,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+/// Runs the manifest's units of `options.shard` and writes its part file. Units that fail
+/// become `failed` rows; an error is returned only for what stops the whole run (the hand, the
+/// output folder).
+pub fn generate(
+    manifest: &GenerateManifest,
+    options: &GenerateOptions,
+    progress: &(dyn Fn(&UnitReport) + Sync),
+) -> Result<Summary> {
+    let clock = Instant::now();
+    let hand = load_hand_description(&manifest.hand)?;
+    let shapes = HandShapes::new(&hand)?;
+    let shard = options.shard;
+    let units: Vec<Unit> =
+        all_units(manifest).into_iter().filter(|u| shard.takes(u, manifest)).collect();
+    let checkpoints =
+        options.out.join(".units").join(format!("{}-of-{}", shard.index, shard.count));
+    fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+        move |source| Error::Io { path: path.into(), source }
+    }
+    if !options.resume && checkpoints.exists() {
+        std::fs::remove_dir_all(&checkpoints).map_err(io(&checkpoints))?;
+    }
+    std::fs::create_dir_all(&checkpoints).map_err(io(&checkpoints))?;
+    let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.key(manifest)));
+    let metadata = vec![
+        ("warpgrasp_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+        ("manifest".to_string(), manifest.path.display().to_string()),
+        ("manifest_hash".to_string(), manifest.hash.clone()),
+        ("seed".to_string(), manifest.seed.to_string()),
+        ("shard".to_string(), format!("{}/{}", shard.index, shard.count)),
+        ("parameters".to_string(), format!("{:?}", manifest.parameters)),
+    ];
+    let threads = options
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::InvalidParameter { name: "threads", detail: e.to_string() })?;
+    let caches = Caches::new(manifest, &hand, &shapes);
+    let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
+    let total = units.len();
+    let tally = std::thread::scope(|scope| -> Result<(usize, usize, usize, (usize, usize))> {
+        // The writer: one checkpoint per unit, as units finish.
+        let writer = scope.spawn(|| -> Result<(usize, usize, usize, (usize, usize))> {
+            let (mut done, mut resumed, mut failed) = (0, 0, 0);
+            let mut selected = (0, 0);
+            for (index, rows) in receiver {
+                let unit = &units[index];
+                done += 1;
+                let report = match rows {
+                    Some(rows) => {
+                        write_candidates(checkpoint(unit), &rows, &metadata)?;
+                        let failed_unit = rows.iter().any(|r| r.candidate.status == Status::Failed);
+                        failed += usize::from(failed_unit);
+                        for r in
+                            rows.iter().filter(|r| r.selected && r.candidate.status == Status::Ok)
+                        {
+                            if r.ids.method == "naive" { selected.1 += 1 } else { selected.0 += 1 }
+                        }
+                        UnitReport {
+                            key: unit.key(manifest),
+                            rows: rows.len(),
+                            valid: rows.iter().filter(|r| r.candidate.status == Status::Ok).count(),
+                            failed: failed_unit,
+                            resumed: false,
+                            done,
+                            total,
+                        }
+                    }
+                    None => {
+                        resumed += 1;
+                        UnitReport {
+                            key: unit.key(manifest),
+                            rows: 0,
+                            valid: 0,
+                            failed: false,
+                            resumed: true,
+                            done,
+                            total,
+                        }
+                    }
+                };
+                progress(&report);
+            }
+            Ok((done, resumed, failed, selected))
+        });
+        pool.install(|| {
+            units.par_iter().enumerate().for_each_with(sender, |sender, (index, unit)| {
+                let rows = if options.resume && checkpoint(unit).is_file() {
+                    None
+                } else {
+                    Some(run_unit(unit, manifest, &hand, &caches))
+                };
+                // The writer only stops receiving after an error, which it reports itself.
+                let _ = sender.send((index, rows));
+            });
+        });
+        writer.join().expect("the writer thread does not panic")
+    })?;
+    let (_, resumed, failed, selected) = tally;
+    let inputs: Vec<PathBuf> = units.iter().map(checkpoint).collect();
+    let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
+    let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
+    let valid = count_valid(&inputs)?;
+    Ok(Summary {
+        part,
+        units: total,
+        resumed,
+        failed,
+        candidates,
+        valid,
+        selected,
+        wall_s: clock.elapsed().as_secs_f64(),
+        threads,
+    })
+}
+
+/// Rows with status ok in the checkpoint files (read back, so resumed units count too).
+fn count_valid(files: &[PathBuf]) -> Result<usize> {
+    let mut valid = 0;
+    for file in files {
+        valid += crate::output::count_status(file, "ok")?;
+    }
+    Ok(valid)
+}

@@ -1,0 +1,171 @@
+//! One unit of work: a source grasp onto a target object by one method, as rows.
+
+use nalgebra::Isometry3;
+use rayon::prelude::*;
+
+use super::manifest::GenerateManifest;
+use super::prepare::Caches;
+use super::units::Unit;
+use crate::hand::Hand;
+use crate::output::{CandidateRow, RowIds};
+use crate::quality::{QualityConfig, WrenchFrame};
+use crate::replan::{
+    Candidate, ReplanConfig, Scene, Stage, Status, best_candidate, replan, replan_naive,
+    variant_targets,
+};
+use crate::warp::{WarpConfig, warp_contacts};
+
+/// The replanner's settings for a unit's variant.
+fn replan_config(manifest: &GenerateManifest, seed: u64) -> ReplanConfig {
+    let p = &manifest.parameters;
+    ReplanConfig {
+        pose_samples: p.pose_samples,
+        realignments: p.realignments,
+        quality: QualityConfig {
+            friction: p.friction,
+            cone_edges: p.cone_edges,
+            ..Default::default()
+        },
+        stop_below_f_g: p.stop_below_f_g,
+        seed,
+        ..ReplanConfig::default()
+    }
+}
+
+/// Runs `unit` and returns its rows, sorted by (variant, stage, sample). A unit that cannot run
+/// returns one row with status `failed` and the reason.
+pub(crate) fn run_unit(
+    unit: &Unit,
+    manifest: &GenerateManifest,
+    hand: &Hand,
+    caches: &Caches,
+) -> Vec<CandidateRow> {
+    let ids = unit.ids(manifest);
+    let row_ids = |variant: u32| RowIds {
+        category: ids[0].to_string(),
+        source_object: ids[1].to_string(),
+        source_grasp: ids[2].to_string(),
+        target_object: ids[3].to_string(),
+        method: unit.method,
+        variant,
+    };
+    let failed = |message: String| vec![failure_row(row_ids(0), message)];
+    let (source, target) = match (caches.source(unit.source), caches.target(unit.target)) {
+        (Err(e), _) | (_, Err(e)) => return failed(e),
+        (Ok(s), Ok(t)) => (s, t),
+    };
+    let alignment = match caches.alignment(unit.source, unit.target) {
+        Ok(a) => a,
+        Err(e) => return failed(format!("alignment failed: {e}")),
+    };
+    let grasp = match caches.grasp(unit.source, unit.grasp) {
+        Ok(g) => g,
+        Err(e) => return failed(e),
+    };
+    let scene = Scene {
+        hand,
+        shapes: caches.shapes(),
+        object: &target.collider,
+        frame: WrenchFrame::of(&target.mesh.mass_properties()),
+    };
+    let start: Isometry3<f64> = alignment.transform * grasp.pose;
+    let link_names = |c: &Candidate| {
+        c.contacts.iter().map(|k| hand.model.links[k.link].clone()).collect::<Vec<_>>()
+    };
+    let mut rows: Vec<CandidateRow> = Vec::new();
+    match unit.method {
+        "naive" => {
+            let result = replan_naive(
+                &scene,
+                &start,
+                &grasp.q,
+                &replan_config(manifest, unit.seed(manifest, 0)),
+            );
+            rows.extend(result.candidates.into_iter().map(|c| CandidateRow {
+                ids: row_ids(0),
+                contact_links: link_names(&c),
+                message: None,
+                selected: false,
+                overlap: alignment.overlap,
+                warp_distance: None,
+                candidate: c,
+            }));
+        }
+        _ => {
+            let warp = match warp_contacts(
+                &source.cloud,
+                &target.cloud,
+                &alignment.transform,
+                &grasp.contacts,
+                &WarpConfig::default(),
+            ) {
+                Ok(w) => w,
+                Err(e) => return failed(format!("warping failed: {e}")),
+            };
+            let variants: Vec<_> =
+                warp.variants.iter().take(manifest.parameters.variants).enumerate().collect();
+            if variants.is_empty() {
+                return failed("warping gave no contact variant".into());
+            }
+            let per_variant: Vec<Vec<CandidateRow>> = variants
+                .par_iter()
+                .map(|&(k, variant)| {
+                    let targets = variant_targets(hand, &warp, variant);
+                    let result = replan(
+                        &scene,
+                        &targets,
+                        &start,
+                        &replan_config(manifest, unit.seed(manifest, k)),
+                    );
+                    result
+                        .candidates
+                        .into_iter()
+                        .map(|c| CandidateRow {
+                            ids: row_ids(k as u32),
+                            contact_links: link_names(&c),
+                            message: None,
+                            selected: false,
+                            overlap: alignment.overlap,
+                            warp_distance: Some(variant.total_distance),
+                            candidate: c,
+                        })
+                        .collect()
+                })
+                .collect();
+            rows.extend(per_variant.into_iter().flatten());
+        }
+    }
+    let candidates: Vec<Candidate> = rows.iter().map(|r| r.candidate.clone()).collect();
+    if let Some(best) = best_candidate(&candidates) {
+        rows[best].selected = true;
+    }
+    rows
+}
+
+/// A row standing for a unit that could not run.
+fn failure_row(ids: RowIds, message: String) -> CandidateRow {
+    CandidateRow {
+        ids,
+        candidate: Candidate {
+            stage: Stage::Feasibility,
+            sample: 0,
+            pose: Isometry3::identity(),
+            q: Vec::new(),
+            contacts: Vec::new(),
+            fc: false,
+            epsilon: None,
+            volume: None,
+            f_c: f64::NAN,
+            f_g: f64::NAN,
+            removal_translation: 0.0,
+            removal_rotation: 0.0,
+            status: Status::Failed,
+            time_us: 0,
+        },
+        contact_links: Vec::new(),
+        message: Some(message),
+        selected: false,
+        overlap: f64::NAN,
+        warp_distance: None,
+    }
+}

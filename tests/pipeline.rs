@@ -1,0 +1,206 @@
+//! The generator: determinism across thread and shard counts, resumption, failures as rows,
+//! manifest validation.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float64Type, Int32Type, UInt32Type};
+use arrow_array::{Array, RecordBatch};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
+
+fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
+}
+
+/// A small manifest: the demo bottle's grasp onto two default bottles and one broken mesh.
+fn manifest(dir: &Path, broken_target: bool) -> PathBuf {
+    let broken = dir.join("broken.ply");
+    std::fs::write(&broken, "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n0 0\n").unwrap();
+    let extra =
+        if broken_target { format!(", {:?}", broken.display().to_string()) } else { String::new() };
+    let text = format!(
+        r#"hand = {hand:?}
+seed = 3
+[parameters]
+variants = 2
+pose_samples = 4
+realignments = 2
+[[source]]
+name = "demo_bottle"
+category = "bottle"
+mesh = {mesh:?}
+grasps = [{{ name = "wrap", file = {grasp:?} }}]
+[[target]]
+category = "bottle"
+meshes = [{a:?}, {b:?}{extra}]
+"#,
+        hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+        mesh = repo("datasets/demo/bottle.obj"),
+        grasp = repo("datasets/demo/bottle_grasp.toml"),
+        a = repo("datasets/default/bottle_00.ply"),
+        b = repo("datasets/default/bottle_01.ply"),
+    );
+    let path = dir.join("manifest.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Every row of the Parquet files in `dir` (the top level only, as pandas reads a dataset) as
+/// comparable tuples, sorted.
+/// A row as compared: ids, variant, sample, status, f_g bits, joint bits.
+type Row = (Vec<String>, u32, u32, String, Option<u64>, Vec<u64>);
+
+fn rows(dir: &Path) -> Vec<Row> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "parquet") {
+            continue;
+        }
+        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap())
+            .unwrap()
+            .build()
+            .unwrap();
+        for batch in reader {
+            let batch: RecordBatch = batch.unwrap();
+            let text = |name: &str, i: usize| {
+                let d = batch.column_by_name(name).unwrap().as_dictionary::<Int32Type>();
+                d.values().as_string::<i32>().value(d.keys().value(i) as usize).to_string()
+            };
+            let uint = |name: &str, i: usize| {
+                batch.column_by_name(name).unwrap().as_primitive::<UInt32Type>().value(i)
+            };
+            let f_g = batch.column_by_name("f_g").unwrap().as_primitive::<Float64Type>();
+            let joints = batch.column_by_name("joints").unwrap().as_list::<i32>();
+            for i in 0..batch.num_rows() {
+                let ids = [
+                    "category",
+                    "source_object",
+                    "source_grasp",
+                    "target_object",
+                    "method",
+                    "stage",
+                ]
+                .map(|c| text(c, i))
+                .to_vec();
+                let q = joints.value(i);
+                let q =
+                    q.as_primitive::<Float64Type>().values().iter().map(|v| v.to_bits()).collect();
+                out.push((
+                    ids,
+                    uint("variant", i),
+                    uint("sample", i),
+                    text("status", i),
+                    (!f_g.is_null(i)).then(|| f_g.value(i).to_bits()),
+                    q,
+                ));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn options(out: &Path, threads: usize, shard: Shard) -> GenerateOptions {
+    GenerateOptions { out: out.into(), shard, resume: false, threads: Some(threads) }
+}
+
+#[test]
+fn the_same_rows_come_out_whatever_the_thread_and_shard_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = load_manifest(manifest(dir.path(), false)).unwrap();
+    let (one, two, sharded) =
+        (dir.path().join("one"), dir.path().join("two"), dir.path().join("sharded"));
+    let summary = generate(&manifest, &options(&one, 1, Shard::ALL), &|_| {}).unwrap();
+    assert_eq!(summary.units, 4, "2 targets x (warped, naive)");
+    assert_eq!(summary.failed, 0);
+    generate(&manifest, &options(&two, 2, Shard::ALL), &|_| {}).unwrap();
+    let mut units = 0;
+    for index in 0..4 {
+        units += generate(&manifest, &options(&sharded, 2, Shard { index, count: 4 }), &|_| {})
+            .unwrap()
+            .units;
+    }
+    assert_eq!(units, 4, "the shards split the units without overlap");
+    let reference = rows(&one);
+    assert_eq!(reference.len(), summary.candidates);
+    assert_eq!(rows(&two), reference);
+    assert_eq!(rows(&sharded), reference);
+    // Each variant of each warped unit holds 1 + h_p + h_r candidates; naive units one set.
+    let warped = reference.iter().filter(|r| r.0[4] == "warped").count();
+    assert_eq!(warped % 7, 0);
+    assert_eq!(reference.iter().filter(|r| r.0[4] == "naive").count(), 2 * 7);
+}
+
+#[test]
+fn a_killed_run_resumes_from_its_finished_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = load_manifest(manifest(dir.path(), false)).unwrap();
+    let out = dir.path().join("db");
+    generate(&manifest, &options(&out, 2, Shard::ALL), &|_| {}).unwrap();
+    let complete = rows(&out);
+    // A kill before the end: no part file, and only some units checkpointed.
+    std::fs::remove_file(out.join("part-0-of-1.parquet")).unwrap();
+    let checkpoints = out.join(".units/0-of-1");
+    let mut files: Vec<_> =
+        std::fs::read_dir(&checkpoints).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    std::fs::remove_file(&files[0]).unwrap();
+    let resumed = GenerateOptions { resume: true, ..options(&out, 2, Shard::ALL) };
+    let summary = generate(&manifest, &resumed, &|_| {}).unwrap();
+    assert_eq!(summary.resumed, 3);
+    assert_eq!(rows(&out), complete);
+}
+
+#[test]
+fn a_target_that_does_not_load_is_a_failed_row_and_the_run_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = load_manifest(manifest(dir.path(), true)).unwrap();
+    let out = dir.path().join("db");
+    let summary = generate(&manifest, &options(&out, 2, Shard::ALL), &|_| {}).unwrap();
+    assert_eq!(summary.units, 6);
+    assert_eq!(summary.failed, 2, "warped and naive onto the broken mesh");
+    let all = rows(&out);
+    let failed: Vec<_> = all.iter().filter(|r| r.3 == "failed").collect();
+    assert_eq!(failed.len(), 2);
+    assert!(failed.iter().all(|r| r.0[3] == "broken"));
+    assert!(all.iter().any(|r| r.3 == "ok"));
+}
+
+#[test]
+fn a_bad_manifest_reports_every_problem_with_its_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(
+        &path,
+        r#"hand = "nohand.toml"
+[parameters]
+friction = -1.0
+cone_edges = 2
+[[source]]
+name = "a"
+category = "mug"
+mesh = "missing.obj"
+grasps = [{ name = "g", file = "missing_grasp.toml" }]
+[[target]]
+category = "bottle"
+glob = "nothing_*.ply"
+"#,
+    )
+    .unwrap();
+    let message = load_manifest(&path).unwrap_err().to_string();
+    for expected in [
+        "bad.toml",
+        "hand:",
+        "source[0] (a).mesh",
+        "grasps[0] (g)",
+        "glob",
+        "no target of category \"mug\"",
+        "friction",
+        "cone_edges",
+    ] {
+        assert!(message.contains(expected), "{expected:?} missing from: {message}");
+    }
+}
