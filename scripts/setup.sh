@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what building and testing warpgrasp needs, where it is missing: a Rust toolchain must
 # already be there; cmake and libclang-dev (libclang for the qhull crate's bindgen, cmake for
-# nlopt) come from Debian's packages; NumPy and SciPy (the grasp-quality reference test) from
-# PyPI, or from Debian where pip may not install. Sourced by scripts/run.sh and scripts/test.sh; safe to run repeatedly.
+# nlopt) come from Debian's packages; NumPy, SciPy, pandas, pyarrow and matplotlib from PyPI into
+# the virtual environment target/pyenv.
+# Sourced by scripts/run.sh and scripts/test.sh (from the repository root); safe to run repeatedly.
 set -euo pipefail
 
 if ! command -v cargo >/dev/null 2>&1; then
@@ -24,11 +25,17 @@ if [ ${#missing[@]} -gt 0 ]; then
     as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
-if ! python3 -c "import numpy, scipy" >/dev/null 2>&1; then
-    echo "installing numpy and scipy (Python packages)" >&2
-    if ! python3 -m pip install --quiet numpy scipy; then
+# NumPy and SciPy (the grasp-quality reference test), pandas, pyarrow and matplotlib
+# (scripts/analyze.py and its test), in a virtual environment (Debian's Python refuses
+# system-wide pip installs); the tests find it through WARPGRASP_PYTHON.
+pyenv="$(pwd)/target/pyenv"
+if ! "$pyenv/bin/python" -c "import numpy, scipy, pandas, pyarrow, matplotlib" >/dev/null 2>&1; then
+    echo "installing numpy, scipy, pandas, pyarrow and matplotlib into $pyenv" >&2
+    if ! python3 -m venv "$pyenv" >/dev/null 2>&1; then
         as_root apt-get update -qq
-        as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-numpy python3-scipy \
-            >/dev/null
+        as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null
+        python3 -m venv "$pyenv"
     fi
+    "$pyenv/bin/python" -m pip install --quiet numpy scipy pandas pyarrow matplotlib
 fi
+export WARPGRASP_PYTHON="$pyenv/bin/python"

@@ -174,35 +174,46 @@ pub fn remove_collisions(
             config.max_travel
         };
         let norm = weighted_norm(hand, direction, config);
-        let mut collides = |s: f64, k: &mut Kinematics| {
+        let mut collides = |s: f64, k: &mut Kinematics, exactness: Exactness| {
             iterations += 1;
             let trial = apply(hand, &palm, &from, &scaled(direction, s));
-            let d = depth_of(&trial, k, &mut penetrations, Exactness::Exact);
+            let d = depth_of(&trial, k, &mut penetrations, exactness);
             (d > config.tolerance, trial, d)
         };
-        // March out in 2 mm steps, then bisect back to the first free configuration.
+        // March out in 2 mm steps and bisect back to the first free configuration by the fast
+        // measure; confirm with the exact one, marching on with it where the fast one was wrong.
         let unit = if norm > 0.0 { 0.002 / norm } else { 0.0 };
         let (mut inside, mut outside) = (0.0, None);
         let mut s = 0.0;
+        let mut exactness = Exactness::Sampled;
         while unit > 0.0 && s * norm < travel {
             s += unit;
-            if collides(s, kinematics).0 {
+            if collides(s, kinematics, exactness).0 {
                 inside = s;
-            } else {
-                outside = Some(s);
-                break;
+                continue;
             }
-        }
-        if let Some(mut out) = outside {
-            for _ in 0..8 {
-                let mid = 0.5 * (inside + out);
-                if collides(mid, kinematics).0 {
-                    inside = mid;
-                } else {
-                    out = mid;
+            if exactness == Exactness::Sampled {
+                for _ in 0..8 {
+                    let mid = 0.5 * (inside + s);
+                    if collides(mid, kinematics, exactness).0 {
+                        inside = mid;
+                    } else {
+                        s = mid;
+                    }
                 }
+                if !collides(s, kinematics, Exactness::Exact).0 {
+                    outside = Some(s);
+                    break;
+                }
+                exactness = Exactness::Exact;
+                inside = s;
+                continue;
             }
-            (_, state, depth) = collides(out, kinematics);
+            outside = Some(s);
+            break;
+        }
+        if let Some(out) = outside {
+            (_, state, depth) = collides(out, kinematics, Exactness::Exact);
         }
     }
     let centre = |p: &Isometry3<f64>| p * palm;

@@ -65,6 +65,9 @@ pub struct Parameters {
     pub cone_edges: usize,
     /// Run the naive baseline too. Default true.
     pub naive: bool,
+    /// Also compute the wrench-hull volume of every force-closure candidate (the whole qhull
+    /// hull: about doubles the run time). Default false (the volume column is null).
+    pub volume: bool,
     /// Early termination: stop a variant once a candidate is FC with f_g at most this.
     /// Default: off.
     pub stop_below_f_g: Option<f64>,
@@ -79,6 +82,7 @@ impl Default for Parameters {
             friction: 0.5,
             cone_edges: 8,
             naive: true,
+            volume: false,
             stop_below_f_g: None,
         }
     }

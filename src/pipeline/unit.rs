@@ -8,7 +8,7 @@ use super::prepare::Caches;
 use super::units::Unit;
 use crate::hand::Hand;
 use crate::output::{CandidateRow, RowIds};
-use crate::quality::{QualityConfig, WrenchFrame};
+use crate::quality::{QualityConfig, QualityMeasures, WrenchFrame};
 use crate::replan::{
     Candidate, ReplanConfig, Scene, Stage, Status, best_candidate, replan, replan_naive,
     variant_targets,
@@ -24,7 +24,11 @@ fn replan_config(manifest: &GenerateManifest, seed: u64) -> ReplanConfig {
         quality: QualityConfig {
             friction: p.friction,
             cone_edges: p.cone_edges,
-            ..Default::default()
+            measures: if p.volume {
+                QualityMeasures::EpsilonAndVolume
+            } else {
+                QualityMeasures::Epsilon
+            },
         },
         stop_below_f_g: p.stop_below_f_g,
         seed,

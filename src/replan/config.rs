@@ -1,7 +1,7 @@
 //! Settings of the replanner, with the paper's values as defaults.
 
 use crate::hand::{ClosingConfig, RemovalConfig};
-use crate::quality::QualityConfig;
+use crate::quality::{QualityConfig, QualityMeasures};
 
 /// Settings of [`replan`](super::replan) and [`replan_naive`](super::replan_naive).
 #[derive(Debug, Clone, PartialEq)]
@@ -33,7 +33,8 @@ pub struct ReplanConfig {
     pub removal: RemovalConfig,
     /// Finger closing.
     pub closing: ClosingConfig,
-    /// The force-closure test and quality measures.
+    /// The force-closure test and quality measures. Default: mu 0.5, 8 cone edges, epsilon
+    /// only (the hull volume would take about as long as the rest of a candidate).
     pub quality: QualityConfig,
     /// Seed of every candidate's random stream (each derived from the seed and the candidate's
     /// stage and index, so results do not depend on scheduling). Default 0.
@@ -58,7 +59,10 @@ impl Default for ReplanConfig {
             realignments: 9,
             removal: RemovalConfig::default(),
             closing: ClosingConfig::default(),
-            quality: QualityConfig::default(),
+            quality: QualityConfig {
+                measures: QualityMeasures::Epsilon,
+                ..QualityConfig::default()
+            },
             seed: 0,
             stop_below_f_g: None,
             skip_above_f_c: None,

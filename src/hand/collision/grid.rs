@@ -3,15 +3,17 @@
 
 use nalgebra::{Point3, Vector3};
 
-/// Distances (m) from grid nodes to the nearest surface sample, less the samples' gap, over the
-/// object's bounding box grown by a margin. The distance to the surface is 1-Lipschitz, so a
-/// node's value minus the distance to the node bounds it from below anywhere.
+/// Distances (m) from grid nodes to the nearest surface sample, less the samples' gap, and
+/// whether each node is inside, over the object's bounding box grown by a margin. The distance
+/// to the surface is 1-Lipschitz, so a node's value minus the distance to the node bounds it
+/// from below anywhere; where that bound is positive, no surface separates the point from the
+/// node, so it is on the node's side.
 #[derive(Debug, Clone)]
 pub(crate) struct DistanceGrid {
     origin: Point3<f64>,
     cell: f64,
     dims: [usize; 3],
-    values: Vec<f64>,
+    values: Vec<(f64, bool)>,
 }
 
 impl DistanceGrid {
@@ -22,6 +24,7 @@ impl DistanceGrid {
         hi: Point3<f64>,
         margin: f64,
         lower_bound: impl Fn(&Point3<f64>) -> f64,
+        inside: impl Fn(&Point3<f64>) -> bool,
     ) -> Self {
         let origin = lo - Vector3::repeat(margin);
         let size = hi - lo + Vector3::repeat(2.0 * margin);
@@ -32,15 +35,18 @@ impl DistanceGrid {
             for j in 0..dims[1] {
                 for k in 0..dims[2] {
                     let node = origin + Vector3::new(i as f64, j as f64, k as f64) * cell;
-                    values.push(lower_bound(&node));
+                    let bound = lower_bound(&node);
+                    // The side matters only where the bound can be positive.
+                    values.push((bound, bound > 0.0 && inside(&node)));
                 }
             }
         }
         Self { origin, cell, dims, values }
     }
 
-    /// A lower bound of the distance from `point` to the surface, or `None` outside the grid.
-    pub(crate) fn lower_bound(&self, point: &Point3<f64>) -> Option<f64> {
+    /// A lower bound of the distance from `point` to the surface and, where it is positive,
+    /// whether `point` is inside; `None` outside the grid.
+    pub(crate) fn lower_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
         let local = (point - self.origin) / self.cell;
         let mut index = [0; 3];
         for k in 0..3 {
@@ -52,7 +58,9 @@ impl DistanceGrid {
         }
         let node = self.origin
             + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
-        let value = self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
-        Some((value - (point - node).norm()).max(0.0))
+        let (value, inside) =
+            self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
+        let bound = (value - (point - node).norm()).max(0.0);
+        Some((bound, bound > 0.0 && inside))
     }
 }

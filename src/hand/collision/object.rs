@@ -132,21 +132,32 @@ impl ObjectCollider {
     }
 
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
-    /// coarse grid (built on the first call: about 35k k-d tree queries over the bounding box
-    /// grown by 3 cm), or from the bounding box beyond it. It says nothing about whether `point`
-    /// is inside, and it is loose (by up to a grid cell, about 1/48 of the box's diagonal)
-    /// near the surface.
+    /// coarse grid (built on the first call: about 35k k-d tree queries and inside tests over the
+    /// bounding box grown by 3 cm), or from the bounding box beyond it. It is loose (by up to a
+    /// grid cell, about 1/48 of the box's diagonal) near the surface.
     pub fn distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
+        self.clearance(point).0
+    }
+
+    /// [`distance_lower_bound`](Self::distance_lower_bound) and, where it is positive, whether
+    /// `point` is inside (where it is 0 the side is unknown and reported as outside).
+    pub fn clearance(&self, point: &Point3<f64>) -> (f64, bool) {
         let grid = self.grid.get_or_init(|| {
             let aabb = self.mesh.local_aabb();
-            DistanceGrid::new(to_point(aabb.mins), to_point(aabb.maxs), 0.03, |p| {
-                self.sample_distance_lower_bound(p)
-            })
+            DistanceGrid::new(
+                to_point(aabb.mins),
+                to_point(aabb.maxs),
+                0.03,
+                |p| self.sample_distance_lower_bound(p),
+                |p| self.contains(p),
+            )
         });
         grid.lower_bound(point).unwrap_or_else(|| {
             let aabb = self.mesh.local_aabb();
             let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
-            Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0)).norm()
+            let outside =
+                Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
+            (outside.norm(), false)
         })
     }
 

@@ -82,6 +82,11 @@ pub(crate) fn shape_penetration(
     if box_distance(object, &centre) > shape.radius {
         return None;
     }
+    // Clear of the surface by more than the shape's size, on the outside: nothing to find.
+    let (clearance, inside) = object.clearance(&centre);
+    if clearance > shape.radius && !inside {
+        return None;
+    }
     if shape.probes_exact
         && let Some(p) = probe_penetration(shape, kinematics, object)
     {

@@ -1,0 +1,49 @@
+//! A real single-node Slurm on localhost runs a 4-task array job over a small manifest; the union
+//! of its parts must equal a single-process run (`scripts/slurm/test-single-node.sh`, which
+//! installs Slurm and munge where missing and stops every daemon it started). Needs root and a
+//! Python with pandas (`WARPGRASP_PYTHON`, set by scripts/setup.sh); skips otherwise.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[test]
+fn a_four_task_slurm_array_gives_the_rows_of_one_process() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let is_root =
+        Command::new("id").arg("-u").output().is_ok_and(|o| o.stdout.trim_ascii() == b"0");
+    let python = std::env::var_os("WARPGRASP_PYTHON")
+        .map(PathBuf::from)
+        .or_else(|| Some(root.join("target/pyenv/bin/python")))
+        .filter(|p| p.exists());
+    let (true, Some(python)) = (is_root, python) else {
+        eprintln!("skipped: needs root and WARPGRASP_PYTHON (run through scripts/test.sh)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let repo = |p: &str| root.join(p).display().to_string();
+    let manifest = dir.path().join("manifest.toml");
+    std::fs::write(
+        &manifest,
+        format!(
+            "hand = {:?}\nseed = 5\n[parameters]\nvariants = 2\npose_samples = 6\nrealignments = 3\n\
+             [[source]]\nname = \"demo_bottle\"\ncategory = \"bottle\"\nmesh = {:?}\n\
+             grasps = [{{ name = \"wrap\", file = {:?} }}]\n[[target]]\ncategory = \"bottle\"\nglob = {:?}\n",
+            repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            repo("datasets/demo/bottle.obj"),
+            repo("datasets/demo/bottle_grasp.toml"),
+            repo("datasets/default/bottle_*.ply"),
+        ),
+    )
+    .unwrap();
+    let output = Command::new("bash")
+        .arg(root.join("scripts/slurm/test-single-node.sh"))
+        .arg(&manifest)
+        .arg(&python)
+        .env("WARPGRASP", env!("CARGO_BIN_EXE_warpgrasp"))
+        .current_dir(root)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{text}\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(text.contains("4 array tasks gave the same"), "{text}");
+}
