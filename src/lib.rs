@@ -19,6 +19,7 @@
 //! - [`replan`]: grasp replanning (Sec. III, Algorithm 1) and the naive baseline.
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
+//! - [`eval`]: the functional judge, source grasps authored from recipes, the paper's tables.
 //! - [`render`]: software rendering of meshes to PNG.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
 //!
@@ -47,6 +48,7 @@
 pub mod align;
 pub mod datasets;
 pub mod error;
+pub mod eval;
 pub mod geometry;
 pub mod hand;
 pub mod inspect;

@@ -52,6 +52,8 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
         selected: sample == 1,
         overlap: 0.9,
         warp_distance: Some(2.5),
+        source_epsilon: None,
+        truth: Default::default(),
     }
 }
 

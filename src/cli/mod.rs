@@ -12,7 +12,9 @@ macro_rules! outln {
 }
 
 mod align;
+mod author;
 mod dataset;
+mod eval;
 mod generate;
 mod hand;
 mod inspect;
@@ -47,8 +49,12 @@ pub struct Cli {
 enum Command {
     /// Align a source mesh to a target mesh (surflet-pair pose clustering, overlap score).
     Align(align::Args),
+    /// Author a source grasp from a recipe in canonical part terms (FC on its object).
+    Author(author::Args),
     /// Procedural object categories with ground-truth correspondence: list, generate, sheet.
     Dataset(dataset::Args),
+    /// Judge a manifest's transfers against the ground truth: the paper's Tables I-III.
+    Eval(eval::Args),
     /// Generate the grasp database of a manifest (all transfers, every candidate, to Parquet).
     Generate(generate::Args),
     /// Describe a hand model: links, DOF, limits, fingers, reference points.
@@ -77,7 +83,9 @@ pub fn main() -> ExitCode {
     let output = Output { json: cli.json, quiet: cli.quiet };
     let result = match cli.command {
         Command::Align(args) => align::run(args, output),
+        Command::Author(args) => author::run(args, output),
         Command::Dataset(args) => dataset::run(args, output),
+        Command::Eval(args) => eval::run(args, output),
         Command::Generate(args) => generate::run(args, output),
         Command::Hand(args) => hand::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),

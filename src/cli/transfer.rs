@@ -137,6 +137,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
                     selected: best.is_some_and(|(br, bb, _)| (br, bb) == (r, b)),
                     overlap: alignment.overlap,
                     warp_distance: variant_distances.get(r).copied(),
+                    source_epsilon: None,
+                    truth: Default::default(),
                 });
             }
         }

@@ -3,9 +3,11 @@
 //! README's schema).
 
 mod parquet;
+mod read;
 mod row;
 
 pub use self::parquet::{
     CandidateWriter, candidate_schema, count_status, merge_candidate_files, write_candidates,
 };
-pub use row::{CandidateRow, RowIds};
+pub use read::{StoredRow, part_files, read_rows};
+pub use row::{CandidateRow, RowIds, Truth};

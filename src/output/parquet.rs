@@ -82,6 +82,14 @@ pub fn candidate_schema() -> Schema {
         Field::new("removal_translation", DataType::Float64, false),
         Field::new("removal_rotation", DataType::Float64, false),
         Field::new("time_us", DataType::UInt32, false),
+        Field::new("source_epsilon", DataType::Float64, true),
+        Field::new("functional", DataType::Boolean, true),
+        Field::new("judge_share", DataType::Float64, true),
+        Field::new("keys_ok", DataType::Boolean, true),
+        Field::new("judge_errors", list(DataType::Float64), false),
+        Field::new("judge_weights", list(DataType::Float64), false),
+        Field::new("align_error", DataType::Float64, true),
+        Field::new("warp_error", DataType::Float64, true),
     ])
 }
 
@@ -224,6 +232,23 @@ fn record_batch(
         }
         Arc::new(b.finish())
     };
+    let optional_boolean = |value: &dyn Fn(&CandidateRow) -> Option<bool>| -> ArrayRef {
+        let mut b = BooleanBuilder::with_capacity(rows.len());
+        for r in rows {
+            b.append_option(value(r));
+        }
+        Arc::new(b.finish())
+    };
+    let floats = |value: &dyn Fn(&CandidateRow) -> Vec<Option<f64>>| -> ArrayRef {
+        let mut b = ListBuilder::new(Float64Builder::new());
+        for r in rows {
+            for v in value(r) {
+                b.values().append_option(v.filter(|v| v.is_finite()));
+            }
+            b.append(true);
+        }
+        Arc::new(b.finish())
+    };
     let mut message = StringBuilder::new();
     let mut pose = FixedSizeListBuilder::new(Float64Builder::new(), 7);
     let mut joints = ListBuilder::new(Float64Builder::new());
@@ -282,6 +307,14 @@ fn record_batch(
         float(&|r| Some(r.candidate.removal_translation)),
         float(&|r| Some(r.candidate.removal_rotation)),
         uint32(&|r| r.candidate.time_us.min(u32::MAX as u64) as u32),
+        float(&|r| r.source_epsilon),
+        optional_boolean(&|r| r.truth.functional),
+        float(&|r| r.truth.judge_share),
+        optional_boolean(&|r| r.truth.keys_ok),
+        floats(&|r| r.truth.judge_errors.clone()),
+        floats(&|r| r.truth.judge_weights.iter().map(|&w| Some(w)).collect()),
+        float(&|r| r.truth.align_error),
+        float(&|r| r.truth.warp_error),
     ];
     RecordBatch::try_new(schema.clone(), columns)
 }

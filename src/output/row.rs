@@ -39,4 +39,30 @@ pub struct CandidateRow {
     pub overlap: f64,
     /// Total D of the variant (warped method only).
     pub warp_distance: Option<f64>,
+    /// Epsilon quality of the source grasp on its source object, for quality ratios.
+    pub source_epsilon: Option<f64>,
+    /// The ground-truth evaluation, where source and target are dataset instances.
+    pub truth: Truth,
+}
+
+/// What the ground truth says about a row (every field empty when the objects carry none).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Truth {
+    /// The functional judge's verdict (see `eval::judge`).
+    pub functional: Option<bool>,
+    /// The share of the source grasp's contact weight matched within the judge's radius.
+    pub judge_share: Option<f64>,
+    /// Whether every key contact of the source grasp lies on its part.
+    pub keys_ok: Option<bool>,
+    /// Per source contact: the canonical distance (m) to this grasp's nearest contact on the
+    /// same link, or `None` where that link touches nothing.
+    pub judge_errors: Vec<Option<f64>>,
+    /// The source contacts' weights, in `judge_errors` order (to re-judge at another radius).
+    pub judge_weights: Vec<f64>,
+    /// Mean distance (m) between aligned source surface points and their ground-truth
+    /// correspondents on the target: the alignment's error.
+    pub align_error: Option<f64>,
+    /// Mean distance (m) between the variant's warped contacts and the ground-truth
+    /// correspondents of their source contacts (warped method only).
+    pub warp_error: Option<f64>,
 }

@@ -6,6 +6,7 @@
 mod manifest;
 mod prepare;
 mod run;
+mod truth;
 mod unit;
 mod units;
 

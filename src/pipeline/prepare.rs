@@ -7,9 +7,12 @@ use std::sync::OnceLock;
 use nalgebra::Isometry3;
 
 use crate::align::{AlignConfig, Alignment, align};
+use crate::datasets::GroundTruth;
+use crate::eval::{CanonicalContact, KeyContact, canonical_source_contacts};
 use crate::geometry::{Mesh, SamplingConfig, SurfletCloud, sample_surface};
 use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
 use crate::io::load_mesh;
+use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
 use crate::replan::load_source_grasp;
 use crate::warp::SourceContact;
 
@@ -20,6 +23,8 @@ pub(crate) struct Prepared {
     pub(crate) mesh: Mesh,
     pub(crate) cloud: SurfletCloud,
     pub(crate) collider: ObjectCollider,
+    /// The ground truth, where the mesh is a dataset instance.
+    pub(crate) truth: Option<GroundTruth>,
 }
 
 /// A source grasp's pose, closed joints and contacts on its source object.
@@ -27,6 +32,13 @@ pub(crate) struct PreparedGrasp {
     pub(crate) pose: Isometry3<f64>,
     pub(crate) q: Vec<f64>,
     pub(crate) contacts: Vec<SourceContact>,
+    /// Epsilon of the contacts on the source object (manifest friction and cone edges).
+    pub(crate) epsilon: Option<f64>,
+    /// The contacts in the canonical frame, for the judge, where the source has ground truth
+    /// (and the category knows every key contact's part).
+    pub(crate) reference: Option<Vec<CanonicalContact>>,
+    /// The grasp's key contacts.
+    pub(crate) keys: Vec<KeyContact>,
 }
 
 type Slot<T> = OnceLock<Result<T, String>>;
@@ -105,7 +117,44 @@ impl<'a> Caches<'a> {
                         file.display()
                     ));
                 }
-                Ok(PreparedGrasp { pose: grasp.pose, q, contacts })
+                let p = &self.manifest.parameters;
+                let quality = QualityConfig {
+                    friction: p.friction,
+                    cone_edges: p.cone_edges,
+                    measures: QualityMeasures::Epsilon,
+                };
+                let frame = WrenchFrame::of(&source.mesh.mass_properties());
+                let points: Vec<Contact> =
+                    contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
+                let epsilon = QualityEvaluator::new(frame, quality).evaluate(&points).epsilon;
+                let category = crate::datasets::category(&self.manifest.sources[s].category).ok();
+                // Key parts resolve through the category; a source outside the dataset
+                // categories is not judged.
+                let keys: Vec<KeyContact> = match category {
+                    Some(category) => grasp
+                        .key
+                        .iter()
+                        .map(|(link, part)| {
+                            let part = category.part(part).ok_or_else(|| {
+                                format!(
+                                    "{}: key {link} = {part:?}: {} has no such part (its parts: \
+                                     {:?})",
+                                    file.display(),
+                                    category.name,
+                                    category.parts
+                                )
+                            })?;
+                            Ok(KeyContact { link: link.clone(), part })
+                        })
+                        .collect::<Result<_, String>>()?,
+                    None => Vec::new(),
+                };
+                let reference = source
+                    .truth
+                    .as_ref()
+                    .filter(|_| category.is_some())
+                    .map(|truth| canonical_source_contacts(truth, &contacts));
+                Ok(PreparedGrasp { pose: grasp.pose, q, contacts, epsilon, reference, keys })
             })
             .as_ref()
             .map_err(Clone::clone)
@@ -121,5 +170,6 @@ fn prepare(path: &std::path::Path, seed: u64) -> Result<Prepared, String> {
     let samples = sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })
         .map_err(|e| format!("{}: {e}", path.display()))?;
     let collider = ObjectCollider::new(&mesh).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(Prepared { cloud: SurfletCloud::new(samples.surflets), mesh, collider })
+    let truth = GroundTruth::new(&mesh).ok();
+    Ok(Prepared { cloud: SurfletCloud::new(samples.surflets), mesh, collider, truth })
 }

@@ -5,9 +5,10 @@ use rayon::prelude::*;
 
 use super::manifest::GenerateManifest;
 use super::prepare::Caches;
+use super::truth::{alignment_error, judge_candidate, warp_error};
 use super::units::Unit;
 use crate::hand::Hand;
-use crate::output::{CandidateRow, RowIds};
+use crate::output::{CandidateRow, RowIds, Truth};
 use crate::quality::{QualityConfig, QualityMeasures, WrenchFrame};
 use crate::replan::{
     Candidate, ReplanConfig, Scene, Stage, Status, best_candidate, replan, replan_naive,
@@ -73,6 +74,7 @@ pub(crate) fn run_unit(
         frame: WrenchFrame::of(&target.mesh.mass_properties()),
     };
     let start: Isometry3<f64> = alignment.transform * grasp.pose;
+    let align_error = alignment_error(source, target, &alignment.transform);
     let link_names = |c: &Candidate| {
         c.contacts.iter().map(|k| hand.model.links[k.link].clone()).collect::<Vec<_>>()
     };
@@ -92,6 +94,8 @@ pub(crate) fn run_unit(
                 selected: false,
                 overlap: alignment.overlap,
                 warp_distance: None,
+                source_epsilon: grasp.epsilon,
+                truth: Truth { align_error, ..judge_candidate(hand, target, grasp, &c) },
                 candidate: c,
             }));
         }
@@ -115,6 +119,7 @@ pub(crate) fn run_unit(
                 .par_iter()
                 .map(|&(k, variant)| {
                     let targets = variant_targets(hand, &warp, variant);
+                    let warp_error = warp_error(source, target, grasp, &warp, variant);
                     let result = replan(
                         &scene,
                         &targets,
@@ -131,6 +136,12 @@ pub(crate) fn run_unit(
                             selected: false,
                             overlap: alignment.overlap,
                             warp_distance: Some(variant.total_distance),
+                            source_epsilon: grasp.epsilon,
+                            truth: Truth {
+                                align_error,
+                                warp_error,
+                                ..judge_candidate(hand, target, grasp, &c)
+                            },
                             candidate: c,
                         })
                         .collect()
@@ -171,5 +182,7 @@ fn failure_row(ids: RowIds, message: String) -> CandidateRow {
         selected: false,
         overlap: f64::NAN,
         warp_distance: None,
+        source_epsilon: None,
+        truth: Truth::default(),
     }
 }

@@ -29,6 +29,9 @@ pub struct ReplanConfig {
     /// Realignments h_r: pushes out of collision along rotations about the palm's axes, in the
     /// order +x, -x, +y, -y, +z, -z, x+y, x+z, y+z. Default 9 (the paper's).
     pub realignments: usize,
+    /// The finger configuration each candidate's pose is freed from collision in and the fingers
+    /// close from. Default [`Pregrasp::Open`] (the paper's).
+    pub pregrasp: Pregrasp,
     /// Collision removal.
     pub removal: RemovalConfig,
     /// Finger closing.
@@ -57,6 +60,7 @@ impl Default for ReplanConfig {
             position_sigma: 0.01,
             max_angle: 30f64.to_radians(),
             realignments: 9,
+            pregrasp: Pregrasp::Open,
             removal: RemovalConfig::default(),
             closing: ClosingConfig::default(),
             quality: QualityConfig {
@@ -68,6 +72,19 @@ impl Default for ReplanConfig {
             skip_above_f_c: None,
         }
     }
+}
+
+/// The finger configuration a candidate starts from before collision removal and closing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Pregrasp {
+    /// The hand's open configuration: the hand reaches the pose open and closes from there
+    /// (paper Sec. III-A, "feasibility of the hand motion").
+    #[default]
+    Open,
+    /// The optimised joints Q_i of the reach stage: the fingers keep the placement the
+    /// optimiser chose and close the rest of the way. Used to author source grasps, where
+    /// exactly which finger touches where matters more than the approach.
+    Optimised,
 }
 
 /// Settings of the reach optimisation (SLSQP).

@@ -21,6 +21,8 @@ struct GraspFile {
     joints: BTreeMap<String, f64>,
     #[serde(default)]
     weights: BTreeMap<String, f64>,
+    #[serde(default)]
+    key: BTreeMap<String, String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -45,6 +47,9 @@ pub struct SourceGrasp {
     pub joints: BTreeMap<String, f64>,
     /// kappa by link name; links not listed weigh 1.
     pub weights: BTreeMap<String, f64>,
+    /// Key contacts for the functional judge: link name to the category part it must touch
+    /// (e.g. `index_distal = "trigger"`). Empty when the grasp has none.
+    pub key: BTreeMap<String, String>,
 }
 
 /// Reads a source grasp:
@@ -58,6 +63,8 @@ pub struct SourceGrasp {
 /// index_j1 = 0.3
 /// [weights]                                  # kappa by link; unlisted links weigh 1
 /// index_distal = 2.0
+/// [key]                                      # optional: links the judge requires on a part
+/// index_distal = "trigger"
 /// ```
 pub fn load_source_grasp(path: impl AsRef<Path>) -> Result<SourceGrasp> {
     let path = path.as_ref();
@@ -92,10 +99,44 @@ pub fn load_source_grasp(path: impl AsRef<Path>) -> Result<SourceGrasp> {
         pose: Isometry3::from_parts(Translation3::from(translation), rotation),
         joints: file.joints,
         weights: file.weights,
+        key: file.key,
     })
 }
 
 impl SourceGrasp {
+    /// The grasp in the file format [`load_source_grasp`] reads, with `hand` as the hand path
+    /// and `comment` (any number of lines) as a leading comment. Values are written with full
+    /// precision, so the file reads back to the same grasp.
+    pub fn to_toml(&self, hand: Option<&str>, comment: &str) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        for line in comment.lines() {
+            let _ = writeln!(out, "# {line}");
+        }
+        if let Some(hand) = hand {
+            let _ = writeln!(out, "hand = {}", toml_string(hand));
+        }
+        let t = self.pose.translation.vector;
+        let q = self.pose.rotation.into_inner();
+        let _ = writeln!(out, "\n[pose]\ntranslation = [{:?}, {:?}, {:?}]", t.x, t.y, t.z);
+        let _ = writeln!(out, "quaternion = [{:?}, {:?}, {:?}, {:?}]", q.w, q.i, q.j, q.k);
+        let _ = writeln!(out, "\n[joints]");
+        for (name, value) in &self.joints {
+            let _ = writeln!(out, "{} = {value:?}", toml_key(name));
+        }
+        let _ = writeln!(out, "\n[weights]");
+        for (name, value) in &self.weights {
+            let _ = writeln!(out, "{} = {value:?}", toml_key(name));
+        }
+        if !self.key.is_empty() {
+            let _ = writeln!(out, "\n[key]");
+            for (name, part) in &self.key {
+                let _ = writeln!(out, "{} = {}", toml_key(name), toml_string(part));
+            }
+        }
+        out
+    }
+
     /// The joint vector q for `hand`: listed joints set, the rest open. Errors name an unknown or
     /// passive joint and a value outside its limits.
     pub fn joint_vector(&self, hand: &Hand) -> Result<Vec<f64>> {
@@ -150,4 +191,16 @@ impl SourceGrasp {
             .collect();
         Ok((closed.q, contacts))
     }
+}
+
+/// A TOML basic string.
+fn toml_string(s: &str) -> String {
+    toml::Value::String(s.into()).to_string()
+}
+
+/// A TOML key: bare where TOML allows it, else quoted.
+fn toml_key(s: &str) -> String {
+    let bare =
+        !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if bare { s.into() } else { toml_string(s) }
 }

@@ -16,7 +16,7 @@ mod stages;
 mod target;
 
 pub use candidate::{Candidate, CandidateContact, Stage, Status};
-pub use config::{ReachConfig, ReplanConfig};
+pub use config::{Pregrasp, ReachConfig, ReplanConfig};
 pub use grasp::{SourceGrasp, load_source_grasp};
 pub use reach::{Reach, ReachProblem, optimise_reach};
 pub use select::{best_candidate, functional_distance};

@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::candidate::{Candidate, CandidateContact, Stage, Status};
-use super::config::ReplanConfig;
+use super::config::{Pregrasp, ReplanConfig};
 use super::reach::{Reach, ReachProblem, optimise_reach};
 use super::select::{best_candidate, functional_distance};
 use super::target::ReachTarget;
@@ -154,6 +154,10 @@ fn run_stages(
         kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
         kinematics.point(hand.palm, &Point3::origin())
     };
+    let pregrasp = match config.pregrasp {
+        Pregrasp::Open => &hand.open[..],
+        Pregrasp::Optimised => optimised_q,
+    };
     let mut done = false;
     let mut evaluate = |stage: Stage, sample: usize, pose: Isometry3<f64>, push: Push| {
         let clock = Instant::now();
@@ -165,7 +169,7 @@ fn run_stages(
             scene.shapes,
             scene.object,
             &pose,
-            &hand.open,
+            pregrasp,
             &push,
             &config.removal,
             &mut kinematics,

@@ -1,0 +1,143 @@
+//! `warpgrasp author`: a source grasp from a recipe in canonical part terms, replanned to force
+//! closure on the recipe's object and written in the source grasp format.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use serde::Serialize;
+use warpgrasp::datasets::InstanceInfo;
+use warpgrasp::eval::{AuthorConfig, author_grasp, load_recipe};
+use warpgrasp::hand::{HandShapes, load_hand_description};
+use warpgrasp::io::load_mesh;
+use warpgrasp::replan::ReplanConfig;
+
+use super::Output;
+
+/// Arguments of `warpgrasp author`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The recipe (RECIPE.toml: hand, object, contacts by link, part and canonical point).
+    recipe: PathBuf,
+    /// The source object (a dataset instance's PLY); overrides the recipe's `object`.
+    #[arg(long)]
+    object: Option<PathBuf>,
+    /// Where to write the grasp (GRASP.toml).
+    #[arg(long)]
+    out: PathBuf,
+    /// Hand orientations tried as starts of the reach optimisation.
+    #[arg(long, default_value_t = AuthorConfig::default().starts)]
+    starts: usize,
+    /// Seed of the starts and the replanner.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+#[derive(Serialize)]
+struct Report {
+    out: PathBuf,
+    epsilon: Option<f64>,
+    f_g: f64,
+    share: f64,
+    valid: usize,
+    functional: usize,
+    contacts: Vec<String>,
+    seconds: f64,
+}
+
+/// Authors the grasp, writes it and prints its quality and the judge's share.
+pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
+    let clock = Instant::now();
+    let recipe = load_recipe(&args.recipe)?;
+    let hand = load_hand_description(&recipe.hand)?;
+    let shapes = HandShapes::new(&hand)?;
+    let object = args.object.clone().or_else(|| recipe.object.clone()).with_context(|| {
+        format!("{} names no object; give one with --object", args.recipe.display())
+    })?;
+    let mesh = load_mesh(&object, &Default::default())?;
+    let info = InstanceInfo::load(object.with_extension("json"))?;
+    let config = AuthorConfig {
+        starts: args.starts,
+        replan: ReplanConfig { seed: args.seed, ..ReplanConfig::default() },
+        ..AuthorConfig::default()
+    };
+    let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config)?;
+    let folder = args.out.parent().unwrap_or(Path::new("."));
+    let hand_path = relative_path(&recipe.hand, folder)?;
+    let comment = format!(
+        "Authored by `warpgrasp author {}` (warpgrasp {}, seed {}) on {}.\n\
+         Force closure with epsilon {:.4}; the judge matches {:.0} % of the recipe's weight.",
+        args.recipe.display().to_string()
+            + &args
+                .object
+                .as_ref()
+                .map(|o| format!(" --object {}", o.display()))
+                .unwrap_or_default(),
+        env!("CARGO_PKG_VERSION"),
+        args.seed,
+        object.file_name().unwrap_or_default().to_string_lossy(),
+        authored.candidate.epsilon.unwrap_or(f64::NAN),
+        100.0 * authored.judgement.share,
+    );
+    let text = authored.grasp.to_toml(Some(&hand_path), &comment);
+    std::fs::write(&args.out, text)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    let report = Report {
+        out: args.out.clone(),
+        epsilon: authored.candidate.epsilon,
+        f_g: authored.candidate.f_g,
+        share: authored.judgement.share,
+        valid: authored.valid,
+        functional: authored.functional,
+        contacts: authored
+            .candidate
+            .contacts
+            .iter()
+            .map(|c| hand.model.links[c.link].clone())
+            .collect(),
+        seconds: clock.elapsed().as_secs_f64(),
+    };
+    if output.json {
+        outln!("{}", serde_json::to_string_pretty(&report)?);
+    } else if !output.quiet {
+        outln!("wrote {}", report.out.display());
+        outln!(
+            "epsilon {:.4}, f_g {:.4}, judge share {:.2}; {} valid candidates, {} functional; {:.1} s",
+            report.epsilon.unwrap_or(f64::NAN),
+            report.f_g,
+            report.share,
+            report.valid,
+            report.functional,
+            report.seconds
+        );
+        outln!("contacts: {}", report.contacts.join(", "));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `path` relative to the folder `from`, with `/` separators (both made absolute first).
+fn relative_path(path: &Path, from: &Path) -> anyhow::Result<String> {
+    let absolute = |p: &Path| {
+        std::path::absolute(p).with_context(|| format!("cannot resolve {}", p.display()))
+    };
+    let (path, from) = (absolute(path)?, absolute(from)?);
+    let normal = |p: &Path| -> Vec<String> {
+        let mut parts: Vec<String> = Vec::new();
+        for c in p.components() {
+            match c {
+                std::path::Component::ParentDir => {
+                    parts.pop();
+                }
+                std::path::Component::Normal(s) => parts.push(s.to_string_lossy().into()),
+                _ => {}
+            }
+        }
+        parts
+    };
+    let (path, from) = (normal(&path), normal(&from));
+    let common = path.iter().zip(&from).take_while(|(a, b)| a == b).count();
+    let mut parts: Vec<String> = vec!["..".into(); from.len() - common];
+    parts.extend(path[common..].iter().cloned());
+    Ok(parts.join("/"))
+}

@@ -1,0 +1,89 @@
+//! `warpgrasp eval MANIFEST --out DIR`: generates the manifest's database (or reads one given with
+//! `--db`), judges every transfer against the ground truth and writes `report.md` and the CSV
+//! tables of the paper's Tables I-III.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use serde::Serialize;
+use warpgrasp::eval::{JudgeConfig, evaluate, success, write_report};
+use warpgrasp::output::read_rows;
+use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
+
+use super::Output;
+
+/// Arguments of `warpgrasp eval`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The manifest (TOML), e.g. datasets/eval.toml.
+    manifest: PathBuf,
+    /// The report folder: report.md and the CSV tables (and db/ when generating).
+    #[arg(long)]
+    out: PathBuf,
+    /// Evaluate this existing database (a folder or part file) instead of generating one.
+    #[arg(long)]
+    db: Option<PathBuf>,
+    /// Worker threads when generating (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Reuse the finished units of an interrupted evaluation run.
+    #[arg(long)]
+    resume: bool,
+    /// The judge's match radius (m).
+    #[arg(long, default_value_t = JudgeConfig::default().radius)]
+    radius: f64,
+    /// The share of the source contact weight that must match.
+    #[arg(long, default_value_t = JudgeConfig::default().min_share)]
+    min_share: f64,
+}
+
+#[derive(Serialize)]
+struct Report {
+    report: PathBuf,
+    transfers: usize,
+    warped_functional: usize,
+    naive_functional: usize,
+    files: Vec<PathBuf>,
+}
+
+/// Runs the evaluation and prints the headline figures.
+pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
+    let manifest = load_manifest(&args.manifest)?;
+    let db = match &args.db {
+        Some(db) => db.clone(),
+        None => {
+            let out = args.out.join("db");
+            let options = GenerateOptions {
+                out: out.clone(),
+                shard: Shard::ALL,
+                resume: args.resume,
+                threads: args.threads,
+            };
+            let progress = |report: &warpgrasp::pipeline::UnitReport| {
+                if !output.quiet && !output.json {
+                    eprintln!("unit {}/{} {}", report.done, report.total, report.key);
+                }
+            };
+            generate(&manifest, &options, &progress)?;
+            out
+        }
+    };
+    let judge = JudgeConfig { radius: args.radius, min_share: args.min_share };
+    let evaluation = evaluate(&read_rows(&db)?, &judge);
+    let files = write_report(&evaluation, &args.manifest, &args.out)?;
+    let (warped, naive, transfers) = success(&evaluation, &[]);
+    let report = Report {
+        report: args.out.join("report.md"),
+        transfers,
+        warped_functional: warped,
+        naive_functional: naive,
+        files,
+    };
+    if output.json {
+        outln!("{}", serde_json::to_string_pretty(&report)?);
+    } else if !output.quiet {
+        outln!("wrote {}", report.report.display());
+        outln!("stable and functional: {warped}/{transfers} with warps, {naive}/{transfers} naive");
+    }
+    Ok(ExitCode::SUCCESS)
+}

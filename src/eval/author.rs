@@ -1,0 +1,271 @@
+//! Authoring source grasps from recipes (`warpgrasp author`): the recipe's canonical contacts
+//! are mapped onto the source instance through its ground truth and become reach targets; the
+//! replanner then finds a force-closure grasp reaching them on the source object itself.
+//!
+//! The replanner needs a starting hand pose near the answer, which a recipe does not give. The
+//! author tries a fixed, well-spread set of hand orientations (a seeded uniform sample of SO(3)),
+//! each placed so that the targeted reference points' centroid sits on the contacts' centroid,
+//! runs the reach optimisation from each, and replans from the few with the lowest f_c. Of the
+//! valid candidates, the lowest-f_g one that the judge accepts against the recipe wins.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, UnitVector3, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::judge::{CanonicalContact, JudgeConfig, Judgement, KeyContact, judge};
+use super::map::canonical_contacts;
+use super::recipe::Recipe;
+use crate::datasets::{GroundTruth, InstanceInfo};
+use crate::error::{Error, Result};
+use crate::geometry::Mesh;
+use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider};
+use crate::quality::WrenchFrame;
+use crate::replan::{
+    Candidate, Pregrasp, ReachTarget, ReplanConfig, Scene, SourceGrasp, Status, optimise_reach,
+    replan, sample_rotation_within,
+};
+
+/// Settings of [`author_grasp`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct AuthorConfig {
+    /// Hand orientations tried as starts of the reach optimisation. Default 256.
+    pub starts: usize,
+    /// Of them, the lowest-f_c ones replanned in full. Default 6.
+    pub replans: usize,
+    /// The replanner's settings (its seed also seeds the starts). Default: the replanner's
+    /// defaults with [`Pregrasp::Optimised`], so the fingers keep the placement that reaches
+    /// the recipe's contacts.
+    pub replan: ReplanConfig,
+    /// The judge the result must pass against the recipe.
+    pub judge: JudgeConfig,
+}
+
+impl Default for AuthorConfig {
+    fn default() -> Self {
+        Self {
+            starts: 256,
+            replans: 6,
+            replan: ReplanConfig { pregrasp: Pregrasp::Optimised, ..ReplanConfig::default() },
+            judge: JudgeConfig::default(),
+        }
+    }
+}
+
+/// An authored source grasp and how it was found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Authored {
+    /// The grasp: pose, closed joints, the recipe's weights and key contacts.
+    pub grasp: SourceGrasp,
+    /// The winning candidate of the replanner.
+    pub candidate: Candidate,
+    /// The judge's verdict against the recipe.
+    pub judgement: Judgement,
+    /// Valid (collision-free, FC) candidates seen, over all replans.
+    pub valid: usize,
+    /// Of them, accepted by the judge.
+    pub functional: usize,
+}
+
+/// The recipe's contacts on the source instance: reach targets for the replanner, and the
+/// canonical reference contacts and keys for the judge.
+pub struct RecipeTargets {
+    /// One per recipe contact, in order.
+    pub targets: Vec<ReachTarget>,
+    /// The recipe's contacts in the canonical frame, at their located surface points.
+    pub reference: Vec<CanonicalContact>,
+    /// The key contacts.
+    pub keys: Vec<KeyContact>,
+}
+
+/// Maps `recipe`'s contacts onto `mesh` (the recipe's object, with ground truth `truth` and
+/// sidecar `info`). Errors name the recipe and the contact: an unknown link or part, a link
+/// without a reference point.
+pub fn recipe_targets(
+    hand: &Hand,
+    mesh: &Mesh,
+    truth: &GroundTruth,
+    info: &InstanceInfo,
+    recipe: &Recipe,
+) -> Result<RecipeTargets> {
+    let bad =
+        |detail: String| Error::InvalidFile { path: recipe.path.clone(), kind: "recipe", detail };
+    let mut out = RecipeTargets { targets: Vec::new(), reference: Vec::new(), keys: Vec::new() };
+    for (i, c) in recipe.contacts.iter().enumerate() {
+        let link = hand.model.link(&c.link).ok_or_else(|| {
+            bad(format!("contact {} names link {:?}, which the hand does not have", i + 1, c.link))
+        })?;
+        let reference_point =
+            hand.reference_points.iter().position(|r| r.link == link).ok_or_else(|| {
+                bad(format!(
+                    "contact {}: link {:?} has no reference point, so nothing can reach for it",
+                    i + 1,
+                    c.link
+                ))
+            })?;
+        let part = info.parts.iter().position(|p| p == &c.part).ok_or_else(|| {
+            bad(format!(
+                "contact {}: {:?} has no part {:?}; its parts are {:?}",
+                i + 1,
+                info.category,
+                c.part,
+                info.parts
+            ))
+        })?;
+        let located = truth.locate_nearest(part, &c.at).ok_or_else(|| {
+            bad(format!("contact {}: the object has no surface on part {:?}", i + 1, c.part))
+        })?;
+        let normal = UnitVector3::try_new(mesh.scaled_normal(located.face as usize), 1e-18)
+            .unwrap_or(Vector3::z_axis());
+        let (_, canonical) = truth.canonical_at(located.face, located.barycentric);
+        out.targets.push(ReachTarget {
+            point: located.point,
+            normal,
+            reference_point,
+            weight: c.weight,
+        });
+        out.reference.push(CanonicalContact {
+            link: c.link.clone(),
+            canonical,
+            part,
+            weight: c.weight,
+        });
+        if c.key {
+            out.keys.push(KeyContact { link: c.link.clone(), part });
+        }
+    }
+    Ok(out)
+}
+
+/// Authors a source grasp from `recipe` on `mesh` (see the module docs). Fails, with the best
+/// judge share seen, when no valid candidate passes the judge.
+pub fn author_grasp(
+    hand: &Hand,
+    shapes: &HandShapes,
+    mesh: &Mesh,
+    recipe: &Recipe,
+    info: &InstanceInfo,
+    config: &AuthorConfig,
+) -> Result<Authored> {
+    let truth = GroundTruth::new(mesh)?;
+    let collider = ObjectCollider::new(mesh)?;
+    let mapped = recipe_targets(hand, mesh, &truth, info, recipe)?;
+    let scene =
+        Scene { hand, shapes, object: &collider, frame: WrenchFrame::of(&mesh.mass_properties()) };
+    let mut starts = reach_starts(hand, &mapped.targets, config);
+    starts.truncate(config.replans);
+    let mut best: Option<(f64, Candidate, Judgement)> = None;
+    let (mut valid, mut functional, mut best_share) = (0, 0, 0.0f64);
+    for (k, start) in starts.iter().enumerate() {
+        let replan_config = ReplanConfig {
+            seed: config.replan.seed.wrapping_add(k as u64),
+            ..config.replan.clone()
+        };
+        for candidate in replan(&scene, &mapped.targets, start, &replan_config).candidates {
+            if candidate.status != Status::Ok {
+                continue;
+            }
+            valid += 1;
+            let contacts = canonical_contacts(hand, &truth, &candidate.contacts);
+            let verdict = judge(&mapped.reference, &mapped.keys, &contacts, &config.judge);
+            tracing::debug!(
+                start = k,
+                stage = candidate.stage.name(),
+                f_g = candidate.f_g,
+                share = verdict.share,
+                errors = ?verdict.errors,
+                moved = candidate.removal_translation,
+                links = ?contacts.iter().map(|c| (c.link.as_str(), c.part)).collect::<Vec<_>>(),
+                "valid candidate"
+            );
+            best_share = best_share.max(verdict.share);
+            if !verdict.functional {
+                continue;
+            }
+            functional += 1;
+            if best.as_ref().is_none_or(|(f_g, ..)| candidate.f_g < *f_g) {
+                best = Some((candidate.f_g, candidate, verdict));
+            }
+        }
+    }
+    let Some((_, candidate, judgement)) = best else {
+        return Err(Error::InvalidParameter {
+            name: "recipe",
+            detail: format!(
+                "{}: no grasp found: {valid} valid candidates, none functional (best share of \
+                 the recipe's weight matched: {:.2}, needed {:.2} with every key contact on \
+                 its part); move the contacts to where the hand can reach them together",
+                recipe.path.display(),
+                best_share,
+                config.judge.min_share
+            ),
+        });
+    };
+    let joints = hand
+        .model
+        .dofs
+        .iter()
+        .zip(&candidate.q)
+        .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
+        .collect();
+    let weights = recipe.contacts.iter().map(|c| (c.link.clone(), c.weight)).collect();
+    let key: BTreeMap<String, String> = recipe
+        .contacts
+        .iter()
+        .filter(|c| c.key)
+        .map(|c| (c.link.clone(), c.part.clone()))
+        .collect();
+    let grasp = SourceGrasp { hand: None, pose: candidate.pose, joints, weights, key };
+    Ok(Authored { grasp, candidate, judgement, valid, functional })
+}
+
+/// Reach-optimised starting poses, lowest f_c first: one per sampled orientation, each placed
+/// so that the targeted reference points' centroid (open hand) meets the targets' centroid.
+fn reach_starts(
+    hand: &Hand,
+    targets: &[ReachTarget],
+    config: &AuthorConfig,
+) -> Vec<Isometry3<f64>> {
+    let mut kinematics = Kinematics::new(&hand.model);
+    kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
+    let centroid = |points: &mut dyn Iterator<Item = Point3<f64>>| {
+        let (sum, n) = points.fold((Vector3::zeros(), 0.0), |(s, n), p| (s + p.coords, n + 1.0));
+        Point3::from(sum / n)
+    };
+    let reference = centroid(&mut targets.iter().map(|t| {
+        let r = &hand.reference_points[t.reference_point];
+        kinematics.point(r.link, &r.point)
+    }));
+    let goal = centroid(&mut targets.iter().map(|t| t.point));
+    let mut rng = ChaCha8Rng::seed_from_u64(config.replan.seed ^ 0x0a07_0000);
+    let mut reached: Vec<(f64, Isometry3<f64>)> = (0..config.starts)
+        .map(|_| {
+            let rotation: UnitQuaternion<f64> =
+                sample_rotation_within(&mut rng, std::f64::consts::PI);
+            let translation = goal.coords - rotation * reference.coords;
+            let start = Isometry3::from_parts(Translation3::from(translation), rotation);
+            let reach = optimise_reach(hand, targets, &start, &hand.open, &config.replan);
+            (reach.cost, reach.pose)
+        })
+        .collect();
+    reached.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Many starts end in the same optimum: keep one pose per 1 cm and 10 degrees.
+    let mut distinct: Vec<(f64, Isometry3<f64>)> = Vec::new();
+    for (cost, pose) in reached {
+        let close = |other: &Isometry3<f64>| {
+            (other.translation.vector - pose.translation.vector).norm() < 0.01
+                && other.rotation.angle_to(&pose.rotation) < 10f64.to_radians()
+        };
+        if !distinct.iter().any(|(_, p)| close(p)) {
+            distinct.push((cost, pose));
+        }
+    }
+    let reached = distinct;
+    tracing::info!(
+        best = ?reached.iter().take(config.replans).map(|r| r.0).collect::<Vec<_>>(),
+        "lowest f_c of the reach starts"
+    );
+    reached.into_iter().map(|(_, pose)| pose).collect()
+}

@@ -1,0 +1,291 @@
+//! The paper's tables from an [`Evaluation`], as plain rows of cells: each table is rendered to
+//! Markdown for `report.md` and to CSV beside it.
+
+use super::report::{Evaluation, Transfer};
+
+/// A table: a title, a header row and body rows, all text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The file stem of its CSV (e.g. `table1`).
+    pub name: &'static str,
+    /// Its caption.
+    pub title: String,
+    /// Column headers.
+    pub header: Vec<String>,
+    /// Rows of cells, as many as the header.
+    pub rows: Vec<Vec<String>>,
+}
+
+fn fraction(k: usize, n: usize) -> String {
+    format!("{k}/{n}")
+}
+
+fn columns(evaluation: &Evaluation) -> Vec<(String, Option<String>)> {
+    let mut columns: Vec<(String, Option<String>)> =
+        evaluation.categories().into_iter().map(|c| (c.clone(), Some(c))).collect();
+    columns.push(("total".into(), None));
+    columns
+}
+
+fn header(first: &str, evaluation: &Evaluation) -> Vec<String> {
+    std::iter::once(first.to_string()).chain(columns(evaluation).into_iter().map(|c| c.0)).collect()
+}
+
+/// Table I: functional transfers (warped) per category and the stage that produced them.
+pub fn table_one(evaluation: &Evaluation) -> Table {
+    let columns = columns(evaluation);
+    let rows = ["feasibility", "sampling", "realignment"]
+        .iter()
+        .map(|stage| {
+            let mut row = vec![stage.to_string()];
+            for (_, category) in &columns {
+                let functional: Vec<&Transfer> = evaluation
+                    .of(category.as_deref())
+                    .filter(|t| t.warped.as_ref().is_some_and(|o| o.functional))
+                    .collect();
+                let k = functional
+                    .iter()
+                    .filter(|t| t.warped.as_ref().and_then(|o| o.stage.as_deref()) == Some(stage))
+                    .count();
+                row.push(fraction(k, functional.len()));
+            }
+            row
+        })
+        .collect();
+    Table {
+        name: "table1",
+        title: "Table I: functional transferred grasps (warped) per category and the replanning \
+                phase that produced the selected grasp"
+            .into(),
+        header: header("phase", evaluation),
+        rows,
+    }
+}
+
+/// Table II: mean ratio of epsilon of the functional transferred grasps to their source's.
+pub fn table_two(evaluation: &Evaluation) -> Table {
+    let columns = columns(evaluation);
+    let row = |label: &str, method: fn(&Transfer) -> Option<&super::report::Outcome>| {
+        let mut row = vec![label.to_string()];
+        for (_, category) in &columns {
+            let ratios: Vec<f64> = evaluation
+                .of(category.as_deref())
+                .filter_map(method)
+                .filter(|o| o.functional)
+                .filter_map(|o| o.epsilon_ratio)
+                .collect();
+            row.push(if ratios.is_empty() {
+                "-".into()
+            } else {
+                format!("{:.2}", ratios.iter().sum::<f64>() / ratios.len() as f64)
+            });
+        }
+        row
+    };
+    Table {
+        name: "table2",
+        title: "Table II: mean ratio of the epsilon quality of functional transferred grasps to \
+                their source grasp's"
+            .into(),
+        header: header("method", evaluation),
+        rows: vec![row("with warps", |t| t.warped.as_ref()), row("naive", |t| t.naive.as_ref())],
+    }
+}
+
+/// Table III: success (valid and functional) with warps and with the naive method, and the
+/// stable (valid) counts beside them.
+pub fn table_three(evaluation: &Evaluation) -> Table {
+    let columns = columns(evaluation);
+    type Pick = fn(&Transfer) -> Option<&super::report::Outcome>;
+    let row = |label: &str, method: Pick, functional: bool| {
+        let mut row = vec![label.to_string()];
+        for (_, category) in &columns {
+            let transfers: Vec<&Transfer> = evaluation.of(category.as_deref()).collect();
+            let k = transfers
+                .iter()
+                .filter_map(|t| method(t))
+                .filter(|o| if functional { o.functional } else { o.valid })
+                .count();
+            row.push(fraction(k, transfers.len()));
+        }
+        row
+    };
+    let (warped, naive): (Pick, Pick) = (|t| t.warped.as_ref(), |t| t.naive.as_ref());
+    Table {
+        name: "table3",
+        title: "Table III: stable and functional transfers with warps and with the naive method \
+                (stable = collision-free force closure)"
+            .into(),
+        header: header("method", evaluation),
+        rows: vec![
+            row("with warps", warped, true),
+            row("naive", naive, true),
+            row("with warps, stable", warped, false),
+            row("naive, stable", naive, false),
+        ],
+    }
+}
+
+/// Success rates with the judge's radius varied.
+pub fn sensitivity(evaluation: &Evaluation, radii: &[f64]) -> Table {
+    let min_share = evaluation.judge.min_share;
+    let n = evaluation.transfers.len();
+    let rows = radii
+        .iter()
+        .map(|&radius| {
+            let count = |pick: fn(&Transfer) -> Option<&super::report::Outcome>| {
+                evaluation
+                    .transfers
+                    .iter()
+                    .filter(|t| pick(t).is_some_and(|o| o.functional_at(radius, min_share)))
+                    .count()
+            };
+            vec![
+                format!("{:.0}", radius * 1e3),
+                fraction(count(|t| t.warped.as_ref()), n),
+                fraction(count(|t| t.naive.as_ref()), n),
+            ]
+        })
+        .collect();
+    Table {
+        name: "sensitivity",
+        title: format!(
+            "Judge sensitivity: functional transfers for other match radii (share >= {min_share})"
+        ),
+        header: vec!["radius (mm)".into(), "with warps".into(), "naive".into()],
+        rows,
+    }
+}
+
+fn quantile(values: &mut [f64], q: f64) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let index = ((values.len() - 1) as f64 * q).round() as usize;
+    Some(values[index])
+}
+
+fn millimetres(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{:.1}", v * 1e3))
+}
+
+/// Per-stage errors against the ground truth and the work per transfer, per category.
+pub fn stages(evaluation: &Evaluation) -> Table {
+    let rows = columns(evaluation)
+        .into_iter()
+        .map(|(name, category)| {
+            let transfers: Vec<&Transfer> = evaluation.of(category.as_deref()).collect();
+            let mut align: Vec<f64> = transfers.iter().filter_map(|t| t.align_error).collect();
+            let mut warp: Vec<f64> =
+                transfers.iter().flat_map(|t| t.warp_errors.iter().copied()).collect();
+            let mut variants: Vec<f64> =
+                transfers.iter().map(|t| t.variant_seconds.len() as f64).collect();
+            let seconds: Vec<f64> =
+                transfers.iter().flat_map(|t| t.variant_seconds.iter().copied()).collect();
+            let mean_seconds = if seconds.is_empty() {
+                "-".into()
+            } else {
+                format!("{:.2}", seconds.iter().sum::<f64>() / seconds.len() as f64)
+            };
+            vec![
+                name,
+                millimetres(quantile(&mut align, 0.5)),
+                millimetres(quantile(&mut align, 0.9)),
+                millimetres(quantile(&mut warp, 0.5)),
+                millimetres(quantile(&mut warp, 0.9)),
+                format!(
+                    "{:.0}-{:.0}",
+                    variants.iter().copied().fold(f64::INFINITY, f64::min).min(1e9),
+                    quantile(&mut variants, 1.0).unwrap_or(0.0)
+                ),
+                mean_seconds,
+            ]
+        })
+        .collect();
+    Table {
+        name: "stages",
+        title: "Per stage: alignment and warp errors against the ground truth (mm), replanned \
+                variants per transfer, candidate time per variant (s, one core)"
+            .into(),
+        header: [
+            "category",
+            "align median",
+            "align p90",
+            "warp median",
+            "warp p90",
+            "variants",
+            "s per variant",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
+}
+
+/// Every transfer by each method with its outcome and, where it failed, why.
+pub fn transfers(evaluation: &Evaluation) -> Table {
+    let mut rows = Vec::new();
+    for t in &evaluation.transfers {
+        for (method, outcome) in [("warped", &t.warped), ("naive", &t.naive)] {
+            let Some(o) = outcome else { continue };
+            rows.push(vec![
+                t.category.clone(),
+                format!("{}/{}", t.source_object, t.source_grasp),
+                t.target_object.clone(),
+                method.to_string(),
+                if o.functional { "yes" } else { "no" }.to_string(),
+                o.stage.clone().unwrap_or_else(|| "-".into()),
+                o.share.map_or("-".into(), |s| format!("{s:.2}")),
+                o.epsilon_ratio.map_or("-".into(), |r| format!("{r:.2}")),
+                o.failure.clone().unwrap_or_default(),
+            ]);
+        }
+    }
+    Table {
+        name: "transfers",
+        title: "Every transfer: outcome, producing phase, judge share, epsilon ratio, failure"
+            .into(),
+        header: [
+            "category",
+            "source",
+            "target",
+            "method",
+            "success",
+            "phase",
+            "share",
+            "eps ratio",
+            "failure",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
+}
+
+impl Table {
+    /// The table as GitHub Markdown, with its caption in bold above.
+    pub fn markdown(&self) -> String {
+        let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
+        let mut out = format!("**{}**\n\n", self.title);
+        out += &line(&self.header);
+        out += &line(&vec!["---".to_string(); self.header.len()]);
+        for row in &self.rows {
+            out += &line(row);
+        }
+        out
+    }
+
+    /// The table as CSV (RFC 4180 quoting where a cell needs it).
+    pub fn csv(&self) -> String {
+        let quote = |cell: &String| {
+            if cell.contains([',', '"', '\n']) {
+                format!("\"{}\"", cell.replace('"', "\"\""))
+            } else {
+                cell.clone()
+            }
+        };
+        let line = |cells: &[String]| cells.iter().map(quote).collect::<Vec<_>>().join(",") + "\n";
+        std::iter::once(&self.header).chain(&self.rows).map(|r| line(r)).collect()
+    }
+}

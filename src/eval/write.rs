@@ -1,0 +1,123 @@
+//! `report.md` and the CSV tables of an evaluation, with the paper's figures beside ours.
+
+use std::path::{Path, PathBuf};
+
+use super::report::Evaluation;
+use super::tables::{Table, sensitivity, stages, table_one, table_three, table_two, transfers};
+use crate::error::{Error, Result};
+use crate::io::write_atomically;
+
+/// The judge radii of the sensitivity table (m).
+pub const SENSITIVITY_RADII: [f64; 4] = [0.010, 0.015, 0.020, 0.025];
+
+/// The paper's four categories, whose figures the report compares against.
+const PAPER_CATEGORIES: [&str; 4] = ["spray_bottle", "joystick", "shovel_handle", "drill"];
+
+const PAPER: &str = "\
+The paper's figures (Sec. IV, DLR/HIT hand II, real scanned objects, functionality judged by \
+visual inspection):
+
+- 30 of 32 transfers stable (FC), 28 of 32 stable and functional with warps (87.5 %); 17 of 32 \
+  with the naive method (53 %).
+- Table I (functional grasps by producing phase): feasibility 3/28, sampling 18/28, \
+  realignment 7/28.
+- Table II (mean epsilon ratio, transferred over source): spray bottles 26.43, joysticks 4.38, \
+  shovels 2.04, drills 6.88; average 7.38.
+- Table III (with warps / naive): spray bottles 3/4 / 2/4, joysticks 4/4 / 2/4, shovels \
+  11/12 / 6/12, drills 10/12 / 7/12.
+- 12.63 min of replanning per contact variant.
+
+What differs here: the objects are procedural instances of the default dataset (3 to 5 per \
+category, 9 targets instead of the paper's 11) whose ground-truth correspondence lets an \
+automatic judge replace visual inspection; the hand is our DLR/HIT II model from its published \
+kinematics with capsule and box collision shapes; the source grasps come from recipes through \
+`warpgrasp author` rather than from a human demonstrator.
+";
+
+/// Writes `report.md` and one CSV per table into `dir` (created if missing); returns the files.
+pub fn write_report(evaluation: &Evaluation, manifest: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
+    let tables = [
+        table_one(evaluation),
+        table_two(evaluation),
+        table_three(evaluation),
+        sensitivity(evaluation, &SENSITIVITY_RADII),
+        stages(evaluation),
+        transfers(evaluation),
+    ];
+    let mut written = Vec::new();
+    for table in &tables {
+        let path = dir.join(format!("{}.csv", table.name));
+        write_atomically(&path, table.csv().as_bytes())?;
+        written.push(path);
+    }
+    let path = dir.join("report.md");
+    write_atomically(&path, markdown(evaluation, manifest, &tables).as_bytes())?;
+    written.push(path);
+    Ok(written)
+}
+
+/// Success counts (warped, naive, transfers) over the transfers of `categories` (all if empty).
+pub fn success(evaluation: &Evaluation, categories: &[&str]) -> (usize, usize, usize) {
+    let chosen: Vec<_> = evaluation
+        .transfers
+        .iter()
+        .filter(|t| categories.is_empty() || categories.contains(&t.category.as_str()))
+        .collect();
+    let count =
+        |pick: fn(&super::report::Transfer) -> bool| chosen.iter().filter(|t| pick(t)).count();
+    (
+        count(|t| t.warped.as_ref().is_some_and(|o| o.functional)),
+        count(|t| t.naive.as_ref().is_some_and(|o| o.functional)),
+        chosen.len(),
+    )
+}
+
+fn percent(k: usize, n: usize) -> String {
+    if n == 0 { "-".into() } else { format!("{:.1} %", 100.0 * k as f64 / n as f64) }
+}
+
+fn markdown(evaluation: &Evaluation, manifest: &Path, tables: &[Table]) -> String {
+    let (w, n, total) = success(evaluation, &[]);
+    let (pw, pn, ptotal) = success(evaluation, &PAPER_CATEGORIES);
+    let judge = &evaluation.judge;
+    let mut out = format!(
+        "# warpgrasp evaluation\n\n\
+         Manifest `{}`, {} candidate rows, {} transfers; warpgrasp {}.\n\n\
+         Judge: a transferred grasp is functional when its contacts on the same hand links lie \
+         within {:.0} mm (canonical frame) of the source grasp's contacts for at least {:.0} % \
+         of the source contact weight, and every key contact (e.g. index fingertip on the \
+         trigger) lies on its part. Success = the selected grasp is collision-free, force \
+         closure and functional.\n\n\
+         ## Summary\n\n\
+         - All categories: **{w}/{total} ({}) with warps**, {n}/{total} ({}) naive.\n\
+         - The paper's four categories: **{pw}/{ptotal} ({}) with warps**, {pn}/{ptotal} ({}) \
+           naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\n",
+        manifest.display(),
+        evaluation.rows,
+        total,
+        env!("CARGO_PKG_VERSION"),
+        judge.radius * 1e3,
+        judge.min_share * 100.0,
+        percent(w, total),
+        percent(n, total),
+        percent(pw, ptotal),
+        percent(pn, ptotal),
+    );
+    for table in tables {
+        if table.name == "transfers" {
+            continue;
+        }
+        out += &table.markdown();
+        out += "\n";
+    }
+    out += "## Failures\n\n";
+    let failures = transfers(evaluation);
+    let mut failed = failures.clone();
+    failed.rows.retain(|r| r[4] == "no");
+    failed.title = "Transfers that did not succeed, and why".into();
+    out += &failed.markdown();
+    out += "\nEvery transfer is in `transfers.csv`.\n\n## The paper\n\n";
+    out += PAPER;
+    out
+}

@@ -1,0 +1,180 @@
+//! Reading a database back: the columns the evaluation needs, from one part file or a whole
+//! output folder.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float64Type, Int32Type, UInt32Type};
+use arrow_array::{Array, RecordBatch};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+
+/// One stored candidate row, reduced to its ids, outcome and ground-truth columns.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StoredRow {
+    /// The category.
+    pub category: String,
+    /// The source object's name.
+    pub source_object: String,
+    /// The source grasp's name.
+    pub source_grasp: String,
+    /// The target object's name.
+    pub target_object: String,
+    /// `warped` or `naive`.
+    pub method: String,
+    /// The contact variant.
+    pub variant: u32,
+    /// `feasibility`, `sampling` or `realignment`.
+    pub stage: String,
+    /// The candidate's status (`ok`, `not_fc`, ...).
+    pub status: String,
+    /// Why, where the status is not ok.
+    pub message: Option<String>,
+    /// Whether it won its (grasp, target, method).
+    pub selected: bool,
+    /// Epsilon quality.
+    pub epsilon: Option<f64>,
+    /// The source grasp's epsilon.
+    pub source_epsilon: Option<f64>,
+    /// The judge's verdict.
+    pub functional: Option<bool>,
+    /// Whether the key contacts lie on their parts.
+    pub keys_ok: Option<bool>,
+    /// Per source contact, the canonical distance to the nearest same-link contact (m).
+    pub judge_errors: Vec<Option<f64>>,
+    /// The source contacts' weights.
+    pub judge_weights: Vec<f64>,
+    /// The alignment's mean ground-truth error (m).
+    pub align_error: Option<f64>,
+    /// The variant's mean warp error (m).
+    pub warp_error: Option<f64>,
+    /// Time spent on the candidate (microseconds).
+    pub time_us: u32,
+}
+
+/// The part files of `path`: the file itself, or every `part-*.parquet` in the folder, sorted.
+pub fn part_files(path: &Path) -> Result<Vec<PathBuf>> {
+    if path.is_file() {
+        return Ok(vec![path.into()]);
+    }
+    let entries =
+        std::fs::read_dir(path).map_err(|source| Error::Io { path: path.into(), source })?;
+    let mut parts: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.file_name().unwrap_or_default().to_string_lossy();
+            name.starts_with("part-") && name.ends_with(".parquet")
+        })
+        .collect();
+    parts.sort();
+    if parts.is_empty() {
+        return Err(Error::InvalidFile {
+            path: path.into(),
+            kind: "database",
+            detail: "the folder holds no part-*.parquet file; run `warpgrasp generate` into it"
+                .into(),
+        });
+    }
+    Ok(parts)
+}
+
+/// Reads every row of a database (a part file or an output folder).
+pub fn read_rows(path: impl AsRef<Path>) -> Result<Vec<StoredRow>> {
+    let mut rows = Vec::new();
+    for file in part_files(path.as_ref())? {
+        let bad =
+            |detail: String| Error::InvalidFile { path: file.clone(), kind: "database", detail };
+        let handle =
+            File::open(&file).map_err(|source| Error::Io { path: file.clone(), source })?;
+        let reader = ParquetRecordBatchReaderBuilder::try_new(handle)
+            .and_then(|b| b.build())
+            .map_err(|e| bad(e.to_string()))?;
+        for batch in reader {
+            let batch = batch.map_err(|e| bad(e.to_string()))?;
+            read_batch(&batch, &mut rows).map_err(bad)?;
+        }
+    }
+    Ok(rows)
+}
+
+fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Result<(), String> {
+    let column = |name: &str| {
+        batch.column_by_name(name).ok_or_else(|| {
+            format!("no column {name:?}: written by an older warpgrasp? regenerate the database")
+        })
+    };
+    let text = |name: &str| -> std::result::Result<Vec<Option<String>>, String> {
+        let c = column(name)?;
+        Ok(match c.data_type() {
+            arrow_schema::DataType::Dictionary(..) => {
+                let d = c.as_dictionary::<Int32Type>();
+                let values = d.values().as_string::<i32>();
+                d.keys().iter().map(|k| k.map(|k| values.value(k as usize).to_string())).collect()
+            }
+            _ => c.as_string::<i32>().iter().map(|v| v.map(str::to_string)).collect(),
+        })
+    };
+    let float = |name: &str| -> std::result::Result<Vec<Option<f64>>, String> {
+        Ok(column(name)?.as_primitive::<Float64Type>().iter().collect())
+    };
+    let boolean = |name: &str| -> std::result::Result<Vec<Option<bool>>, String> {
+        Ok(column(name)?.as_boolean().iter().collect())
+    };
+    let uint = |name: &str| -> std::result::Result<Vec<u32>, String> {
+        Ok(column(name)?.as_primitive::<UInt32Type>().iter().map(|v| v.unwrap_or(0)).collect())
+    };
+    let floats = |name: &str| -> std::result::Result<Vec<Vec<Option<f64>>>, String> {
+        let list = column(name)?.as_list::<i32>();
+        Ok((0..list.len())
+            .map(|i| list.value(i).as_primitive::<Float64Type>().iter().collect())
+            .collect())
+    };
+    let [category, source_object, source_grasp, target_object, method, stage, status, message] = [
+        "category",
+        "source_object",
+        "source_grasp",
+        "target_object",
+        "method",
+        "stage",
+        "status",
+        "message",
+    ]
+    .map(text);
+    let (variant, time_us) = (uint("variant")?, uint("time_us")?);
+    let (selected, functional, keys_ok) =
+        (boolean("selected")?, boolean("functional")?, boolean("keys_ok")?);
+    let (epsilon, source_epsilon) = (float("epsilon")?, float("source_epsilon")?);
+    let (align_error, warp_error) = (float("align_error")?, float("warp_error")?);
+    let (errors, weights) = (floats("judge_errors")?, floats("judge_weights")?);
+    let (category, source_object, source_grasp, target_object) =
+        (category?, source_object?, source_grasp?, target_object?);
+    let (method, stage, status, message) = (method?, stage?, status?, message?);
+    for i in 0..batch.num_rows() {
+        let owned = |v: &[Option<String>]| v[i].clone().unwrap_or_default();
+        rows.push(StoredRow {
+            category: owned(&category),
+            source_object: owned(&source_object),
+            source_grasp: owned(&source_grasp),
+            target_object: owned(&target_object),
+            method: owned(&method),
+            variant: variant[i],
+            stage: owned(&stage),
+            status: owned(&status),
+            message: message[i].clone(),
+            selected: selected[i].unwrap_or(false),
+            epsilon: epsilon[i],
+            source_epsilon: source_epsilon[i],
+            functional: functional[i],
+            keys_ok: keys_ok[i],
+            judge_errors: errors[i].clone(),
+            judge_weights: weights[i].iter().map(|w| w.unwrap_or(0.0)).collect(),
+            align_error: align_error[i],
+            warp_error: warp_error[i],
+            time_us: time_us[i],
+        });
+    }
+    Ok(())
+}
