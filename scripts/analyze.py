@@ -2,8 +2,9 @@
 """Summarise a warpgrasp database (the output folder of `warpgrasp generate`) with pandas.
 
 Prints, per category and method (warped, naive): transfers (source grasp x target), transfers
-with a valid (collision-free, force-closure) selected grasp, the phase that produced it, and the
-candidates' FC rate; saves plots (PNG) of success per category and stage and of epsilon.
+with a valid (collision-free, force-closure) selected grasp, of them those the functional judge
+accepts (where the objects carry ground truth), the phase that produced the selected grasp, and
+the candidates' FC rate; saves plots (PNG) of success per category and stage and of epsilon.
 
 Usage: python3 scripts/analyze.py DB_FOLDER [--plots PLOT_FOLDER]
 Needs pandas, pyarrow and matplotlib (scripts/setup.sh installs them into target/pyenv).
@@ -30,15 +31,20 @@ def transfer_table(df: pd.DataFrame) -> pd.DataFrame:
     units = df.groupby(keys, observed=True)
     per_unit = pd.DataFrame({
         "success": units.apply(lambda u: bool((u.selected & (u.status == "ok")).any()), include_groups=False),
+        "functional": units.apply(
+            lambda u: bool((u.selected & (u.status == "ok") & (u.functional == True)).any()),  # noqa: E712
+            include_groups=False,
+        ),
         "stage": units.apply(
             lambda u: u.loc[u.selected, "stage"].astype(str).iloc[0] if u.selected.any() else "none",
             include_groups=False,
         ),
     }).reset_index()
     table = per_unit.groupby(["category", "method"], observed=True).agg(
-        transfers=("success", "size"), successes=("success", "sum")
+        transfers=("success", "size"), successes=("success", "sum"), functional=("functional", "sum")
     )
     table["success_rate"] = table.successes / table.transfers
+    table["functional_rate"] = table.functional / table.transfers
     stages = per_unit[per_unit.success].pivot_table(
         index=["category", "method"], columns="stage", values="success", aggfunc="size", fill_value=0,
         observed=True,
@@ -68,6 +74,17 @@ def plots(df: pd.DataFrame, table: pd.DataFrame, out: Path) -> list[Path]:
     fig.savefig(path, dpi=100)
     written.append(path)
     plt.close(fig)
+    if table.functional.sum() > 0:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        table.functional_rate.unstack("method").plot.bar(ax=ax)
+        ax.set_ylabel("stable and functional transfers (share)")
+        ax.set_ylim(0, 1)
+        ax.set_title("Functional success per category: warped contacts vs the naive method")
+        fig.tight_layout()
+        path = out / "functional_by_category.png"
+        fig.savefig(path, dpi=100)
+        written.append(path)
+        plt.close(fig)
     fig, ax = plt.subplots(figsize=(7, 4))
     for method, group in df[df.status == "ok"].groupby("method", observed=True):
         group.epsilon.dropna().plot.hist(bins=30, alpha=0.5, ax=ax, label=str(method))

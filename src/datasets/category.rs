@@ -1,7 +1,7 @@
 //! What a category is: named parts, a template shape as one signed distance per part, parameter
 //! ranges, and the deformation that turns the template into an instance.
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Rotation3, Vector3};
 use serde::Serialize;
 
 use crate::geometry::Aabb;
@@ -45,6 +45,43 @@ pub struct Category {
     pub deform: fn(&[f64], Point3<f64>) -> Point3<f64>,
     /// The documented range of an instance's largest extent (m).
     pub size: (f64, f64),
+    /// The template's rotational symmetry about its canonical z axis: grasps that differ by
+    /// such a turn are the same grasp, and an alignment cannot tell them apart.
+    pub symmetry: Symmetry,
+}
+
+/// Rotations about the canonical z axis (through the origin) that map a template onto itself,
+/// as far as its shape goes (parts included).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Symmetry {
+    /// None.
+    None,
+    /// A half turn (e.g. a shovel handle's D-grip, a hammer's head).
+    HalfTurn,
+    /// Any turn: a body of revolution (e.g. a bottle).
+    Revolution,
+}
+
+impl Symmetry {
+    /// Steps of the turns tried for a body of revolution (5 degrees).
+    const REVOLUTION_STEPS: usize = 72;
+
+    /// The rotations of the group, the identity first (a body of revolution in 5 degree steps).
+    pub fn rotations(self) -> Vec<Rotation3<f64>> {
+        let turns = match self {
+            Symmetry::None => 1,
+            Symmetry::HalfTurn => 2,
+            Symmetry::Revolution => Self::REVOLUTION_STEPS,
+        };
+        (0..turns)
+            .map(|k| {
+                Rotation3::from_axis_angle(
+                    &Vector3::z_axis(),
+                    std::f64::consts::TAU * k as f64 / turns as f64,
+                )
+            })
+            .collect()
+    }
 }
 
 impl Category {

@@ -19,7 +19,7 @@ mod surface_nets;
 mod template;
 
 pub use categories::CATEGORIES;
-pub use category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+pub use category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 pub use correspond::{GroundTruth, SurfacePoint};
 pub use instance::{Instance, InstanceInfo, generate_instance};
 pub use manifest::{DatasetManifest, DatasetSet};

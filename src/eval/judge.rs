@@ -6,9 +6,11 @@
 //! canonical distance between them. The grasp is functional when the contacts matched within
 //! `radius` carry at least `min_share` of the reference weight, and every key contact (a link
 //! that must touch a given part, such as the index fingertip on a drill's trigger) touches that
-//! part.
+//! part. For a category with a rotational symmetry (a bottle, a shovel handle's half turn) the
+//! judged grasp is compared under each turn of the symmetry and the best verdict stands: grasps
+//! that differ by such a turn are the same grasp.
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Rotation3};
 use serde::Serialize;
 
 /// The judge's thresholds.
@@ -61,6 +63,9 @@ pub struct Judgement {
     pub keys_ok: bool,
     /// The verdict: `share >= min_share` and `keys_ok`.
     pub functional: bool,
+    /// The turn about the canonical z axis (rad) of the symmetry under which the grasp was
+    /// compared; 0 without symmetry.
+    pub turn: f64,
 }
 
 /// The share of the reference `weights` whose contact's error (`errors`, same order) is at most
@@ -100,7 +105,41 @@ pub fn judge(
     let weights: Vec<f64> = reference.iter().map(|r| r.weight).collect();
     let share = matched_share(&weights, &errors, config.radius);
     let keys_ok = keys.iter().all(|k| judged.iter().any(|c| c.link == k.link && c.part == k.part));
-    Judgement { errors, share, keys_ok, functional: keys_ok && share >= config.min_share }
+    Judgement {
+        errors,
+        share,
+        keys_ok,
+        functional: keys_ok && share >= config.min_share,
+        turn: 0.0,
+    }
+}
+
+/// [`judge`] under each of `symmetries` (rotations of the canonical frame about z, as
+/// `datasets::Symmetry::rotations` gives them) applied to the judged contacts; the best verdict
+/// (functional first, then the largest share, then the smallest total error) wins.
+pub fn judge_up_to(
+    reference: &[CanonicalContact],
+    keys: &[KeyContact],
+    judged: &[CanonicalContact],
+    config: &JudgeConfig,
+    symmetries: &[Rotation3<f64>],
+) -> Judgement {
+    let total_error = |j: &Judgement| j.errors.iter().map(|e| e.unwrap_or(1.0)).sum::<f64>();
+    let mut best = judge(reference, keys, judged, config);
+    for rotation in symmetries {
+        let turned: Vec<CanonicalContact> = judged
+            .iter()
+            .map(|c| CanonicalContact { canonical: rotation * c.canonical, ..c.clone() })
+            .collect();
+        let verdict =
+            Judgement { turn: rotation.angle(), ..judge(reference, keys, &turned, config) };
+        let better = (verdict.functional, verdict.share, -total_error(&verdict))
+            > (best.functional, best.share, -total_error(&best));
+        if better {
+            best = verdict;
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -124,6 +163,21 @@ mod tests {
         // With the radius below 1 cm nothing matches.
         let strict = JudgeConfig { radius: 0.005, ..Default::default() };
         assert!(!judge(&reference, &[], &judged, &strict).functional);
+    }
+
+    #[test]
+    fn a_symmetric_turn_of_the_grasp_is_the_same_grasp() {
+        let reference = [contact("a", 0.05, 0, 1.0), contact("b", 0.04, 0, 1.0)];
+        // The same contacts turned half way round the z axis.
+        let turned = [contact("a", -0.05, 0, 1.0), contact("b", -0.04, 0, 1.0)];
+        let config = JudgeConfig::default();
+        assert!(!judge(&reference, &[], &turned, &config).functional);
+        let half =
+            [Rotation3::identity(), Rotation3::from_euler_angles(0.0, 0.0, std::f64::consts::PI)];
+        let j = judge_up_to(&reference, &[], &turned, &config, &half);
+        assert!(j.functional && j.share == 1.0, "{j:?}");
+        assert!((j.turn - std::f64::consts::PI).abs() < 1e-9);
+        assert!(j.errors.iter().all(|e| e.unwrap() < 1e-12));
     }
 
     #[test]

@@ -13,7 +13,9 @@ mod tables;
 mod write;
 
 pub use author::{AuthorConfig, Authored, RecipeTargets, author_grasp, recipe_targets};
-pub use judge::{CanonicalContact, JudgeConfig, Judgement, KeyContact, judge, matched_share};
+pub use judge::{
+    CanonicalContact, JudgeConfig, Judgement, KeyContact, judge, judge_up_to, matched_share,
+};
 pub use map::{canonical_contacts, canonical_source_contacts};
 pub use recipe::{Recipe, RecipeContact, load_recipe};
 pub use report::{Evaluation, Outcome, Transfer, evaluate};

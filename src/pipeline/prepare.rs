@@ -4,7 +4,7 @@
 
 use std::sync::OnceLock;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Rotation3};
 
 use crate::align::{AlignConfig, Alignment, align};
 use crate::datasets::GroundTruth;
@@ -39,6 +39,8 @@ pub(crate) struct PreparedGrasp {
     pub(crate) reference: Option<Vec<CanonicalContact>>,
     /// The grasp's key contacts.
     pub(crate) keys: Vec<KeyContact>,
+    /// The source category's symmetry, for the judge (the identity alone without one).
+    pub(crate) symmetries: Vec<Rotation3<f64>>,
 }
 
 type Slot<T> = OnceLock<Result<T, String>>;
@@ -154,7 +156,15 @@ impl<'a> Caches<'a> {
                     .as_ref()
                     .filter(|_| category.is_some())
                     .map(|truth| canonical_source_contacts(truth, &contacts));
-                Ok(PreparedGrasp { pose: grasp.pose, q, contacts, epsilon, reference, keys })
+                Ok(PreparedGrasp {
+                    pose: grasp.pose,
+                    q,
+                    contacts,
+                    epsilon,
+                    reference,
+                    keys,
+                    symmetries: category.map_or_else(Vec::new, |c| c.symmetry.rotations()),
+                })
             })
             .as_ref()
             .map_err(Clone::clone)

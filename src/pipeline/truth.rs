@@ -2,10 +2,11 @@
 //! the functional judge's verdict on every candidate, and the alignment's and warp's errors
 //! against the true correspondence.
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point3, Rotation3};
 
 use super::prepare::{Prepared, PreparedGrasp};
-use crate::eval::{JudgeConfig, canonical_contacts, judge};
+use crate::datasets::GroundTruth;
+use crate::eval::{JudgeConfig, canonical_contacts, judge_up_to};
 use crate::hand::Hand;
 use crate::output::Truth;
 use crate::replan::Candidate;
@@ -28,7 +29,8 @@ pub(crate) fn judge_candidate(
         return Truth::default();
     }
     let contacts = canonical_contacts(hand, truth, &candidate.contacts);
-    let verdict = judge(reference, &grasp.keys, &contacts, &JudgeConfig::default());
+    let verdict =
+        judge_up_to(reference, &grasp.keys, &contacts, &JudgeConfig::default(), &grasp.symmetries);
     Truth {
         functional: Some(verdict.functional),
         judge_share: Some(verdict.share),
@@ -40,29 +42,29 @@ pub(crate) fn judge_candidate(
 }
 
 /// The mean distance (m) between aligned source surflets and their true correspondents on the
-/// target, over an even subsample of the source cloud.
+/// target, over an even subsample of the source cloud; for a symmetric category, the smallest
+/// over the symmetry's turns (the alignment cannot tell them apart).
 pub(crate) fn alignment_error(
     source: &Prepared,
     target: &Prepared,
+    grasp: &PreparedGrasp,
     transform: &Isometry3<f64>,
 ) -> Option<f64> {
     let (s, t) = (source.truth.as_ref()?, target.truth.as_ref()?);
     let surflets = source.cloud.surflets();
     let step = (surflets.len() / ALIGNMENT_SAMPLES).max(1);
-    let errors: Vec<f64> = surflets
-        .iter()
-        .step_by(step)
-        .filter_map(|surflet| {
-            let (part, canonical) = s.canonical_near(&surflet.point);
-            let truth = t.locate(part, &canonical)?;
-            Some((transform * surflet.point - truth.point).norm())
-        })
-        .collect();
-    mean(&errors)
+    let points: Vec<Point3<f64>> = surflets.iter().step_by(step).map(|s| s.point).collect();
+    least_over_turns(grasp, |turn| {
+        let errors: Vec<f64> = points
+            .iter()
+            .filter_map(|p| Some((transform * p - true_point(s, t, p, turn)?).norm()))
+            .collect();
+        mean(&errors)
+    })
 }
 
 /// The mean distance (m) between a variant's warped contacts and the true correspondents of
-/// their source contacts.
+/// their source contacts (the smallest over the category's symmetry turns).
 pub(crate) fn warp_error(
     source: &Prepared,
     target: &Prepared,
@@ -71,18 +73,39 @@ pub(crate) fn warp_error(
     variant: &Variant,
 ) -> Option<f64> {
     let (s, t) = (source.truth.as_ref()?, target.truth.as_ref()?);
-    let errors: Vec<f64> = warp
-        .contacts
-        .iter()
-        .zip(&variant.choices)
-        .filter_map(|(warped, &choice)| {
-            let source_contact = grasp.contacts.get(warped.source_index)?;
-            let (part, canonical) = s.canonical_near(&source_contact.point);
-            let truth = t.locate(part, &canonical)?;
-            Some((warped.alternatives.get(choice)?.point - truth.point).norm())
-        })
-        .collect();
-    mean(&errors)
+    least_over_turns(grasp, |turn| {
+        let errors: Vec<f64> = warp
+            .contacts
+            .iter()
+            .zip(&variant.choices)
+            .filter_map(|(warped, &choice)| {
+                let source_contact = grasp.contacts.get(warped.source_index)?;
+                let truth = true_point(s, t, &source_contact.point, turn)?;
+                Some((warped.alternatives.get(choice)?.point - truth).norm())
+            })
+            .collect();
+        mean(&errors)
+    })
+}
+
+/// The target point corresponding to the source point `p` under the symmetry turn `turn`.
+fn true_point(
+    source: &GroundTruth,
+    target: &GroundTruth,
+    p: &Point3<f64>,
+    turn: &Rotation3<f64>,
+) -> Option<Point3<f64>> {
+    let (part, canonical) = source.canonical_near(p);
+    Some(target.locate(part, &(turn * canonical))?.point)
+}
+
+fn least_over_turns(
+    grasp: &PreparedGrasp,
+    error: impl Fn(&Rotation3<f64>) -> Option<f64>,
+) -> Option<f64> {
+    let identity = [Rotation3::identity()];
+    let turns = if grasp.symmetries.is_empty() { &identity[..] } else { &grasp.symmetries };
+    turns.iter().filter_map(error).min_by(f64::total_cmp)
 }
 
 fn mean(values: &[f64]) -> Option<f64> {

@@ -74,7 +74,7 @@ pub(crate) fn run_unit(
         frame: WrenchFrame::of(&target.mesh.mass_properties()),
     };
     let start: Isometry3<f64> = alignment.transform * grasp.pose;
-    let align_error = alignment_error(source, target, &alignment.transform);
+    let align_error = alignment_error(source, target, grasp, &alignment.transform);
     let link_names = |c: &Candidate| {
         c.contacts.iter().map(|k| hand.model.links[k.link].clone()).collect::<Vec<_>>()
     };

@@ -1,6 +1,6 @@
 //! Bottles, about 0.25 m tall: a body, a neck and a cap.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{local_scale, radial};
 use super::super::sdf::{round_cone, rounded_cylinder};
 use super::{global, p3, stretch_segment, unit};
@@ -70,4 +70,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.0025,
     deform,
     size: (0.16, 0.3),
+    symmetry: Symmetry::Revolution,
 };

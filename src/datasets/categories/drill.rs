@@ -1,7 +1,7 @@
 //! Power drills, about 0.25 m tall: a motor housing, a pistol grip, a trigger in front of the
 //! grip under the housing, a battery pack under the grip and a chuck at the front.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{hinge, local_offset, local_scale, radial};
 use super::super::sdf::{capsule, round_cone, rounded_box};
 use super::{global, p3, stretch_segment, unit};
@@ -80,4 +80,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.0024,
     deform,
     size: (0.2, 0.36),
+    symmetry: Symmetry::None,
 };

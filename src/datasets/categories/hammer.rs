@@ -1,6 +1,6 @@
 //! Hammers, about 0.3 m long: a handle and a head across its top.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{local_scale, radial};
 use super::super::sdf::{capsule, rounded_box};
 use super::{global, p3, stretch_segment, unit};
@@ -57,4 +57,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.002,
     deform,
     size: (0.19, 0.41),
+    symmetry: Symmetry::HalfTurn,
 };

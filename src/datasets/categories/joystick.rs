@@ -1,7 +1,7 @@
 //! Joysticks, about 0.2 m tall: a rectangular base, a stick set towards its back, a knob and a
 //! button on the front of the knob's top.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{hinge, local_offset, local_scale, radial};
 use super::super::sdf::{capsule, round_cone, rounded_box, rounded_cylinder};
 use super::{global, p3, stretch_segment, unit};
@@ -60,4 +60,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.002,
     deform,
     size: (0.15, 0.25),
+    symmetry: Symmetry::None,
 };

@@ -1,6 +1,6 @@
 //! Mugs, about 0.1 m tall: an open cylindrical body with a cavity and a ring handle on one side.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{local_offset, local_scale, radial};
 use super::super::sdf::{rounded_cylinder, subtract, torus};
 use super::{global, p3, stretch_segment, unit};
@@ -69,4 +69,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.0019,
     deform,
     size: (0.1, 0.16),
+    symmetry: Symmetry::None,
 };

@@ -1,7 +1,7 @@
 //! Shovel handles, about 0.45 m long: a shaft, a D-grip ring whose inside is tight for a hand,
 //! and a crossbar grip across the top of the ring.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{local_scale, radial};
 use super::super::sdf::{capsule, torus};
 use super::{global, p3, stretch_segment, unit};
@@ -70,4 +70,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.0025,
     deform,
     size: (0.27, 0.55),
+    symmetry: Symmetry::HalfTurn,
 };

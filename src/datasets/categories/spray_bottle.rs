@@ -1,7 +1,7 @@
 //! Spray bottles, about 0.25 m tall: a body, a shoulder and neck, a nozzle head and a trigger in
 //! front below the head.
 
-use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange};
+use super::super::category::{Category, GLOBAL_PARAMETERS, ParameterRange, Symmetry};
 use super::super::deform::{local_scale, radial};
 use super::super::sdf::{capsule, round_cone, rounded_box, rounded_cylinder};
 use super::{global, p3, stretch_segment, unit};
@@ -68,4 +68,5 @@ pub(super) const CATEGORY: Category = Category {
     cell: 0.0026,
     deform,
     size: (0.18, 0.29),
+    symmetry: Symmetry::None,
 };
