@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use serde::Serialize;
 use warpgrasp::eval::{JudgeConfig, evaluate, success, write_report};
 use warpgrasp::output::read_rows;
-use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
+use warpgrasp::pipeline::{EarlyStop, GenerateOptions, Shard, generate, load_manifest};
 
 use super::Output;
 
@@ -26,6 +26,10 @@ pub struct Args {
     /// Worker threads when generating (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Early termination of the warped method with the default bounds where the manifest sets
+    /// none (`[parameters.early_stop]`; see the README).
+    #[arg(long)]
+    early_stop: bool,
     /// Reuse the finished units of an interrupted evaluation run.
     #[arg(long)]
     resume: bool,
@@ -48,7 +52,10 @@ struct Report {
 
 /// Runs the evaluation and prints the headline figures.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
-    let manifest = load_manifest(&args.manifest)?;
+    let mut manifest = load_manifest(&args.manifest)?;
+    if args.early_stop && manifest.parameters.early_stop.is_none() {
+        manifest.parameters.early_stop = Some(EarlyStop::default());
+    }
     let db = match &args.db {
         Some(db) => db.clone(),
         None => {

@@ -8,7 +8,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use warpgrasp::pipeline::{GenerateOptions, Shard, UnitReport, all_units, generate, load_manifest};
+use warpgrasp::pipeline::{
+    EarlyStop, GenerateOptions, Shard, UnitReport, all_units, generate, load_manifest,
+};
 
 use super::Output;
 
@@ -26,6 +28,10 @@ pub struct Args {
     /// Do shard I of N (0-based), e.g. `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
     #[arg(long, default_value = "0/1")]
     shard: Shard,
+    /// Early termination of the warped method with the default bounds where the manifest sets
+    /// none (`[parameters.early_stop]`; see the README).
+    #[arg(long)]
+    early_stop: bool,
     /// Skip the units an interrupted run already finished.
     #[arg(long)]
     resume: bool,
@@ -36,7 +42,10 @@ pub struct Args {
 
 /// Runs the generator and prints the summary.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
-    let manifest = load_manifest(&args.manifest)?;
+    let mut manifest = load_manifest(&args.manifest)?;
+    if args.early_stop && manifest.parameters.early_stop.is_none() {
+        manifest.parameters.early_stop = Some(EarlyStop::default());
+    }
     let options = GenerateOptions {
         out: args.out.clone(),
         shard: args.shard,

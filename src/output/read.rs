@@ -29,6 +29,8 @@ pub struct StoredRow {
     pub variant: u32,
     /// `feasibility`, `sampling` or `realignment`.
     pub stage: String,
+    /// The index within the stage.
+    pub sample: u32,
     /// The candidate's status (`ok`, `not_fc`, ...).
     pub status: String,
     /// Why, where the status is not ok.
@@ -37,6 +39,8 @@ pub struct StoredRow {
     pub selected: bool,
     /// Epsilon quality.
     pub epsilon: Option<f64>,
+    /// f_g (eq. 9; naive: joint distance), null where nothing was scored.
+    pub f_g: Option<f64>,
     /// The source grasp's epsilon.
     pub source_epsilon: Option<f64>,
     /// The judge's verdict.
@@ -79,6 +83,18 @@ pub fn part_files(path: &Path) -> Result<Vec<PathBuf>> {
         });
     }
     Ok(parts)
+}
+
+/// The key-value metadata of a Parquet file (warpgrasp writes its version, the manifest hash,
+/// the seed, the shard and the parameters).
+pub fn read_metadata(path: &Path) -> Result<Vec<(String, String)>> {
+    let bad = |detail: String| Error::InvalidFile { path: path.into(), kind: "database", detail };
+    let handle = File::open(path).map_err(|source| Error::Io { path: path.into(), source })?;
+    let builder =
+        ParquetRecordBatchReaderBuilder::try_new(handle).map_err(|e| bad(e.to_string()))?;
+    let pairs =
+        builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
+    Ok(pairs.into_iter().map(|kv| (kv.key, kv.value.unwrap_or_default())).collect())
 }
 
 /// Reads every row of a database (a part file or an output folder).
@@ -143,7 +159,8 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
         "message",
     ]
     .map(text);
-    let (variant, time_us) = (uint("variant")?, uint("time_us")?);
+    let (variant, sample, time_us) = (uint("variant")?, uint("sample")?, uint("time_us")?);
+    let f_g = float("f_g")?;
     let (selected, functional, keys_ok) =
         (boolean("selected")?, boolean("functional")?, boolean("keys_ok")?);
     let (epsilon, source_epsilon) = (float("epsilon")?, float("source_epsilon")?);
@@ -162,10 +179,12 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
             method: owned(&method),
             variant: variant[i],
             stage: owned(&stage),
+            sample: sample[i],
             status: owned(&status),
             message: message[i].clone(),
             selected: selected[i].unwrap_or(false),
             epsilon: epsilon[i],
+            f_g: f_g[i],
             source_epsilon: source_epsilon[i],
             functional: functional[i],
             keys_ok: keys_ok[i],

@@ -68,9 +68,31 @@ pub struct Parameters {
     /// Also compute the wrench-hull volume of every force-closure candidate (the whole qhull
     /// hull: about doubles the run time). Default false (the volume column is null).
     pub volume: bool,
-    /// Early termination: stop a variant once a candidate is FC with f_g at most this.
-    /// Default: off.
-    pub stop_below_f_g: Option<f64>,
+    /// Early termination (`[parameters.early_stop]`, or `--early-stop` for the defaults).
+    /// Default: off, the exhaustive database.
+    pub early_stop: Option<EarlyStop>,
+}
+
+/// Early termination of the warped method (the naive baseline always runs in full).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EarlyStop {
+    /// Stop a variant at a valid candidate with f_g at most this. Default 0.1 (the median f_g
+    /// of the selected functional grasps of the default evaluation is 0.08).
+    pub f_g: f64,
+    /// Skip pose sampling and realignment of a variant whose optimised f_c exceeds this.
+    /// Default: none (on the default evaluation f_c does not separate functional from failed
+    /// variants).
+    pub f_c: Option<f64>,
+    /// Stop a (grasp, target) after this many variants reached a candidate within `f_g`; the
+    /// remaining variants become one `skipped` row each. Default 1.
+    pub after: usize,
+}
+
+impl Default for EarlyStop {
+    fn default() -> Self {
+        Self { f_g: 0.1, f_c: None, after: 1 }
+    }
 }
 
 impl Default for Parameters {
@@ -83,7 +105,7 @@ impl Default for Parameters {
             cone_edges: 8,
             naive: true,
             volume: false,
-            stop_below_f_g: None,
+            early_stop: None,
         }
     }
 }
@@ -204,6 +226,17 @@ pub fn load_manifest(path: impl AsRef<Path>) -> Result<GenerateManifest> {
     }
     if p.cone_edges < 3 {
         problems.push(format!("parameters.cone_edges = {} must be at least 3", p.cone_edges));
+    }
+    if let Some(e) = &p.early_stop {
+        if !(e.f_g.is_finite() && e.f_g >= 0.0) {
+            problems.push(format!("parameters.early_stop.f_g = {} must be at least 0", e.f_g));
+        }
+        if e.f_c.is_some_and(|f| !(f.is_finite() && f > 0.0)) {
+            problems.push("parameters.early_stop.f_c must be positive".into());
+        }
+        if e.after == 0 {
+            problems.push("parameters.early_stop.after must be at least 1".into());
+        }
     }
     if !problems.is_empty() {
         return Err(Error::InvalidFile {

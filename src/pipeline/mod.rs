@@ -10,6 +10,8 @@ mod truth;
 mod unit;
 mod units;
 
-pub use manifest::{GenerateManifest, Parameters, SourceObject, TargetObject, load_manifest};
+pub use manifest::{
+    EarlyStop, GenerateManifest, Parameters, SourceObject, TargetObject, load_manifest,
+};
 pub use run::{GenerateOptions, Summary, UnitReport, generate};
 pub use units::{Shard, Unit, all_units, stable_hash};

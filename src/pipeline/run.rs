@@ -18,7 +18,7 @@ use super::unit::run_unit;
 use super::units::{Shard, Unit, all_units};
 use crate::error::{Error, Result};
 use crate::hand::{HandShapes, load_hand_description};
-use crate::output::{CandidateRow, merge_candidate_files, write_candidates};
+use crate::output::{CandidateRow, merge_candidate_files, read_metadata, write_candidates};
 use crate::replan::Status;
 
 /// Settings of [`generate`].
@@ -165,7 +165,17 @@ pub fn generate(
         });
         pool.install(|| {
             units.par_iter().enumerate().for_each_with(sender, |sender, (index, unit)| {
-                let rows = if options.resume && checkpoint(unit).is_file() {
+                // A checkpoint counts only if written with this manifest and these parameters.
+                let reusable = |path: &Path| {
+                    path.is_file()
+                        && read_metadata(path).is_ok_and(|found| {
+                            ["manifest_hash", "parameters"].iter().all(|key| {
+                                let wanted = metadata.iter().find(|(k, _)| k == key);
+                                found.iter().find(|(k, _)| k == key) == wanted
+                            })
+                        })
+                };
+                let rows = if options.resume && reusable(&checkpoint(unit)) {
                     None
                 } else {
                     Some(run_unit(unit, manifest, &hand, &caches))

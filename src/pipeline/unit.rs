@@ -14,10 +14,10 @@ use crate::replan::{
     Candidate, ReplanConfig, Scene, Stage, Status, best_candidate, replan, replan_naive,
     variant_targets,
 };
-use crate::warp::{WarpConfig, warp_contacts};
+use crate::warp::{Variant, WarpConfig, warp_contacts};
 
-/// The replanner's settings for a unit's variant.
-fn replan_config(manifest: &GenerateManifest, seed: u64) -> ReplanConfig {
+/// The replanner's settings for a unit's variant; `early` applies the manifest's early stop.
+fn replan_config(manifest: &GenerateManifest, seed: u64, early: bool) -> ReplanConfig {
     let p = &manifest.parameters;
     ReplanConfig {
         pose_samples: p.pose_samples,
@@ -31,7 +31,8 @@ fn replan_config(manifest: &GenerateManifest, seed: u64) -> ReplanConfig {
                 QualityMeasures::Epsilon
             },
         },
-        stop_below_f_g: p.stop_below_f_g,
+        stop_below_f_g: p.early_stop.filter(|_| early).map(|e| e.f_g),
+        skip_above_f_c: p.early_stop.filter(|_| early).and_then(|e| e.f_c),
         seed,
         ..ReplanConfig::default()
     }
@@ -85,7 +86,7 @@ pub(crate) fn run_unit(
                 &scene,
                 &start,
                 &grasp.q,
-                &replan_config(manifest, unit.seed(manifest, 0)),
+                &replan_config(manifest, unit.seed(manifest, 0), false),
             );
             rows.extend(result.candidates.into_iter().map(|c| CandidateRow {
                 ids: row_ids(0),
@@ -115,38 +116,64 @@ pub(crate) fn run_unit(
             if variants.is_empty() {
                 return failed("warping gave no contact variant".into());
             }
-            let per_variant: Vec<Vec<CandidateRow>> = variants
-                .par_iter()
-                .map(|&(k, variant)| {
-                    let targets = variant_targets(hand, &warp, variant);
-                    let warp_error = warp_error(source, target, grasp, &warp, variant);
-                    let result = replan(
-                        &scene,
-                        &targets,
-                        &start,
-                        &replan_config(manifest, unit.seed(manifest, k)),
-                    );
-                    result
-                        .candidates
-                        .into_iter()
-                        .map(|c| CandidateRow {
-                            ids: row_ids(k as u32),
-                            contact_links: link_names(&c),
-                            message: None,
-                            selected: false,
-                            overlap: alignment.overlap,
-                            warp_distance: Some(variant.total_distance),
-                            source_epsilon: grasp.epsilon,
-                            truth: Truth {
-                                align_error,
-                                warp_error,
-                                ..judge_candidate(hand, target, grasp, &c)
-                            },
-                            candidate: c,
+            let replan_variant = |&(k, variant): &(usize, &Variant)| -> Vec<CandidateRow> {
+                let targets = variant_targets(hand, &warp, variant);
+                let warp_error = warp_error(source, target, grasp, &warp, variant);
+                let config = replan_config(manifest, unit.seed(manifest, k), true);
+                let result = replan(&scene, &targets, &start, &config);
+                result
+                    .candidates
+                    .into_iter()
+                    .map(|c| CandidateRow {
+                        ids: row_ids(k as u32),
+                        contact_links: link_names(&c),
+                        message: None,
+                        selected: false,
+                        overlap: alignment.overlap,
+                        warp_distance: Some(variant.total_distance),
+                        source_epsilon: grasp.epsilon,
+                        truth: Truth {
+                            align_error,
+                            warp_error,
+                            ..judge_candidate(hand, target, grasp, &c)
+                        },
+                        candidate: c,
+                    })
+                    .collect()
+            };
+            let per_variant: Vec<Vec<CandidateRow>> = match manifest.parameters.early_stop {
+                None => variants.par_iter().map(replan_variant).collect(),
+                // Best total D first, one after the other, until `after` variants got a
+                // candidate within f_g; the rest become one skipped row each.
+                Some(early) => {
+                    let mut reached = 0;
+                    variants
+                        .iter()
+                        .map(|v| {
+                            if reached >= early.after {
+                                let mut row = failure_row(
+                                    row_ids(v.0 as u32),
+                                    format!(
+                                        "early stop: {reached} variant(s) before this one reached \
+                                         f_g <= {}",
+                                        early.f_g
+                                    ),
+                                );
+                                row.candidate.status = Status::Skipped;
+                                row.overlap = alignment.overlap;
+                                row.warp_distance = Some(v.1.total_distance);
+                                return vec![row];
+                            }
+                            let rows = replan_variant(v);
+                            let good = |r: &CandidateRow| {
+                                r.candidate.status == Status::Ok && r.candidate.f_g <= early.f_g
+                            };
+                            reached += usize::from(rows.iter().any(good));
+                            rows
                         })
                         .collect()
-                })
-                .collect();
+                }
+            };
             rows.extend(per_variant.into_iter().flatten());
         }
     }
