@@ -17,6 +17,7 @@
 //! - [`output`]: the Parquet database of candidates.
 //! - [`pipeline`]: the category-wide generator (`warpgrasp generate`).
 //! - [`replan`]: grasp replanning (Sec. III, Algorithm 1) and the naive baseline.
+//! - [`validate`]: physics validation of grasps with rapier (six-direction shake test).
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
 //! - [`eval`]: the functional judge, source grasps authored from recipes, the paper's tables.
@@ -58,6 +59,7 @@ pub mod pipeline;
 pub mod quality;
 pub mod render;
 pub mod replan;
+pub mod validate;
 pub mod warp;
 
 pub use error::{Error, MeshError, Result};

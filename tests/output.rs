@@ -54,6 +54,7 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
         warp_distance: Some(2.5),
         source_epsilon: None,
         truth: Default::default(),
+        validation: None,
     }
 }
 

@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use serde::Serialize;
 use warpgrasp::eval::{JudgeConfig, evaluate, success, write_report};
 use warpgrasp::output::read_rows;
-use warpgrasp::pipeline::{EarlyStop, GenerateOptions, Shard, generate, load_manifest};
+use warpgrasp::pipeline::{
+    EarlyStop, GenerateOptions, Shard, ValidateMode, generate, load_manifest,
+};
 
 use super::Output;
 
@@ -30,6 +32,10 @@ pub struct Args {
     /// none (`[parameters.early_stop]`; see the README).
     #[arg(long)]
     early_stop: bool,
+    /// Which candidates to validate in the physics simulation: selected, fc or none
+    /// (default: the manifest's `validate`, else selected).
+    #[arg(long)]
+    validate: Option<ValidateMode>,
     /// Reuse the finished units of an interrupted evaluation run.
     #[arg(long)]
     resume: bool,
@@ -55,6 +61,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut manifest = load_manifest(&args.manifest)?;
     if args.early_stop && manifest.parameters.early_stop.is_none() {
         manifest.parameters.early_stop = Some(EarlyStop::default());
+    }
+    if let Some(mode) = args.validate {
+        manifest.parameters.validate = mode;
     }
     let db = match &args.db {
         Some(db) => db.clone(),

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use warpgrasp::pipeline::{
-    EarlyStop, GenerateOptions, Shard, UnitReport, all_units, generate, load_manifest,
+    EarlyStop, GenerateOptions, Shard, UnitReport, ValidateMode, all_units, generate, load_manifest,
 };
 
 use super::Output;
@@ -32,6 +32,10 @@ pub struct Args {
     /// none (`[parameters.early_stop]`; see the README).
     #[arg(long)]
     early_stop: bool,
+    /// Which candidates to validate in the physics simulation: selected, fc or none
+    /// (default: the manifest's `validate`, else selected).
+    #[arg(long)]
+    validate: Option<ValidateMode>,
     /// Skip the units an interrupted run already finished.
     #[arg(long)]
     resume: bool,
@@ -45,6 +49,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut manifest = load_manifest(&args.manifest)?;
     if args.early_stop && manifest.parameters.early_stop.is_none() {
         manifest.parameters.early_stop = Some(EarlyStop::default());
+    }
+    if let Some(mode) = args.validate {
+        manifest.parameters.validate = mode;
     }
     let options = GenerateOptions {
         out: args.out.clone(),
@@ -116,6 +123,13 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         summary.selected.0,
         summary.selected.1
     );
+    if summary.functional != (0, 0) {
+        outln!(
+            "  of them judged functional (ground truth): {} warped, {} naive",
+            summary.functional.0,
+            summary.functional.1
+        );
+    }
     outln!(
         "  {:.1} s on {} threads: {per_core:.1} candidates/s per core",
         summary.wall_s,

@@ -139,6 +139,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
                     warp_distance: variant_distances.get(r).copied(),
                     source_epsilon: None,
                     truth: Default::default(),
+                    validation: None,
                 });
             }
         }

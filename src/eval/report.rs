@@ -27,6 +27,8 @@ pub struct Outcome {
     pub share: Option<f64>,
     /// Why it failed, if it did.
     pub failure: Option<String>,
+    /// Whether the selected grasp held in the physics validation (null where not simulated).
+    pub sim_pass: Option<bool>,
     /// Stored judge inputs of the selected grasp: errors, weights and key check.
     #[serde(skip)]
     judged: Option<(Vec<Option<f64>>, Vec<f64>, bool)>,
@@ -156,6 +158,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
             epsilon_ratio: None,
             share: None,
             failure: Some(failure),
+            sim_pass: None,
             judged: None,
         };
     };
@@ -188,6 +191,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         },
         share,
         failure,
+        sim_pass: selected.sim_pass,
         judged,
     }
 }

@@ -97,15 +97,12 @@ pub fn table_two(evaluation: &Evaluation) -> Table {
 pub fn table_three(evaluation: &Evaluation) -> Table {
     let columns = columns(evaluation);
     type Pick = fn(&Transfer) -> Option<&super::report::Outcome>;
-    let row = |label: &str, method: Pick, functional: bool| {
+    type Test = fn(&super::report::Outcome) -> bool;
+    let row = |label: &str, method: Pick, test: Test| {
         let mut row = vec![label.to_string()];
         for (_, category) in &columns {
             let transfers: Vec<&Transfer> = evaluation.of(category.as_deref()).collect();
-            let k = transfers
-                .iter()
-                .filter_map(|t| method(t))
-                .filter(|o| if functional { o.functional } else { o.valid })
-                .count();
+            let k = transfers.iter().filter_map(|t| method(t)).filter(|o| test(o)).count();
             row.push(fraction(k, transfers.len()));
         }
         row
@@ -114,14 +111,20 @@ pub fn table_three(evaluation: &Evaluation) -> Table {
     Table {
         name: "table3",
         title: "Table III: stable and functional transfers with warps and with the naive method \
-                (stable = collision-free force closure)"
+                (stable = collision-free force closure; holds = the selected grasp keeps the \
+                object in the six-direction physics test)"
             .into(),
         header: header("method", evaluation),
         rows: vec![
-            row("with warps", warped, true),
-            row("naive", naive, true),
-            row("with warps, stable", warped, false),
-            row("naive, stable", naive, false),
+            row("with warps", warped, |o| o.functional),
+            row("naive", naive, |o| o.functional),
+            row("with warps, stable", warped, |o| o.valid),
+            row("naive, stable", naive, |o| o.valid),
+            row("with warps, holds in simulation", warped, |o| o.valid && o.sim_pass == Some(true)),
+            row("naive, holds in simulation", naive, |o| o.valid && o.sim_pass == Some(true)),
+            row("with warps, functional and holds", warped, |o| {
+                o.functional && o.sim_pass == Some(true)
+            }),
         ],
     }
 }

@@ -90,6 +90,10 @@ pub fn candidate_schema() -> Schema {
         Field::new("judge_weights", list(DataType::Float64), false),
         Field::new("align_error", DataType::Float64, true),
         Field::new("warp_error", DataType::Float64, true),
+        Field::new("sim_pass", DataType::Boolean, true),
+        Field::new("sim_max_disp", DataType::Float64, true),
+        Field::new("sim_max_rot", DataType::Float64, true),
+        Field::new("sim_penetration", DataType::Float64, true),
     ])
 }
 
@@ -315,6 +319,10 @@ fn record_batch(
         floats(&|r| r.truth.judge_weights.iter().map(|&w| Some(w)).collect()),
         float(&|r| r.truth.align_error),
         float(&|r| r.truth.warp_error),
+        optional_boolean(&|r| r.validation.as_ref().map(|v| v.pass)),
+        float(&|r| r.validation.as_ref().map(|v| v.max_displacement)),
+        float(&|r| r.validation.as_ref().map(|v| v.max_rotation)),
+        float(&|r| r.validation.as_ref().map(|v| v.penetration)),
     ];
     RecordBatch::try_new(schema.clone(), columns)
 }

@@ -57,6 +57,8 @@ pub struct StoredRow {
     pub warp_error: Option<f64>,
     /// Time spent on the candidate (microseconds).
     pub time_us: u32,
+    /// Whether it held in the physics validation (null where not simulated).
+    pub sim_pass: Option<bool>,
 }
 
 /// The part files of `path`: the file itself, or every `part-*.parquet` in the folder, sorted.
@@ -160,6 +162,7 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
     ]
     .map(text);
     let (variant, sample, time_us) = (uint("variant")?, uint("sample")?, uint("time_us")?);
+    let sim_pass = boolean("sim_pass")?;
     let f_g = float("f_g")?;
     let (selected, functional, keys_ok) =
         (boolean("selected")?, boolean("functional")?, boolean("keys_ok")?);
@@ -193,6 +196,7 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
             align_error: align_error[i],
             warp_error: warp_error[i],
             time_us: time_us[i],
+            sim_pass: sim_pass[i],
         });
     }
     Ok(())

@@ -43,6 +43,8 @@ pub struct CandidateRow {
     pub source_epsilon: Option<f64>,
     /// The ground-truth evaluation, where source and target are dataset instances.
     pub truth: Truth,
+    /// The physics validation, where the candidate was simulated.
+    pub validation: Option<crate::validate::Validation>,
 }
 
 /// What the ground truth says about a row (every field empty when the objects carry none).

@@ -68,9 +68,37 @@ pub struct Parameters {
     /// Also compute the wrench-hull volume of every force-closure candidate (the whole qhull
     /// hull: about doubles the run time). Default false (the volume column is null).
     pub volume: bool,
+    /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
+    /// Default `"selected"`: the winner of each (grasp, target, method).
+    pub validate: ValidateMode,
     /// Early termination (`[parameters.early_stop]`, or `--early-stop` for the defaults).
     /// Default: off, the exhaustive database.
     pub early_stop: Option<EarlyStop>,
+}
+
+/// Which candidates the physics validation simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ValidateMode {
+    /// The selected grasp of each (grasp, target, method).
+    #[default]
+    Selected,
+    /// Every valid (collision-free, force-closure) candidate.
+    Fc,
+    /// None: the simulation columns stay null.
+    None,
+}
+
+impl std::str::FromStr for ValidateMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "selected" => Ok(Self::Selected),
+            "fc" => Ok(Self::Fc),
+            "none" => Ok(Self::None),
+            _ => Err(format!("{s:?}: expected selected, fc or none")),
+        }
+    }
 }
 
 /// Early termination of the warped method (the naive baseline always runs in full).
@@ -105,6 +133,7 @@ impl Default for Parameters {
             cone_edges: 8,
             naive: true,
             volume: false,
+            validate: ValidateMode::Selected,
             early_stop: None,
         }
     }

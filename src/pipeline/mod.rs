@@ -11,7 +11,8 @@ mod unit;
 mod units;
 
 pub use manifest::{
-    EarlyStop, GenerateManifest, Parameters, SourceObject, TargetObject, load_manifest,
+    EarlyStop, GenerateManifest, Parameters, SourceObject, TargetObject, ValidateMode,
+    load_manifest,
 };
 pub use run::{GenerateOptions, Summary, UnitReport, generate};
 pub use units::{Shard, Unit, all_units, stable_hash};

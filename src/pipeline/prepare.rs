@@ -14,6 +14,7 @@ use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
 use crate::io::load_mesh;
 use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
 use crate::replan::load_source_grasp;
+use crate::validate::{SimObject, ValidateConfig};
 use crate::warp::SourceContact;
 
 use super::manifest::GenerateManifest;
@@ -53,6 +54,7 @@ pub(crate) struct Caches<'a> {
     sources: Vec<Slot<Prepared>>,
     targets: Vec<Slot<Prepared>>,
     alignments: Vec<Vec<Slot<Alignment>>>,
+    sim_objects: Vec<Slot<SimObject>>,
     grasps: Vec<Vec<Slot<PreparedGrasp>>>,
 }
 
@@ -69,6 +71,7 @@ impl<'a> Caches<'a> {
             sources: slots(manifest.sources.len()),
             targets: slots(manifest.targets.len()),
             alignments: manifest.sources.iter().map(|_| slots(manifest.targets.len())).collect(),
+            sim_objects: slots(manifest.targets.len()),
             grasps: manifest.sources.iter().map(|s| slots(s.grasps.len())).collect(),
         }
     }
@@ -89,6 +92,18 @@ impl<'a> Caches<'a> {
         let path = &self.manifest.targets[t].mesh;
         self.targets[t]
             .get_or_init(|| prepare(path, self.manifest.seed.wrapping_add(1)))
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// The target's body for the physics validation (its convex decomposition).
+    pub(crate) fn sim_object(&self, t: usize) -> Result<&SimObject, String> {
+        self.sim_objects[t]
+            .get_or_init(|| {
+                let target = self.target(t)?;
+                let config = ValidateConfig::default();
+                SimObject::new(&target.mesh, &config).map_err(|e| e.to_string())
+            })
             .as_ref()
             .map_err(Clone::clone)
     }

@@ -21,6 +21,10 @@ use crate::hand::{HandShapes, load_hand_description};
 use crate::output::{CandidateRow, merge_candidate_files, read_metadata, write_candidates};
 use crate::replan::Status;
 
+/// What the writer counts: units done, resumed, failed; selected valid and functional grasps
+/// (warped, naive).
+type Tally = (usize, usize, usize, (usize, usize), (usize, usize));
+
 /// Settings of [`generate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GenerateOptions {
@@ -70,6 +74,8 @@ pub struct Summary {
     pub valid: usize,
     /// Selected grasps that are valid, per method: (warped, naive).
     pub selected: (usize, usize),
+    /// Of them, judged functional (where the objects carry ground truth): (warped, naive).
+    pub functional: (usize, usize),
     /// Wall time (s).
     pub wall_s: f64,
     /// Worker threads.
@@ -118,11 +124,11 @@ pub fn generate(
     let caches = Caches::new(manifest, &hand, &shapes);
     let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
     let total = units.len();
-    let tally = std::thread::scope(|scope| -> Result<(usize, usize, usize, (usize, usize))> {
+    let tally = std::thread::scope(|scope| -> Result<Tally> {
         // The writer: one checkpoint per unit, as units finish.
-        let writer = scope.spawn(|| -> Result<(usize, usize, usize, (usize, usize))> {
+        let writer = scope.spawn(|| -> Result<Tally> {
             let (mut done, mut resumed, mut failed) = (0, 0, 0);
-            let mut selected = (0, 0);
+            let (mut selected, mut functional) = ((0, 0), (0, 0));
             for (index, rows) in receiver {
                 let unit = &units[index];
                 done += 1;
@@ -134,7 +140,14 @@ pub fn generate(
                         for r in
                             rows.iter().filter(|r| r.selected && r.candidate.status == Status::Ok)
                         {
-                            if r.ids.method == "naive" { selected.1 += 1 } else { selected.0 += 1 }
+                            let good = usize::from(r.truth.functional == Some(true));
+                            if r.ids.method == "naive" {
+                                selected.1 += 1;
+                                functional.1 += good;
+                            } else {
+                                selected.0 += 1;
+                                functional.0 += good;
+                            }
                         }
                         UnitReport {
                             key: unit.key(manifest),
@@ -161,7 +174,7 @@ pub fn generate(
                 };
                 progress(&report);
             }
-            Ok((done, resumed, failed, selected))
+            Ok((done, resumed, failed, selected, functional))
         });
         pool.install(|| {
             units.par_iter().enumerate().for_each_with(sender, |sender, (index, unit)| {
@@ -186,7 +199,7 @@ pub fn generate(
         });
         writer.join().expect("the writer thread does not panic")
     })?;
-    let (_, resumed, failed, selected) = tally;
+    let (_, resumed, failed, selected, functional) = tally;
     let inputs: Vec<PathBuf> = units.iter().map(checkpoint).collect();
     let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
     let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
@@ -199,6 +212,7 @@ pub fn generate(
         candidates,
         valid,
         selected,
+        functional,
         wall_s: clock.elapsed().as_secs_f64(),
         threads,
     })

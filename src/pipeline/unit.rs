@@ -3,7 +3,7 @@
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 
-use super::manifest::GenerateManifest;
+use super::manifest::{GenerateManifest, ValidateMode};
 use super::prepare::Caches;
 use super::truth::{alignment_error, judge_candidate, warp_error};
 use super::units::Unit;
@@ -14,6 +14,7 @@ use crate::replan::{
     Candidate, ReplanConfig, Scene, Stage, Status, best_candidate, replan, replan_naive,
     variant_targets,
 };
+use crate::validate::{ValidateConfig, validate_grasp};
 use crate::warp::{Variant, WarpConfig, warp_contacts};
 
 /// The replanner's settings for a unit's variant; `early` applies the manifest's early stop.
@@ -97,6 +98,7 @@ pub(crate) fn run_unit(
                 warp_distance: None,
                 source_epsilon: grasp.epsilon,
                 truth: Truth { align_error, ..judge_candidate(hand, target, grasp, &c) },
+                validation: None,
                 candidate: c,
             }));
         }
@@ -137,6 +139,7 @@ pub(crate) fn run_unit(
                             warp_error,
                             ..judge_candidate(hand, target, grasp, &c)
                         },
+                        validation: None,
                         candidate: c,
                     })
                     .collect()
@@ -181,6 +184,32 @@ pub(crate) fn run_unit(
     if let Some(best) = best_candidate(&candidates) {
         rows[best].selected = true;
     }
+    let simulate = |r: &CandidateRow| match manifest.parameters.validate {
+        ValidateMode::Selected => r.selected,
+        ValidateMode::Fc => r.candidate.status == Status::Ok,
+        ValidateMode::None => false,
+    };
+    if rows.iter().any(simulate) {
+        match caches.sim_object(unit.target) {
+            Ok(object) => {
+                let config =
+                    ValidateConfig { friction: manifest.parameters.friction, ..Default::default() };
+                for row in rows.iter_mut().filter(|r| simulate(r)) {
+                    let c = &row.candidate;
+                    row.validation = Some(validate_grasp(
+                        hand,
+                        caches.shapes(),
+                        object,
+                        &target.collider,
+                        &c.pose,
+                        &c.q,
+                        &config,
+                    ));
+                }
+            }
+            Err(e) => tracing::warn!("{}: not validated: {e}", unit.key(manifest)),
+        }
+    }
     rows
 }
 
@@ -211,5 +240,6 @@ fn failure_row(ids: RowIds, message: String) -> CandidateRow {
         warp_distance: None,
         source_epsilon: None,
         truth: Truth::default(),
+        validation: None,
     }
 }

@@ -1,0 +1,57 @@
+//! Physics validation: the six-direction test of the committed bottle body grasp on its 20k-face
+//! source object (DLR/HIT II), and the object's convex decomposition, built once per object.
+//! Run: `cargo bench --bench validate`.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use warpgrasp::hand::{
+    ClosingConfig, HandShapes, Kinematics, ObjectCollider, close_fingers, load_hand_description,
+};
+use warpgrasp::io::load_mesh;
+use warpgrasp::replan::load_source_grasp;
+use warpgrasp::validate::{SimObject, ValidateConfig, validate_grasp};
+
+fn validation(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let mesh = load_mesh(root.join("datasets/default/bottle_00.ply"), &Default::default()).unwrap();
+    let collider = ObjectCollider::new(&mesh).unwrap();
+    let grasp = load_source_grasp(root.join("datasets/grasps/bottle_00_body.toml")).unwrap();
+    let q = grasp.joint_vector(&hand).unwrap();
+    let closed = close_fingers(
+        &hand,
+        &shapes,
+        &collider,
+        &grasp.pose,
+        &q,
+        &ClosingConfig::default(),
+        &mut Kinematics::new(&hand.model),
+    );
+    let config = ValidateConfig::default();
+    let mut group = c.benchmark_group("validate");
+    group.sample_size(10);
+    group.bench_function("bottle_decomposition", |b| {
+        b.iter(|| SimObject::new(black_box(&mesh), &config).unwrap())
+    });
+    let object = SimObject::new(&mesh, &config).unwrap();
+    group.bench_function("bottle_six_directions", |b| {
+        b.iter(|| {
+            validate_grasp(
+                &hand,
+                &shapes,
+                &object,
+                &collider,
+                &grasp.pose,
+                black_box(&closed.q),
+                &config,
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, validation);
+criterion_main!(benches);
