@@ -55,6 +55,7 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
         source_epsilon: None,
         truth: Default::default(),
         validation: None,
+        warped: Vec::new(),
     }
 }
 

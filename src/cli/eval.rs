@@ -39,6 +39,9 @@ pub struct Args {
     /// Reuse the finished units of an interrupted evaluation run.
     #[arg(long)]
     resume: bool,
+    /// Skip the contact sheets (Fig. 5) in the report.
+    #[arg(long)]
+    no_sheets: bool,
     /// The judge's match radius (m).
     #[arg(long, default_value_t = JudgeConfig::default().radius)]
     radius: f64,
@@ -85,8 +88,23 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         }
     };
     let judge = JudgeConfig { radius: args.radius, min_share: args.min_share };
-    let evaluation = evaluate(&read_rows(&db)?, &judge);
-    let files = write_report(&evaluation, &args.manifest, &args.out)?;
+    let rows = read_rows(&db)?;
+    let evaluation = evaluate(&rows, &judge);
+    let mut files = write_report(&evaluation, &args.manifest, &args.out)?;
+    if !args.no_sheets {
+        // Fig. 5: one contact sheet per category, linked from report.md.
+        let sheets = super::show::write_sheets(&manifest, &rows, &args.out, (240, 240))?;
+        let mut text = std::fs::read_to_string(args.out.join("report.md"))?;
+        text += "\n## Pictures\n\nEach source grasp left of the dashed line, its transfers \
+                 (selected grasps, warped) to the right; orange frame: no valid grasp, red \
+                 frame: not functional.\n\n";
+        for sheet in &sheets {
+            let name = sheet.file_name().unwrap_or_default().to_string_lossy();
+            text += &format!("![{name}]({name})\n\n");
+        }
+        warpgrasp::io::write_atomically(&args.out.join("report.md"), text.as_bytes())?;
+        files.extend(sheets);
+    }
     let (warped, naive, transfers) = success(&evaluation, &[]);
     let report = Report {
         report: args.out.join("report.md"),

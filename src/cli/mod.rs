@@ -19,6 +19,7 @@ mod generate;
 mod hand;
 mod inspect;
 mod quality;
+mod show;
 mod transfer;
 mod warp;
 
@@ -63,6 +64,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Grasp quality of a contact set: force closure, Ferrari-Canny epsilon, wrench-space volume.
     Quality(quality::Args),
+    /// Picture a grasp of a database: glTF (.glb) or PNG, or a contact sheet of transfers.
+    Show(show::Args),
     /// Transfer one source grasp onto one target object: align, warp, replan.
     Transfer(transfer::Args),
     /// Warp source contacts onto a target object (after aligning the two).
@@ -90,6 +93,7 @@ pub fn main() -> ExitCode {
         Command::Hand(args) => hand::run(args, output),
         Command::Inspect(args) => inspect::run(args, output),
         Command::Quality(args) => quality::run(args, output),
+        Command::Show(args) => show::run(args, output),
         Command::Transfer(args) => transfer::run(args, output),
         Command::Warp(args) => warp::run(args, output),
     };

@@ -140,6 +140,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
                     source_epsilon: None,
                     truth: Default::default(),
                     validation: None,
+                    warped: Vec::new(),
                 });
             }
         }

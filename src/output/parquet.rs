@@ -94,6 +94,9 @@ pub fn candidate_schema() -> Schema {
         Field::new("sim_max_disp", DataType::Float64, true),
         Field::new("sim_max_rot", DataType::Float64, true),
         Field::new("sim_penetration", DataType::Float64, true),
+        Field::new("warped_links", list(DataType::Utf8), false),
+        Field::new("warped_points", list(triple()), false),
+        Field::new("warped_normals", list(triple()), false),
     ])
 }
 
@@ -253,6 +256,21 @@ fn record_batch(
         }
         Arc::new(b.finish())
     };
+    let mut warped_links = ListBuilder::new(StringBuilder::new());
+    let mut warped_points = ListBuilder::new(FixedSizeListBuilder::new(Float64Builder::new(), 3));
+    let mut warped_normals = ListBuilder::new(FixedSizeListBuilder::new(Float64Builder::new(), 3));
+    for r in rows {
+        for (link, point, normal) in &r.warped {
+            warped_links.values().append_value(link);
+            warped_points.values().values().append_slice(point.coords.as_slice());
+            warped_points.values().append(true);
+            warped_normals.values().values().append_slice(normal.as_slice());
+            warped_normals.values().append(true);
+        }
+        warped_links.append(true);
+        warped_points.append(true);
+        warped_normals.append(true);
+    }
     let mut message = StringBuilder::new();
     let mut pose = FixedSizeListBuilder::new(Float64Builder::new(), 7);
     let mut joints = ListBuilder::new(Float64Builder::new());
@@ -323,6 +341,9 @@ fn record_batch(
         float(&|r| r.validation.as_ref().map(|v| v.max_displacement)),
         float(&|r| r.validation.as_ref().map(|v| v.max_rotation)),
         float(&|r| r.validation.as_ref().map(|v| v.penetration)),
+        Arc::new(warped_links.finish()),
+        Arc::new(warped_points.finish()),
+        Arc::new(warped_normals.finish()),
     ];
     RecordBatch::try_new(schema.clone(), columns)
 }

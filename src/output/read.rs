@@ -59,6 +59,22 @@ pub struct StoredRow {
     pub time_us: u32,
     /// Whether it held in the physics validation (null where not simulated).
     pub sim_pass: Option<bool>,
+    /// The hand pose: x, y, z (m), quaternion w, x, y, z.
+    pub hand_pose: [f64; 7],
+    /// The joints after closing (rad).
+    pub joints: Vec<f64>,
+    /// Per contact: its link.
+    pub contact_links: Vec<String>,
+    /// Per contact: the object point (m).
+    pub contact_points: Vec<[f64; 3]>,
+    /// Per contact: the outward normal.
+    pub contact_normals: Vec<[f64; 3]>,
+    /// Per warped contact: its link.
+    pub warped_links: Vec<String>,
+    /// Per warped contact: the target point (m).
+    pub warped_points: Vec<[f64; 3]>,
+    /// Per warped contact: the outward normal.
+    pub warped_normals: Vec<[f64; 3]>,
 }
 
 /// The part files of `path`: the file itself, or every `part-*.parquet` in the folder, sorted.
@@ -150,6 +166,40 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
             .map(|i| list.value(i).as_primitive::<Float64Type>().iter().collect())
             .collect())
     };
+    let strings = |name: &str| -> std::result::Result<Vec<Vec<String>>, String> {
+        let list = column(name)?.as_list::<i32>();
+        Ok((0..list.len())
+            .map(|i| {
+                list.value(i)
+                    .as_string::<i32>()
+                    .iter()
+                    .map(|v| v.unwrap_or("").to_string())
+                    .collect()
+            })
+            .collect())
+    };
+    let triples = |name: &str| -> std::result::Result<Vec<Vec<[f64; 3]>>, String> {
+        let list = column(name)?.as_list::<i32>();
+        Ok((0..list.len())
+            .map(|i| {
+                let points = list.value(i);
+                let values =
+                    points.as_fixed_size_list().values().as_primitive::<Float64Type>().clone();
+                values.values().chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+            })
+            .collect())
+    };
+    let poses = {
+        let c = column("hand_pose")?.as_fixed_size_list();
+        let values = c.values().as_primitive::<Float64Type>();
+        let v = values.values();
+        (0..c.len()).map(|i| std::array::from_fn::<f64, 7, _>(|k| v[7 * i + k])).collect::<Vec<_>>()
+    };
+    let joints = floats("joints")?;
+    let (contact_links, contact_points) = (strings("contact_links")?, triples("contact_points")?);
+    let (warped_links, warped_points) = (strings("warped_links")?, triples("warped_points")?);
+    let (contact_normals, warped_normals) =
+        (triples("contact_normals")?, triples("warped_normals")?);
     let [category, source_object, source_grasp, target_object, method, stage, status, message] = [
         "category",
         "source_object",
@@ -197,6 +247,14 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
             warp_error: warp_error[i],
             time_us: time_us[i],
             sim_pass: sim_pass[i],
+            hand_pose: poses[i],
+            joints: joints[i].iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
+            contact_links: contact_links[i].clone(),
+            contact_points: contact_points[i].clone(),
+            contact_normals: contact_normals[i].clone(),
+            warped_links: warped_links[i].clone(),
+            warped_points: warped_points[i].clone(),
+            warped_normals: warped_normals[i].clone(),
         });
     }
     Ok(())

@@ -1,5 +1,6 @@
 //! One database row: a candidate with the ids that make it unique and the context it came from.
 
+use nalgebra::{Point3, UnitVector3};
 use serde::Serialize;
 
 use crate::replan::Candidate;
@@ -45,6 +46,9 @@ pub struct CandidateRow {
     pub truth: Truth,
     /// The physics validation, where the candidate was simulated.
     pub validation: Option<crate::validate::Validation>,
+    /// The warped contacts the variant reached for (warped method only): link, target point
+    /// (m) and outward normal, as the replanner's targets.
+    pub warped: Vec<(String, Point3<f64>, UnitVector3<f64>)>,
 }
 
 /// What the ground truth says about a row (every field empty when the objects carry none).

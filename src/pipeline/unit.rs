@@ -99,6 +99,7 @@ pub(crate) fn run_unit(
                 source_epsilon: grasp.epsilon,
                 truth: Truth { align_error, ..judge_candidate(hand, target, grasp, &c) },
                 validation: None,
+                warped: Vec::new(),
                 candidate: c,
             }));
         }
@@ -123,6 +124,13 @@ pub(crate) fn run_unit(
                 let warp_error = warp_error(source, target, grasp, &warp, variant);
                 let config = replan_config(manifest, unit.seed(manifest, k), true);
                 let result = replan(&scene, &targets, &start, &config);
+                let warped: Vec<_> = targets
+                    .iter()
+                    .map(|t| {
+                        let link = hand.reference_points[t.reference_point].link;
+                        (hand.model.links[link].clone(), t.point, t.normal)
+                    })
+                    .collect();
                 result
                     .candidates
                     .into_iter()
@@ -140,6 +148,7 @@ pub(crate) fn run_unit(
                             ..judge_candidate(hand, target, grasp, &c)
                         },
                         validation: None,
+                        warped: warped.clone(),
                         candidate: c,
                     })
                     .collect()
@@ -241,5 +250,6 @@ fn failure_row(ids: RowIds, message: String) -> CandidateRow {
         source_epsilon: None,
         truth: Truth::default(),
         validation: None,
+        warped: Vec::new(),
     }
 }

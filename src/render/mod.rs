@@ -1,15 +1,20 @@
 //! Software rendering of meshes to images, without a display or GPU: a fixed three-quarter
 //! orthographic camera fit to a bounding box, a z-buffered triangle rasteriser with Lambert
-//! shading, and PNG output. For pictures of datasets and grasps.
+//! shading, and PNG output; grasp scenes (object, hand, contact markers) as pictures or glTF
+//! binary files. For pictures of datasets and grasps (`warpgrasp show`).
 
 mod camera;
+mod gltf;
 mod image;
 mod raster;
+mod scene;
 mod sheet;
 
 pub use camera::Camera;
+pub use gltf::{glb, write_glb};
 pub use image::{Image, Rgb};
 pub use raster::draw_mesh;
+pub use scene::{Marker, Scene, SceneMesh, frame, grasp_scene};
 pub use sheet::contact_sheet;
 
 /// A palette of distinct colours for part labels or contact indices, cycling.

@@ -6,11 +6,13 @@
 mod contact;
 mod convert;
 mod grid;
+mod meshes;
 mod object;
 mod penetration;
 mod shapes;
 
 pub use contact::{SurfaceContact, surface_contact};
+pub use meshes::link_meshes;
 pub use object::{ObjectCollider, SurfacePoint};
 pub use penetration::{
     Exactness, Penetration, link_clearance, link_distance, object_penetrations, self_penetrations,

@@ -1,0 +1,144 @@
+//! `warpgrasp show`: the .glb parses back as glTF with one named node per part, positions and
+//! normals everywhere and bounds that hold the object and the hand; the PNG has the asked size,
+//! is not empty, is the same bytes every time, and draws the object inside the region its
+//! projected vertices span; `--sheet` writes a contact sheet.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use warpgrasp::geometry::Aabb;
+use warpgrasp::io::load_mesh;
+use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
+use warpgrasp::render::{Camera, grasp_scene};
+
+fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
+}
+
+/// A one-transfer database (the drill trigger grasp onto drill_03) in `dir`/db.
+fn database(dir: &Path) -> PathBuf {
+    let manifest = dir.join("manifest.toml");
+    std::fs::write(
+        &manifest,
+        format!(
+            r#"hand = {hand:?}
+[parameters]
+variants = 1
+pose_samples = 6
+realignments = 1
+naive = false
+validate = "none"
+[[source]]
+name = "drill_00"
+category = "drill"
+mesh = {mesh:?}
+grasps = [{{ name = "trigger", file = {grasp:?} }}]
+[[target]]
+category = "drill"
+meshes = [{target:?}]
+"#,
+            hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            mesh = repo("datasets/default/drill_00.ply"),
+            grasp = repo("datasets/grasps/drill_00_trigger.toml"),
+            target = repo("datasets/default/drill_03.ply"),
+        ),
+    )
+    .unwrap();
+    let out = dir.join("db");
+    let options =
+        GenerateOptions { out: out.clone(), shard: Shard::ALL, resume: false, threads: Some(2) };
+    generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+    out
+}
+
+fn show(args: &[&str]) {
+    let run =
+        Command::new(env!("CARGO_BIN_EXE_warpgrasp")).arg("show").args(args).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+}
+
+#[test]
+fn show_writes_a_valid_glb_and_a_faithful_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = database(dir.path());
+    let db = db.to_str().unwrap();
+    let select = "source_grasp=drill_00/trigger,target=drill_03";
+
+    let glb = dir.path().join("grasp.glb");
+    show(&[db, "--select", select, "--out", glb.to_str().unwrap()]);
+    let gltf = gltf::Gltf::from_slice(&std::fs::read(&glb).unwrap()).unwrap();
+    let names: Vec<String> = gltf.nodes().map(|n| n.name().unwrap_or("").to_string()).collect();
+    assert!(names.contains(&"object".to_string()), "{names:?}");
+    assert!(names.contains(&"palm".to_string()), "{names:?}");
+    assert!(names.iter().any(|n| n.starts_with("contact 0 (")), "{names:?}");
+    assert!(names.iter().any(|n| n.starts_with("warped 0 (")), "{names:?}");
+    // Every link with collision shapes (the DLR model: palm plus 3 per finger) is a node.
+    let links = names.iter().filter(|n| !n.contains(' ') && *n != "object").count();
+    assert_eq!(links, 16, "{names:?}");
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for mesh in gltf.meshes() {
+        for primitive in mesh.primitives() {
+            assert!(primitive.get(&gltf::Semantic::Normals).is_some());
+            let bounds = primitive.bounding_box();
+            for i in 0..3 {
+                lo[i] = lo[i].min(f64::from(bounds.min[i]));
+                hi[i] = hi[i].max(f64::from(bounds.max[i]));
+            }
+        }
+    }
+    let object = load_mesh(repo("datasets/default/drill_03.ply"), &Default::default()).unwrap();
+    let b = object.bounds();
+    for i in 0..3 {
+        // The object's box lies within the scene's, which the hand enlarges by under 25 cm.
+        assert!(lo[i] <= b.min[i] + 1e-6 && hi[i] >= b.max[i] - 1e-6, "axis {i}");
+        assert!(hi[i] - lo[i] < b.max[i] - b.min[i] + 0.5, "axis {i}");
+    }
+
+    let (png, again) = (dir.path().join("grasp.png"), dir.path().join("again.png"));
+    show(&[db, "--select", select, "--out", png.to_str().unwrap(), "--size", "320x240"]);
+    show(&[db, "--select", select, "--out", again.to_str().unwrap(), "--size", "320x240"]);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(bytes, std::fs::read(&again).unwrap(), "the same scene gives the same bytes");
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    assert_eq!((info.width, info.height), (320, 240));
+    let drawn = pixels.chunks(3).filter(|p| p != &[255, 255, 255]).count();
+    assert!(drawn > 320 * 240 / 20, "only {drawn} pixels drawn");
+
+    let sheet = dir.path().join("sheet.png");
+    show(&[db, "--sheet", "--out", sheet.to_str().unwrap(), "--size", "120x120"]);
+    assert!(std::fs::metadata(&sheet).unwrap().len() > 0);
+}
+
+#[test]
+fn the_object_is_drawn_where_its_vertices_project() {
+    let object = load_mesh(repo("datasets/default/mug_00.ply"), &Default::default()).unwrap();
+    let scene = grasp_scene(&object, None, &[], &[]);
+    let (w, h) = (200, 160);
+    let image = scene.render(w, h, [255, 255, 255]);
+    let bounds: Aabb = scene.bounds();
+    let camera = Camera::fit(&bounds, (0, 0), (w, h));
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in object.vertices() {
+        let (x, y, _) = camera.project(p);
+        (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+    }
+    let mut inside = 0;
+    for y in 0..h {
+        for x in 0..w {
+            if image.get(x, y) == [255, 255, 255] {
+                continue;
+            }
+            let (fx, fy) = (x as f64 + 0.5, y as f64 + 0.5);
+            assert!(
+                fx >= x0 - 1.0 && fx <= x1 + 1.0 && fy >= y0 - 1.0 && fy <= y1 + 1.0,
+                "pixel {x},{y} outside"
+            );
+            inside += 1;
+        }
+    }
+    // A mug fills a good part of its projected box.
+    assert!(inside as f64 > 0.4 * (x1 - x0) * (y1 - y0), "{inside}");
+}
