@@ -107,6 +107,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         outln!("{}", serde_json::to_string(&summary)?);
         return Ok(exit);
     }
+    if output.quiet {
+        return Ok(exit);
+    }
     let per_core = summary.candidates as f64 / summary.wall_s / summary.threads as f64;
     outln!(
         "{}: {} units ({} resumed, {} failed)",

@@ -16,9 +16,10 @@ pub struct ValidateConfig {
     /// The constant acceleration applied to the object in each of the six axis directions of
     /// the hand frame (m/s^2). Default 9.81 (gravity).
     pub acceleration: f64,
-    /// The simulation step (s). Default 1/120, with `substeps` solver substeps.
+    /// The simulation step (s). Default 1/60, with `substeps` solver substeps (collision
+    /// detection runs once per step, the solver per substep).
     pub dt: f64,
-    /// Solver substeps per step. Default 4.
+    /// Solver substeps per step. Default 8 (substeps of 2 ms).
     pub substeps: usize,
     /// Time to drive the fingers into the squeeze, without load (s). Default 0.1.
     pub squeeze_time: f64,
@@ -41,8 +42,8 @@ impl Default for ValidateConfig {
             friction: 0.5,
             squeeze: 0.05,
             acceleration: 9.81,
-            dt: 1.0 / 120.0,
-            substeps: 4,
+            dt: 1.0 / 60.0,
+            substeps: 8,
             squeeze_time: 0.1,
             load_time: 0.5,
             max_displacement: 0.02,

@@ -1,0 +1,180 @@
+//! Reliability of `warpgrasp generate`: a run killed (SIGKILL) at several moments and resumed
+//! gives the uninterrupted run's rows, and no file under a final `.parquet` name is ever partial;
+//! no float in the database is NaN or infinite; an output path that cannot be a folder is a
+//! clear error.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::Float64Type;
+use arrow_array::{Array, ArrayRef};
+use arrow_schema::DataType;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use warpgrasp::output::read_rows;
+
+fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
+}
+
+fn manifest(dir: &Path) -> PathBuf {
+    let path = dir.join("manifest.toml");
+    std::fs::write(
+        &path,
+        format!(
+            r#"hand = {hand:?}
+seed = 5
+[parameters]
+variants = 2
+pose_samples = 6
+realignments = 2
+[[source]]
+name = "bottle_00"
+category = "bottle"
+mesh = {source:?}
+grasps = [{{ name = "body", file = {grasp:?} }}, {{ name = "neck", file = {neck:?} }}]
+[[target]]
+category = "bottle"
+meshes = [{a:?}, {b:?}]
+"#,
+            hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            source = repo("datasets/default/bottle_00.ply"),
+            grasp = repo("datasets/grasps/bottle_00_body.toml"),
+            neck = repo("datasets/grasps/bottle_00_neck.toml"),
+            a = repo("datasets/default/bottle_01.ply"),
+            b = repo("datasets/default/bottle_02.ply"),
+        ),
+    )
+    .unwrap();
+    path
+}
+
+fn generate(manifest: &Path, out: &Path, resume: bool) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_warpgrasp"));
+    command.args(["generate", manifest.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    command.args(["--threads", "2"]);
+    if resume {
+        command.arg("--resume");
+    }
+    command
+}
+
+/// Every `.parquet` file under `dir` (recursively), which must all be complete.
+fn parquet_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else { return out };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            out.extend(parquet_files(&path));
+        } else if path.extension().is_some_and(|e| e == "parquet") {
+            out.push(path);
+        }
+    }
+    out
+}
+
+type Row = (String, String, String, String, u32, String, u32, String, Option<u64>, Vec<u64>);
+
+fn rows(db: &Path) -> Vec<Row> {
+    let mut rows: Vec<Row> = read_rows(db)
+        .unwrap()
+        .into_iter()
+        .map(|r| {
+            (
+                r.source_grasp,
+                r.target_object,
+                r.method,
+                r.stage,
+                r.variant,
+                r.status,
+                r.sample,
+                format!("{:?}", r.sim_pass),
+                r.f_g.map(f64::to_bits),
+                r.joints.iter().map(|j| j.to_bits()).collect(),
+            )
+        })
+        .collect();
+    rows.sort();
+    rows
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_uninterrupted_rows_and_never_shows_a_partial_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = manifest(dir.path());
+    let (full, killed) = (dir.path().join("full"), dir.path().join("killed"));
+    assert!(generate(&manifest, &full, false).status().unwrap().success());
+
+    let mut kills = 0;
+    for delay_ms in [400, 900, 1400, 2200] {
+        let mut child = generate(&manifest, &killed, true).spawn().unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap(); // SIGKILL
+            kills += 1;
+        }
+        child.wait().unwrap();
+        for file in parquet_files(&killed) {
+            let opened = ParquetRecordBatchReaderBuilder::try_new(File::open(&file).unwrap());
+            assert!(
+                opened.is_ok(),
+                "{} is visible but not a complete Parquet file",
+                file.display()
+            );
+        }
+    }
+    assert!(kills >= 2, "the run finished before it could be killed; make it longer");
+    assert!(generate(&manifest, &killed, true).status().unwrap().success());
+    assert_eq!(rows(&full), rows(&killed));
+}
+
+/// Every float in `column` (plain, list or fixed-size list of float64).
+fn floats(column: &ArrayRef) -> Vec<f64> {
+    match column.data_type() {
+        DataType::Float64 => column.as_primitive::<Float64Type>().iter().flatten().collect(),
+        DataType::List(_) => {
+            let list = column.as_list::<i32>();
+            floats(list.values())
+        }
+        DataType::FixedSizeList(..) => floats(column.as_fixed_size_list().values()),
+        _ => Vec::new(),
+    }
+}
+
+#[test]
+fn no_float_in_a_database_is_nan_or_infinite_and_a_bad_output_path_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = manifest(dir.path());
+    let out = dir.path().join("db");
+    assert!(generate(&manifest, &out, false).status().unwrap().success());
+    let mut checked = 0;
+    for file in parquet_files(&out).into_iter().filter(|f| !f.to_string_lossy().contains(".units"))
+    {
+        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&file).unwrap())
+            .unwrap()
+            .build()
+            .unwrap();
+        for batch in reader {
+            let batch = batch.unwrap();
+            for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
+                for v in floats(column) {
+                    assert!(v.is_finite(), "{}: {v} in column {}", file.display(), field.name());
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "only {checked} floats checked");
+
+    // The output "folder" is a file: refused with its path, nothing else touched.
+    let blocker = dir.path().join("not-a-folder");
+    std::fs::write(&blocker, "x").unwrap();
+    let run = generate(&manifest, &blocker, false).output().unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("not-a-folder"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
+}
