@@ -21,9 +21,10 @@ pub struct ValidateConfig {
     pub dt: f64,
     /// Solver substeps per step. Default 8 (substeps of 2 ms).
     pub substeps: usize,
-    /// Time to drive the fingers into the squeeze, without load (s). Default 0.1.
+    /// Time to drive the fingers into the squeeze, without load (s); the six loads start from
+    /// the squeezed state. Default 0.1.
     pub squeeze_time: f64,
-    /// Time the acceleration acts (s). Default 0.5.
+    /// Time the acceleration acts (s). Default 0.3 (an object that is not held falls 44 cm).
     pub load_time: f64,
     /// The largest displacement of the object's centre of mass relative to the hand for a pass
     /// (m). Default 0.02.
@@ -33,6 +34,8 @@ pub struct ValidateConfig {
     pub max_rotation: f64,
     /// Voxel resolution of the object's convex decomposition (V-HACD). Default 32.
     pub decomposition_resolution: u32,
+    /// The most convex pieces of the decomposition. Default 16.
+    pub max_convex_hulls: u32,
 }
 
 impl Default for ValidateConfig {
@@ -45,10 +48,11 @@ impl Default for ValidateConfig {
             dt: 1.0 / 60.0,
             substeps: 8,
             squeeze_time: 0.1,
-            load_time: 0.5,
+            load_time: 0.3,
             max_displacement: 0.02,
             max_rotation: 15f64.to_radians(),
             decomposition_resolution: 32,
+            max_convex_hulls: 16,
         }
     }
 }

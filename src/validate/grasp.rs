@@ -62,17 +62,17 @@ pub fn validate_grasp(
         |s: f64| -> Vec<f64> { q.iter().zip(&target).map(|(a, b)| a + s * (b - a)).collect() };
     let axes =
         [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y(), Vector3::z(), -Vector3::z()];
-    let directions: Vec<(bool, f64, f64)> = axes
-        .iter()
-        .map(|axis| {
-            let acceleration = pose.rotation * axis * config.acceleration;
-            let motion =
-                simulate(object, shapes, &hand.model, pose, &trajectory, acceleration, config);
-            let stayed = motion.displacement <= config.max_displacement
-                && motion.rotation <= config.max_rotation;
-            (stayed, motion.displacement, motion.rotation)
-        })
-        .collect();
+    let accelerations: Vec<Vector3<f64>> =
+        axes.iter().map(|axis| pose.rotation * axis * config.acceleration).collect();
+    let directions: Vec<(bool, f64, f64)> =
+        simulate(object, shapes, &hand.model, pose, &trajectory, &accelerations, config)
+            .into_iter()
+            .map(|motion| {
+                let stayed = motion.displacement <= config.max_displacement
+                    && motion.rotation <= config.max_rotation;
+                (stayed, motion.displacement, motion.rotation)
+            })
+            .collect();
     Validation {
         pass: directions.iter().all(|d| d.0),
         max_displacement: directions.iter().map(|d| d.1).fold(0.0, f64::max),

@@ -41,6 +41,7 @@ impl SimObject {
         // pressed a millimetre into it catch on its triangles instead of pushing it.
         let parameters = VHACDParameters {
             resolution: config.decomposition_resolution,
+            max_convex_hulls: config.max_convex_hulls,
             ..VHACDParameters::default()
         };
         let triangles = mesh.triangles();
@@ -71,17 +72,18 @@ pub struct Motion {
 }
 
 /// Runs one validation: the hand links follow `trajectory(s)` (joint vectors for s from 0 to 1
-/// over the squeeze time, then held), with `hand_pose` fixed; after the squeeze the object is
-/// accelerated by `acceleration` (object frame, m/s^2).
+/// over the squeeze time, then held), with `hand_pose` fixed; from the squeezed state the
+/// object is accelerated by each of `accelerations` in turn (object frame, m/s^2), and where it
+/// went is measured from where it started.
 pub fn simulate(
     object: &SimObject,
     shapes: &HandShapes,
     model: &crate::hand::HandModel,
     hand_pose: &Isometry3<f64>,
     trajectory: &dyn Fn(f64) -> Vec<f64>,
-    acceleration: Vector3<f64>,
+    accelerations: &[Vector3<f64>],
     config: &ValidateConfig,
-) -> Motion {
+) -> Vec<Motion> {
     let mut bodies = RigidBodySet::new();
     let mut colliders = ColliderSet::new();
     let object_groups =
@@ -134,43 +136,83 @@ pub fn simulate(
         length_unit: 0.1,
         ..IntegrationParameters::default()
     };
+    let mut world = World {
+        islands: IslandManager::new(),
+        broad_phase: BroadPhaseBvh::new(),
+        narrow_phase: NarrowPhase::new(),
+        bodies,
+        colliders,
+        impulse_joints: ImpulseJointSet::new(),
+        multibody_joints: MultibodyJointSet::new(),
+        soft_bodies: SoftBodySet::new(),
+        ccd: CCDSolver::new(),
+    };
     let mut pipeline = PhysicsPipeline::new();
-    let (mut islands, mut broad_phase, mut narrow_phase) =
-        (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
-    let (mut impulse_joints, mut multibody_joints, mut soft_bodies, mut ccd) =
-        (ImpulseJointSet::new(), MultibodyJointSet::new(), SoftBodySet::new(), CCDSolver::new());
     let squeeze_steps = (config.squeeze_time / config.dt).ceil().max(1.0) as usize;
     let load_steps = (config.load_time / config.dt).ceil() as usize;
-    for step in 0..squeeze_steps + load_steps {
-        if step < squeeze_steps {
-            let s = (step + 1) as f64 / squeeze_steps as f64;
-            kinematics.update(model, hand_pose, &trajectory(s));
-            for &(link, handle) in &links {
-                bodies[handle].set_next_kinematic_position(Pose::from(*kinematics.link_pose(link)));
-            }
+    for step in 0..squeeze_steps {
+        let s = (step + 1) as f64 / squeeze_steps as f64;
+        kinematics.update(model, hand_pose, &trajectory(s));
+        for &(link, handle) in &links {
+            world.bodies[handle]
+                .set_next_kinematic_position(Pose::from(*kinematics.link_pose(link)));
         }
-        let gravity = if step < squeeze_steps { Vector3::zeros() } else { acceleration };
+        world.step(&mut pipeline, Vector3::zeros(), &parameters);
+    }
+    // Each load starts from the same squeezed state.
+    accelerations
+        .iter()
+        .map(|acceleration| {
+            let mut loaded = world.clone();
+            for _ in 0..load_steps {
+                loaded.step(&mut pipeline, *acceleration, &parameters);
+            }
+            let end = &loaded.bodies[body];
+            let displacement = (end.center_of_mass() - start_centre).length();
+            let rotation = end.rotation().angle_between(start_rotation);
+            Motion {
+                displacement: if displacement.is_finite() { displacement } else { f64::INFINITY },
+                rotation: if rotation.is_finite() { rotation } else { f64::INFINITY },
+            }
+        })
+        .collect()
+}
+
+/// Everything a rapier step needs besides the pipeline, cloneable to branch a simulation.
+#[derive(Clone)]
+struct World {
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+}
+
+impl World {
+    fn step(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        gravity: Vector3<f64>,
+        parameters: &IntegrationParameters,
+    ) {
         pipeline.step(
             Vector::new(gravity.x, gravity.y, gravity.z),
-            &parameters,
-            &mut islands,
-            &mut broad_phase,
-            &mut narrow_phase,
-            &mut bodies,
-            &mut colliders,
-            &mut impulse_joints,
-            &mut multibody_joints,
-            &mut soft_bodies,
-            &mut ccd,
+            parameters,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
             &(),
             &(),
         );
-    }
-    let end = &bodies[body];
-    let displacement = (end.center_of_mass() - start_centre).length();
-    let rotation = end.rotation().angle_between(start_rotation);
-    Motion {
-        displacement: if displacement.is_finite() { displacement } else { f64::INFINITY },
-        rotation: if rotation.is_finite() { rotation } else { f64::INFINITY },
     }
 }
