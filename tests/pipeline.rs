@@ -261,3 +261,23 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
     }
     assert!(stopped_somewhere, "the bound stopped no unit early; raise it");
 }
+
+/// Limits: a manifest over the candidate cap or with a mesh over the size cap is refused before
+/// any work, with the numbers and the key to raise.
+#[test]
+fn limits_refuse_a_manifest_up_front_with_the_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = manifest(dir.path(), false);
+    let text = std::fs::read_to_string(&path).unwrap();
+    // 1 grasp x 2 targets x (2 variants + naive) x (1 + 4 + 2) = 42 candidates.
+    let capped =
+        text.replace("[parameters]", "[parameters]\nmax_candidates = 41\nmax_mesh_mb = 0.01");
+    std::fs::write(&path, capped).unwrap();
+    let error = load_manifest(&path).unwrap_err().to_string();
+    assert!(error.contains("up to 42 candidates"), "{error}");
+    assert!(error.contains("max_candidates = 41"), "{error}");
+    assert!(error.contains("bottle_00.ply is") && error.contains("max_mesh_mb"), "{error}");
+    let raised = text.replace("[parameters]", "[parameters]\nmax_candidates = 42");
+    std::fs::write(&path, raised).unwrap();
+    assert!(load_manifest(&path).is_ok());
+}

@@ -74,6 +74,12 @@ pub struct Parameters {
     /// Early termination (`[parameters.early_stop]`, or `--early-stop` for the defaults).
     /// Default: off, the exhaustive database.
     pub early_stop: Option<EarlyStop>,
+    /// The most candidates a run may produce (at most `variants` x (1 + h_p + h_r) per warped
+    /// unit, 1 + h_p + h_r per naive one); a bigger manifest is refused before any work.
+    /// Default 100,000,000 (about 20 GB of database).
+    pub max_candidates: u64,
+    /// The largest mesh file read (MB); bigger ones are refused before any work. Default 512.
+    pub max_mesh_mb: f64,
 }
 
 /// Which candidates the physics validation simulates.
@@ -135,6 +141,8 @@ impl Default for Parameters {
             volume: false,
             validate: ValidateMode::Selected,
             early_stop: None,
+            max_candidates: 100_000_000,
+            max_mesh_mb: 512.0,
         }
     }
 }
@@ -266,6 +274,41 @@ pub fn load_manifest(path: impl AsRef<Path>) -> Result<GenerateManifest> {
         if e.after == 0 {
             problems.push("parameters.early_stop.after must be at least 1".into());
         }
+    }
+    // Limits, with the numbers, so a typo cannot start a month-long run or read a huge file.
+    let meshes = sources
+        .iter()
+        .map(|s| (format!("source {:?}", s.name), &s.mesh))
+        .chain(targets.iter().map(|t| (format!("target {:?}", t.name), &t.mesh)));
+    for (key, mesh) in meshes {
+        let mb = std::fs::metadata(mesh).map_or(0.0, |m| m.len() as f64 / 1e6);
+        if mb > p.max_mesh_mb {
+            problems.push(format!(
+                "{key}: {} is {mb:.1} MB, over parameters.max_mesh_mb = {}; raise it to read it",
+                mesh.display(),
+                p.max_mesh_mb
+            ));
+        }
+    }
+    let per_variant = 1 + p.pose_samples as u64 + p.realignments as u64;
+    let pairs: u64 = sources
+        .iter()
+        .map(|s| {
+            let targets =
+                targets.iter().filter(|t| t.category == s.category && t.mesh != s.mesh).count();
+            (s.grasps.len() * targets) as u64
+        })
+        .sum();
+    let candidates = pairs * per_variant * (p.variants as u64 + if p.naive { 1 } else { 0 });
+    if candidates > p.max_candidates {
+        problems.push(format!(
+            "the manifest would produce up to {candidates} candidates ({pairs} grasp-target \
+             pairs x ({} variants{}) x {per_variant}), over parameters.max_candidates = {}; \
+             raise it to run",
+            p.variants,
+            if p.naive { " + naive" } else { "" },
+            p.max_candidates
+        ));
     }
     if !problems.is_empty() {
         return Err(Error::InvalidFile {
