@@ -8,9 +8,7 @@ use std::process::ExitCode;
 use serde::Serialize;
 use warpgrasp::eval::{JudgeConfig, evaluate, success, write_report};
 use warpgrasp::output::read_rows;
-use warpgrasp::pipeline::{
-    EarlyStop, GenerateOptions, Shard, ValidateMode, generate, load_manifest,
-};
+use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
 use super::Output;
 
@@ -28,14 +26,8 @@ pub struct Args {
     /// Worker threads when generating (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
-    /// Early termination of the warped method with the default bounds where the manifest sets
-    /// none (`[parameters.early_stop]`; see the README).
-    #[arg(long)]
-    early_stop: bool,
-    /// Which candidates to validate in the physics simulation: selected, fc or none
-    /// (default: the manifest's `validate`, else selected).
-    #[arg(long)]
-    validate: Option<ValidateMode>,
+    #[command(flatten)]
+    overrides: super::generate::Overrides,
     /// Reuse the finished units of an interrupted evaluation run.
     #[arg(long)]
     resume: bool,
@@ -62,12 +54,7 @@ struct Report {
 /// Runs the evaluation and prints the headline figures.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut manifest = load_manifest(&args.manifest)?;
-    if args.early_stop && manifest.parameters.early_stop.is_none() {
-        manifest.parameters.early_stop = Some(EarlyStop::default());
-    }
-    if let Some(mode) = args.validate {
-        manifest.parameters.validate = mode;
-    }
+    args.overrides.apply(&mut manifest);
     let db = match &args.db {
         Some(db) => db.clone(),
         None => {

@@ -9,7 +9,8 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use warpgrasp::pipeline::{
-    EarlyStop, GenerateOptions, Shard, UnitReport, ValidateMode, all_units, generate, load_manifest,
+    EarlyStop, GenerateManifest, GenerateOptions, Shard, UnitReport, ValidateMode, all_units,
+    generate, load_manifest,
 };
 
 use super::Output;
@@ -28,14 +29,8 @@ pub struct Args {
     /// Do shard I of N (0-based), e.g. `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
     #[arg(long, default_value = "0/1")]
     shard: Shard,
-    /// Early termination of the warped method with the default bounds where the manifest sets
-    /// none (`[parameters.early_stop]`; see the README).
-    #[arg(long)]
-    early_stop: bool,
-    /// Which candidates to validate in the physics simulation: selected, fc or none
-    /// (default: the manifest's `validate`, else selected).
-    #[arg(long)]
-    validate: Option<ValidateMode>,
+    #[command(flatten)]
+    overrides: Overrides,
     /// Skip the units an interrupted run already finished.
     #[arg(long)]
     resume: bool,
@@ -44,15 +39,35 @@ pub struct Args {
     fail_fast: bool,
 }
 
+/// The manifest parameters `generate` and `eval` let the command line override.
+#[derive(Debug, clap::Args)]
+pub(super) struct Overrides {
+    /// Early termination of the warped method with the default bounds where the manifest sets
+    /// none (`[parameters.early_stop]`; see the README).
+    #[arg(long)]
+    early_stop: bool,
+    /// Which candidates to validate in the physics simulation: selected, fc or none
+    /// (default: the manifest's `validate`, else selected).
+    #[arg(long)]
+    validate: Option<ValidateMode>,
+}
+
+impl Overrides {
+    /// Sets the manifest's parameters the flags give.
+    pub(super) fn apply(&self, manifest: &mut GenerateManifest) {
+        if self.early_stop && manifest.parameters.early_stop.is_none() {
+            manifest.parameters.early_stop = Some(EarlyStop::default());
+        }
+        if let Some(mode) = self.validate {
+            manifest.parameters.validate = mode;
+        }
+    }
+}
+
 /// Runs the generator and prints the summary.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut manifest = load_manifest(&args.manifest)?;
-    if args.early_stop && manifest.parameters.early_stop.is_none() {
-        manifest.parameters.early_stop = Some(EarlyStop::default());
-    }
-    if let Some(mode) = args.validate {
-        manifest.parameters.validate = mode;
-    }
+    args.overrides.apply(&mut manifest);
     let options = GenerateOptions {
         out: args.out.clone(),
         shard: args.shard,
