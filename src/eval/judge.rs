@@ -115,8 +115,9 @@ pub fn judge(
 }
 
 /// [`judge`] under each of `symmetries` (rotations of the canonical frame about z, as
-/// `datasets::Symmetry::rotations` gives them) applied to the judged contacts; the best verdict
-/// (functional first, then the largest share, then the smallest total error) wins.
+/// `datasets::Symmetry::rotations` gives them, the identity alone when empty) applied to the
+/// judged contacts; the best verdict (functional first, then the largest share, then the
+/// smallest total error) wins.
 pub fn judge_up_to(
     reference: &[CanonicalContact],
     keys: &[KeyContact],
@@ -125,21 +126,23 @@ pub fn judge_up_to(
     symmetries: &[Rotation3<f64>],
 ) -> Judgement {
     let total_error = |j: &Judgement| j.errors.iter().map(|e| e.unwrap_or(1.0)).sum::<f64>();
-    let mut best = judge(reference, keys, judged, config);
-    for rotation in symmetries {
+    let identity = [Rotation3::identity()];
+    let turns = if symmetries.is_empty() { &identity[..] } else { symmetries };
+    let verdicts = turns.iter().map(|rotation| {
         let turned: Vec<CanonicalContact> = judged
             .iter()
             .map(|c| CanonicalContact { canonical: rotation * c.canonical, ..c.clone() })
             .collect();
-        let verdict =
-            Judgement { turn: rotation.angle(), ..judge(reference, keys, &turned, config) };
-        let better = (verdict.functional, verdict.share, -total_error(&verdict))
-            > (best.functional, best.share, -total_error(&best));
-        if better {
-            best = verdict;
-        }
-    }
-    best
+        Judgement { turn: rotation.angle(), ..judge(reference, keys, &turned, config) }
+    });
+    // The first of equally good verdicts stands (the identity where the group starts with it).
+    verdicts
+        .reduce(|best, verdict| {
+            let better = (verdict.functional, verdict.share, -total_error(&verdict))
+                > (best.functional, best.share, -total_error(&best));
+            if better { verdict } else { best }
+        })
+        .expect("at least one turn")
 }
 
 #[cfg(test)]
