@@ -44,10 +44,11 @@ fn bench(c: &mut Criterion) {
     let pruned = WarpConfig::default();
     let result = warp_contacts(&source, &target, &alignment, &contacts, &pruned).unwrap();
     eprintln!(
-        "15 contacts: {} candidates, {} assignments ({:.1} % skipped)",
+        "15 contacts: {} candidates, {} assignments begun ({:.1} % skipped), {} solved to the end",
         result.stats.candidates,
         result.stats.assignments,
-        100.0 * result.stats.skipped_fraction
+        100.0 * result.stats.skipped_fraction,
+        result.stats.completed
     );
     let mut group = c.benchmark_group("warp");
     group.sample_size(10);

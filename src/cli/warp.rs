@@ -83,10 +83,11 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         result.variants.first().map_or(0.0, |v| v.total_distance)
     );
     outln!(
-        "  {} candidates, {} assignments solved ({:.0} % skipped), {:.1} ms",
+        "  {} candidates, {} assignments begun ({:.0} % skipped), {} solved to the end, {:.1} ms",
         result.stats.candidates,
         result.stats.assignments,
         100.0 * result.stats.skipped_fraction,
+        result.stats.completed,
         result.stats.time_us as f64 / 1e3
     );
     Ok(ExitCode::SUCCESS)

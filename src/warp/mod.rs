@@ -4,14 +4,17 @@
 //! (eq. 5, an optimal assignment). Several position weights alpha give each contact its
 //! alternatives, and their combinations are the grasp's contact variants.
 
+mod assignment;
+mod candidate;
 mod config;
 mod contact;
 mod search;
 mod shape;
 mod variants;
 
+pub use assignment::Assignment;
 pub use config::{WarpConfig, WarpSearch};
 pub use contact::{SourceContact, load_source_contacts};
 pub use search::{Alternative, WarpResult, WarpStats, WarpedContact, warp_contacts};
-pub use shape::{assignment_distance, assignment_lower_bound};
+pub use shape::{Patch, ShapeDistance};
 pub use variants::Variant;

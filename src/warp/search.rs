@@ -1,13 +1,15 @@
 //! The search for each contact's minimisers of eq. 4, exact, with pruning by lower bounds.
 
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion, UnitVector3, Vector3};
 use serde::Serialize;
 
+use super::candidate::{Candidate, Shapes};
 use super::config::{WarpConfig, WarpSearch};
 use super::contact::SourceContact;
-use super::shape::{assignment_distance, assignment_lower_bound};
 use super::variants::{Variant, best_variants};
 use crate::error::{Error, Result};
 use crate::geometry::{Surflet, SurfletCloud};
@@ -55,9 +57,11 @@ pub struct WarpedContact {
 pub struct WarpStats {
     /// Candidate (target surflet, turn) pairs over all contacts.
     pub candidates: usize,
-    /// Assignments solved.
+    /// Assignments begun (a cost matrix built).
     pub assignments: usize,
-    /// Fraction of candidates whose assignment was skipped.
+    /// Of those, the ones solved to the end; the rest stopped once they could not win.
+    pub completed: usize,
+    /// Fraction of candidates for which no assignment was begun.
     pub skipped_fraction: f64,
     /// Time (us).
     pub time_us: u64,
@@ -85,7 +89,13 @@ pub fn warp_contacts(
     config: &WarpConfig,
 ) -> Result<WarpResult> {
     let start = Instant::now();
-    let mut stats = WarpStats { candidates: 0, assignments: 0, skipped_fraction: 0.0, time_us: 0 };
+    let mut stats = WarpStats {
+        candidates: 0,
+        assignments: 0,
+        completed: 0,
+        skipped_fraction: 0.0,
+        time_us: 0,
+    };
     let mut warped = Vec::with_capacity(contacts.len());
     for (index, contact) in contacts.iter().enumerate() {
         let normal = UnitVector3::try_new(contact.normal, 1e-12).ok_or(Error::InvalidContact {
@@ -112,15 +122,6 @@ pub fn warp_contacts(
     Ok(WarpResult { contacts: warped, variants, stats })
 }
 
-/// The cheap terms of one candidate (target surflet `k`, turn `t`).
-struct Candidate {
-    k: usize,
-    turn: usize,
-    position: f64,
-    angle: f64,
-    rotation: UnitQuaternion<f64>,
-}
-
 #[allow(clippy::too_many_arguments)]
 fn warp_one(
     source: &SurfletCloud,
@@ -141,16 +142,6 @@ fn warp_one(
         .collect();
     let nearest = target.k_nearest_surflets(&aligned, config.candidates);
     let targets: Vec<&Surflet> = nearest.iter().map(|n| &target.surflets()[n.index]).collect();
-    let target_patches: Vec<Vec<Point3<f64>>> = targets
-        .iter()
-        .map(|t| {
-            target
-                .within_radius(&t.point, config.patch_radius)
-                .iter()
-                .map(|n| target.surflets()[n.index].point)
-                .collect()
-        })
-        .collect();
 
     let mut candidates = Vec::with_capacity(targets.len() * config.turns.len());
     for (k, t) in targets.iter().enumerate() {
@@ -173,17 +164,9 @@ fn warp_one(
     }
     stats.candidates += candidates.len();
 
-    let mut shapes = Shapes {
-        patch: &patch,
-        targets: &targets,
-        target_patches: &target_patches,
-        exact: vec![None; candidates.len()],
-        lower: vec![None; candidates.len()],
-        moved: Vec::new(),
-        costs: Vec::new(),
-        assignments: 0,
-    };
+    let mut shapes = Shapes::new(target, config.patch_radius, &patch, &targets, candidates.len());
     let mut alternatives: Vec<Alternative> = Vec::new();
+    let mut previous: Option<usize> = None;
     for &alpha in &config.alphas {
         let cheap = |c: &Candidate| alpha * c.position + config.beta * c.angle;
         // The minimiser, ties to the lower candidate index.
@@ -201,28 +184,64 @@ fn warp_one(
                 }
             }
             WarpSearch::Pruned => {
-                let mut order: Vec<usize> = (0..candidates.len()).collect();
-                order.sort_by(|&a, &b| {
-                    cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
+                // Best first by the best lower bound known: the cheap terms, then with the
+                // nearest-neighbour bound, then exact. Only candidates whose bound is below the
+                // best D found are ever refined, and an assignment stops once it cannot win.
+                let mut queue: BinaryHeap<Reverse<Entry>> = (0..candidates.len())
+                    .map(|i| {
+                        let base = cheap(&candidates[i]);
+                        let (shape, level) = match (shapes.exact[i], shapes.lower[i]) {
+                            (Some(exact), _) => (exact, Level::Exact),
+                            (None, Some(lower)) => (lower, Level::Lower),
+                            (None, None) => (0.0, Level::Cheap),
+                        };
+                        Reverse(Entry { key: base + config.gamma * shape, index: i, level })
+                    })
+                    .collect();
+                // A first upper bound, so the bounds below can stop early: the last alpha's
+                // minimiser, or else the candidate with the smallest cheap terms.
+                let seed = previous.or_else(|| {
+                    (0..candidates.len()).min_by(|&a, &b| {
+                        cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
+                    })
                 });
-                for i in order {
+                if let Some(i) = seed {
                     let c = &candidates[i];
-                    let base = cheap(c);
-                    // Sorted by the cheap terms, which alone bound D from below: nothing later wins.
-                    if best.is_some_and(|(bd, _)| base > bd) {
+                    best = Some((cheap(c) + config.gamma * shapes.exact(i, c), i));
+                }
+                while let Some(Reverse(entry)) = queue.pop() {
+                    let i = entry.index;
+                    // Keys are lower bounds in order: nothing from here on can win.
+                    if !better(entry.key, i, &best) {
                         break;
                     }
-                    if best.is_some_and(|(bd, _)| base + config.gamma * shapes.lower(i, c) > bd) {
-                        continue;
-                    }
-                    let d = base + config.gamma * shapes.exact(i, c);
-                    if better(d, i, &best) {
-                        best = Some((d, i));
+                    let c = &candidates[i];
+                    let base = cheap(c);
+                    // Delta above this cannot beat the best: a picometre of slack keeps
+                    // rounding from cutting a tie.
+                    let cutoff = best.map(|(bd, _)| (bd - base) / config.gamma + 1e-12);
+                    match entry.level {
+                        Level::Cheap => {
+                            if let Some(lower) = shapes.lower_within(i, c, cutoff) {
+                                let key = base + config.gamma * lower;
+                                queue.push(Reverse(Entry { key, index: i, level: Level::Lower }));
+                            }
+                        }
+                        Level::Lower => {
+                            if let Some(shape) = shapes.exact_within(i, c, cutoff) {
+                                let d = base + config.gamma * shape;
+                                if better(d, i, &best) {
+                                    best = Some((d, i));
+                                }
+                            }
+                        }
+                        Level::Exact => best = Some((entry.key, i)),
                     }
                 }
             }
         }
         let Some((distance, i)) = best else { continue };
+        previous = Some(i);
         let c = &candidates[i];
         let t = targets[c.k];
         if let Some(same) =
@@ -244,6 +263,7 @@ fn warp_one(
         });
     }
     stats.assignments += shapes.assignments;
+    stats.completed += shapes.exact.iter().filter(|e| e.is_some()).count();
     WarpedContact {
         source_index: index,
         link: contact.link.clone(),
@@ -253,45 +273,42 @@ fn warp_one(
     }
 }
 
-/// Delta of eq. 5 and its lower bound per candidate, computed on demand and kept.
-struct Shapes<'a> {
-    /// The aligned source patch, relative to A(c).
-    patch: &'a [Vector3<f64>],
-    targets: &'a [&'a Surflet],
-    target_patches: &'a [Vec<Point3<f64>>],
-    exact: Vec<Option<f64>>,
-    lower: Vec<Option<f64>>,
-    moved: Vec<Point3<f64>>,
-    costs: Vec<f64>,
-    assignments: usize,
+/// How far a candidate's lower bound has been refined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Level {
+    /// The position and angle terms only.
+    Cheap,
+    /// Plus gamma times the nearest-neighbour bound of Delta.
+    Lower,
+    /// Plus gamma times Delta itself: the candidate's D.
+    Exact,
 }
 
-impl Shapes<'_> {
-    /// M_phi applied to the source patch: onto the target surflet, turned.
-    fn move_patch(&mut self, c: &Candidate) {
-        let centre = self.targets[c.k].point;
-        self.moved.clear();
-        self.moved.extend(self.patch.iter().map(|d| centre + c.rotation * d));
-    }
+/// A candidate in the best-first queue, ordered by key, ties by the lower index (the
+/// brute-force tie rule).
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    key: f64,
+    index: usize,
+    level: Level,
+}
 
-    fn exact(&mut self, i: usize, c: &Candidate) -> f64 {
-        if let Some(value) = self.exact[i] {
-            return value;
-        }
-        self.move_patch(c);
-        self.assignments += 1;
-        let value = assignment_distance(&self.moved, &self.target_patches[c.k], &mut self.costs);
-        self.exact[i] = Some(value);
-        value
-    }
-
-    fn lower(&mut self, i: usize, c: &Candidate) -> f64 {
-        if let Some(value) = self.exact[i].or(self.lower[i]) {
-            return value;
-        }
-        self.move_patch(c);
-        let value = assignment_lower_bound(&self.moved, &self.target_patches[c.k]);
-        self.lower[i] = Some(value);
-        value
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.key.total_cmp(&other.key).then(self.index.cmp(&other.index))
     }
 }
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Entry {}

@@ -1,43 +1,193 @@
 //! The patch-shape distance of eq. 5: the mean displacement of the optimal injective assignment
 //! of the smaller point set into the larger (a rectangular linear assignment problem, solved by
-//! the `lsap` crate's shortest-augmenting-path algorithm), and its cheap lower bound.
+//! [`Assignment`]), and its cheap lower bound, the mean nearest-neighbour distance.
+//!
+//! Both read the same pairwise distances, computed by one expression and summed in row order, so
+//! the bound never exceeds the distance even in floating point: pruning by it is exact.
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
-/// Fills `costs` with the distances between `a` and `b` (rows: the smaller set) and returns the
-/// number of rows and columns.
-fn cost_matrix(a: &[Point3<f64>], b: &[Point3<f64>], costs: &mut Vec<f64>) -> (usize, usize) {
-    let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    costs.clear();
-    costs.extend(rows.iter().flat_map(|p| cols.iter().map(move |q| (p - q).norm())));
-    (rows.len(), cols.len())
+use super::assignment::Assignment;
+
+/// A point set stored by coordinate, for the distance kernels (m).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Patch {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
 }
 
-/// Delta of eq. 5 between two point sets (m): the mean distance of the optimal assignment of the
-/// smaller set into the larger. `costs` is a reusable buffer. 0 when either set is empty.
-pub fn assignment_distance(a: &[Point3<f64>], b: &[Point3<f64>], costs: &mut Vec<f64>) -> f64 {
-    let (n, m) = cost_matrix(a, b, costs);
-    if n == 0 {
-        return 0.0;
+impl Patch {
+    /// An empty patch.
+    pub fn new() -> Self {
+        Self::default()
     }
-    let (rows, cols) =
-        lsap::solve(n, m, costs, false).expect("finite costs always have an assignment");
-    rows.iter().zip(&cols).map(|(&r, &c)| costs[r * m + c]).sum::<f64>() / n as f64
+
+    /// The patch of `points`.
+    pub fn from_points<'a>(points: impl IntoIterator<Item = &'a Point3<f64>>) -> Self {
+        let mut patch = Self::new();
+        patch.extend(points.into_iter().map(|p| p.coords));
+        patch
+    }
+
+    /// Removes every point.
+    pub fn clear(&mut self) {
+        self.xs.clear();
+        self.ys.clear();
+        self.zs.clear();
+    }
+
+    /// Appends points given as coordinate vectors.
+    pub fn extend(&mut self, points: impl IntoIterator<Item = Vector3<f64>>) {
+        for p in points {
+            self.xs.push(p.x);
+            self.ys.push(p.y);
+            self.zs.push(p.z);
+        }
+    }
+
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.xs.len()
+    }
+
+    /// True when the patch has no point.
+    pub fn is_empty(&self) -> bool {
+        self.xs.is_empty()
+    }
+
+    fn point(&self, i: usize) -> [f64; 3] {
+        [self.xs[i], self.ys[i], self.zs[i]]
+    }
 }
 
-/// A lower bound of [`assignment_distance`]: the mean, over the smaller set, of each point's
-/// distance to its nearest point of the larger (each assigned distance is at least that).
-pub fn assignment_lower_bound(a: &[Point3<f64>], b: &[Point3<f64>]) -> f64 {
-    let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    if rows.is_empty() {
-        return 0.0;
+/// The squared distances from `p` to every point of `to`, handed to `each` in order. The one
+/// expression both the bound and the cost matrix use.
+#[inline(always)]
+fn squared_distances(p: [f64; 3], to: &Patch, mut each: impl FnMut(usize, f64)) {
+    let points = to.xs.iter().zip(&to.ys).zip(&to.zs);
+    for (j, ((x, y), z)) in points.enumerate() {
+        let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
+        each(j, dx * dx + dy * dy + dz * dz);
     }
-    // Nearest by squared distance, one square root per row.
-    let sum: f64 = rows
-        .iter()
-        .map(|p| cols.iter().map(|q| (p - q).norm_squared()).fold(f64::INFINITY, f64::min).sqrt())
-        .sum();
-    sum / rows.len() as f64
+}
+
+/// The smallest squared distance from `p` to `to`: [`squared_distances`]' expression in four
+/// lanes, which the compiler turns into vector instructions.
+fn nearest_squared(p: [f64; 3], to: &Patch) -> f64 {
+    let whole = to.len() - to.len() % 4;
+    let mut lanes = [f64::INFINITY; 4];
+    let points = to.xs[..whole]
+        .chunks_exact(4)
+        .zip(to.ys[..whole].chunks_exact(4))
+        .zip(to.zs[..whole].chunks_exact(4));
+    for ((x, y), z) in points {
+        for k in 0..4 {
+            let (dx, dy, dz) = (p[0] - x[k], p[1] - y[k], p[2] - z[k]);
+            let d = dx * dx + dy * dy + dz * dz;
+            lanes[k] = if d < lanes[k] { d } else { lanes[k] };
+        }
+    }
+    let mut nearest = lanes[0].min(lanes[1]).min(lanes[2].min(lanes[3]));
+    for j in whole..to.len() {
+        let (dx, dy, dz) = (p[0] - to.xs[j], p[1] - to.ys[j], p[2] - to.zs[j]);
+        let d = dx * dx + dy * dy + dz * dz;
+        nearest = if d < nearest { d } else { nearest };
+    }
+    nearest
+}
+
+/// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
+#[derive(Debug, Clone, Default)]
+pub struct ShapeDistance {
+    costs: Vec<f64>,
+    row_minima: Vec<f64>,
+    column_minima: Vec<f64>,
+    solver: Assignment,
+}
+
+impl ShapeDistance {
+    /// A workspace with no buffers yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A lower bound of [`ShapeDistance::distance`] (m): the mean, over the smaller set, of each
+    /// point's distance to its nearest point of the larger (each assigned distance is at least
+    /// that). 0 when either set is empty. With `cutoff` (m), stops once the bound is proven
+    /// above it. Returns the bound (partial when stopped, still a lower bound) and whether it
+    /// is complete.
+    pub fn lower_bound(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool) {
+        let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+        let n = rows.len();
+        if n == 0 {
+            return (0.0, true);
+        }
+        let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
+        let mut sum = 0.0;
+        // From the last row down, as the assignment sums (so the bound never exceeds it), and
+        // patches list their points nearest first: the large terms of the rim come first.
+        for i in (0..n).rev() {
+            sum += nearest_squared(rows.point(i), cols).sqrt();
+            // The terms still to come are non-negative.
+            if sum > limit {
+                return (sum / n as f64, false);
+            }
+        }
+        (sum / n as f64, true)
+    }
+
+    /// Delta of eq. 5 between two point sets (m): the mean distance of the optimal assignment of
+    /// the smaller set into the larger. With `cutoff` (m), returns `None` as soon as Delta is
+    /// proven greater. 0 when either set is empty.
+    pub fn distance(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
+        let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+        let (n, m) = (rows.len(), cols.len());
+        if n == 0 {
+            return Some(0.0);
+        }
+        self.costs.clear();
+        self.row_minima.clear();
+        for i in 0..n {
+            let mut nearest = f64::INFINITY;
+            squared_distances(rows.point(i), cols, |_, d| {
+                nearest = if d < nearest { d } else { nearest };
+                self.costs.push(d.sqrt());
+            });
+            self.row_minima.push(nearest.sqrt());
+        }
+        let cutoff = cutoff.map(|c| c * n as f64);
+        if let Some(cutoff) = cutoff
+            && self.reduced_bound(n, m) > cutoff
+        {
+            return None;
+        }
+        let sum = self.solver.solve(&self.costs, n, m, &self.row_minima, cutoff)?;
+        Some(sum / n as f64)
+    }
+
+    /// A lower bound of the optimal assignment's cost sum from the cost matrix: each row's
+    /// minimum u_i, plus the n smallest column minima of the reduced costs c_ij - u_i (the
+    /// assigned columns are distinct, and each adds at least its reduced minimum). Shaved by a
+    /// relative 1e-10, since it is summed in another order than the optimum.
+    fn reduced_bound(&mut self, n: usize, m: usize) -> f64 {
+        self.column_minima.clear();
+        self.column_minima.resize(m, f64::INFINITY);
+        for (row, &u) in self.costs.chunks_exact(m).zip(&self.row_minima) {
+            for (minimum, &c) in self.column_minima.iter_mut().zip(row) {
+                let reduced = c - u;
+                *minimum = if reduced < *minimum { reduced } else { *minimum };
+            }
+        }
+        let smallest = if n < m {
+            self.column_minima.select_nth_unstable_by(n - 1, f64::total_cmp);
+            &self.column_minima[..n]
+        } else {
+            &self.column_minima[..]
+        };
+        let rows: f64 = self.row_minima.iter().sum();
+        (rows + smallest.iter().map(|r| r.max(0.0)).sum::<f64>()) * (1.0 - 1e-10)
+    }
 }
 
 #[cfg(test)]
@@ -65,9 +215,9 @@ mod tests {
     }
 
     #[test]
-    fn lsap_assignments_equal_exhaustive_search_on_small_sets() {
+    fn patch_distances_equal_exhaustive_search_and_bound_it_from_below() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let mut costs = Vec::new();
+        let mut shapes = ShapeDistance::new();
         for _ in 0..200 {
             let (n, m) = (rng.random_range(1..6), rng.random_range(1..7));
             let point = |rng: &mut rand_chacha::ChaCha8Rng| {
@@ -75,10 +225,13 @@ mod tests {
             };
             let a: Vec<_> = (0..n).map(|_| point(&mut rng)).collect();
             let b: Vec<_> = (0..m).map(|_| point(&mut rng)).collect();
+            let (pa, pb) = (Patch::from_points(&a), Patch::from_points(&b));
             let exact = brute_force(&a, &b);
-            let found = assignment_distance(&a, &b, &mut costs);
+            let found = shapes.distance(&pa, &pb, None).unwrap();
             assert!((found - exact).abs() < 1e-12, "{n}x{m}: {found} vs {exact}");
-            assert!(assignment_lower_bound(&a, &b) <= found + 1e-15);
+            assert!(shapes.lower_bound(&pa, &pb, None).0 <= found);
+            assert_eq!(shapes.distance(&pa, &pb, Some(found)), Some(found));
+            assert_eq!(shapes.distance(&pa, &pb, Some(found * 0.5)).is_none(), found > 0.0);
         }
     }
 }

@@ -1,0 +1,278 @@
+//! The rectangular linear assignment problem behind eq. 5, solved by shortest augmenting paths
+//! (Crouse 2016, the algorithm of SciPy's `linear_sum_assignment`), with a reusable workspace and
+//! an optional cut-off.
+//!
+//! Rows are added one at a time, from the last to the first; after adding row `i` the current
+//! matching is an optimal assignment of rows `i..`. Its cost plus the smallest cost of every row
+//! still to come is therefore a lower bound of the final optimum that rises with each row, and a
+//! solve given a cut-off stops as soon as that bound exceeds it. (Patches list their points
+//! nearest the centre first, so the costly rows of the rim come first and the bound rises early.)
+
+/// Marks an unassigned row or column.
+const NONE: usize = usize::MAX;
+
+/// Reusable buffers of [`Assignment::solve`]: one per thread, no allocation once warm.
+#[derive(Debug, Default, Clone)]
+pub struct Assignment {
+    u: Vec<f64>,
+    v: Vec<f64>,
+    shortest: Vec<f64>,
+    path: Vec<usize>,
+    col_of_row: Vec<usize>,
+    row_of_col: Vec<usize>,
+    scanned_rows: Vec<bool>,
+    remaining: Vec<usize>,
+    scanned_from: usize,
+    pending_minima: Vec<f64>,
+}
+
+impl Assignment {
+    /// A workspace with no buffers yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The optimal assignment of every row of the `rows x cols` matrix `costs` (row-major,
+    /// `rows <= cols`, finite, non-negative) to a distinct column, as the sum of its costs added
+    /// from the last row to the first. With `cutoff`, returns `None` as soon as the optimum is proven greater than
+    /// it. `row_minima[i]` must be the smallest cost of row `i` (it drives the cut-off).
+    ///
+    /// # Panics
+    /// If `rows > cols` or the slices do not match the sizes.
+    pub fn solve(
+        &mut self,
+        costs: &[f64],
+        rows: usize,
+        cols: usize,
+        row_minima: &[f64],
+        cutoff: Option<f64>,
+    ) -> Option<f64> {
+        assert!(rows <= cols, "{rows} rows cannot be assigned to {cols} columns");
+        assert_eq!(costs.len(), rows * cols);
+        assert_eq!(row_minima.len(), rows);
+        self.reset(rows, cols, row_minima);
+        for row in (0..rows).rev() {
+            let (sink, min_value) = self.augmenting_path(costs, cols, row);
+            self.update_duals(row, min_value, rows);
+            self.augment(sink, row);
+            if let Some(cutoff) = cutoff {
+                let bound = self.partial_cost(costs, cols, row, rows) + self.pending_minima[row];
+                // A relative margin keeps rounding from cutting an optimum equal to the cut-off.
+                if bound > cutoff + cutoff.abs() * 1e-9 {
+                    return None;
+                }
+            }
+        }
+        Some(self.partial_cost(costs, cols, 0, rows))
+    }
+
+    /// The column assigned to each row by the last complete [`Assignment::solve`].
+    pub fn columns(&self) -> &[usize] {
+        &self.col_of_row
+    }
+
+    fn reset(&mut self, rows: usize, cols: usize, row_minima: &[f64]) {
+        let fill = |buffer: &mut Vec<f64>, len: usize, value: f64| {
+            buffer.clear();
+            buffer.resize(len, value);
+        };
+        fill(&mut self.u, rows, 0.0);
+        fill(&mut self.v, cols, 0.0);
+        fill(&mut self.shortest, cols, f64::INFINITY);
+        self.path.clear();
+        self.path.resize(cols, NONE);
+        self.col_of_row.clear();
+        self.col_of_row.resize(rows, NONE);
+        self.row_of_col.clear();
+        self.row_of_col.resize(cols, NONE);
+        self.scanned_rows.clear();
+        self.scanned_rows.resize(rows, false);
+        self.remaining.clear();
+        self.remaining.resize(cols, 0);
+        // pending_minima[i]: the smallest costs of rows ..i (those added after row i), summed.
+        fill(&mut self.pending_minima, rows + 1, 0.0);
+        for (i, &minimum) in row_minima.iter().enumerate() {
+            self.pending_minima[i + 1] = self.pending_minima[i] + minimum;
+        }
+    }
+
+    /// Dijkstra over reduced costs from the free row `row` to the nearest free column. Returns
+    /// that column and the path length; `path` and `shortest` describe the tree.
+    fn augmenting_path(&mut self, costs: &[f64], cols: usize, row: usize) -> (usize, f64) {
+        let mut min_value = 0.0;
+        let mut count = cols;
+        // Filled in reverse so that a constant matrix gives the identity (as SciPy does).
+        for (k, slot) in self.remaining.iter_mut().enumerate() {
+            *slot = cols - k - 1;
+        }
+        self.scanned_rows.fill(false);
+        self.shortest.fill(f64::INFINITY);
+        let mut i = row;
+        loop {
+            self.scanned_rows[i] = true;
+            let base = min_value - self.u[i];
+            let costs_of_i = &costs[i * cols..(i + 1) * cols];
+            let mut lowest = f64::INFINITY;
+            let mut index = NONE;
+            for (k, &j) in self.remaining[..count].iter().enumerate() {
+                let reduced = base + costs_of_i[j] - self.v[j];
+                if reduced < self.shortest[j] {
+                    self.path[j] = i;
+                    self.shortest[j] = reduced;
+                }
+                let s = self.shortest[j];
+                if s < lowest || (s == lowest && self.row_of_col[j] == NONE) {
+                    lowest = s;
+                    index = k;
+                }
+            }
+            assert!(index != NONE, "finite costs always leave a free column");
+            min_value = lowest;
+            let j = self.remaining[index];
+            count -= 1;
+            self.remaining.swap(index, count);
+            if self.row_of_col[j] == NONE {
+                // The scanned columns are the ones moved out of `remaining[..count]`.
+                self.scanned_from = count;
+                return (j, min_value);
+            }
+            i = self.row_of_col[j];
+        }
+    }
+
+    /// Moves the duals so that reduced costs stay non-negative and the path's are zero.
+    fn update_duals(&mut self, row: usize, min_value: f64, rows: usize) {
+        self.u[row] += min_value;
+        for i in (0..rows).filter(|&i| i != row && self.scanned_rows[i]) {
+            self.u[i] += min_value - self.shortest[self.col_of_row[i]];
+        }
+        for &j in &self.remaining[self.scanned_from..] {
+            self.v[j] -= min_value - self.shortest[j];
+        }
+    }
+
+    /// Flips the matching along the path from `sink` back to `row`.
+    fn augment(&mut self, sink: usize, row: usize) {
+        let mut j = sink;
+        loop {
+            let i = self.path[j];
+            self.row_of_col[j] = i;
+            std::mem::swap(&mut self.col_of_row[i], &mut j);
+            if i == row {
+                break;
+            }
+        }
+    }
+
+    /// The cost of the current matching of rows `row..rows`, summed from the last row down.
+    fn partial_cost(&self, costs: &[f64], cols: usize, row: usize, rows: usize) -> f64 {
+        (row..rows).rev().map(|i| costs[i * cols + self.col_of_row[i]]).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+
+    fn minima(costs: &[f64], rows: usize, cols: usize) -> Vec<f64> {
+        (0..rows)
+            .map(|i| costs[i * cols..(i + 1) * cols].iter().copied().fold(f64::INFINITY, f64::min))
+            .collect()
+    }
+
+    /// The best assignment by trying every one (for tiny matrices).
+    fn exhaustive(costs: &[f64], rows: usize, cols: usize) -> f64 {
+        fn best(costs: &[f64], cols: usize, row: usize, rows: usize, used: &mut [bool]) -> f64 {
+            if row == rows {
+                return 0.0;
+            }
+            let mut min = f64::INFINITY;
+            for j in 0..cols {
+                if !used[j] {
+                    used[j] = true;
+                    min = min.min(costs[row * cols + j] + best(costs, cols, row + 1, rows, used));
+                    used[j] = false;
+                }
+            }
+            min
+        }
+        best(costs, cols, 0, rows, &mut vec![false; cols])
+    }
+
+    fn random(rng: &mut ChaCha8Rng, rows: usize, cols: usize, levels: Option<u32>) -> Vec<f64> {
+        (0..rows * cols)
+            .map(|_| match levels {
+                // Few distinct values: many ties.
+                Some(levels) => rng.random_range(0..levels) as f64,
+                None => rng.random::<f64>(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn optimum_equals_exhaustive_search_on_small_matrices_with_and_without_ties() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut solver = Assignment::new();
+        for trial in 0..400 {
+            let rows = rng.random_range(1..6);
+            let cols = rng.random_range(rows..8);
+            let costs = random(&mut rng, rows, cols, (trial % 2 == 0).then_some(3));
+            let found =
+                solver.solve(&costs, rows, cols, &minima(&costs, rows, cols), None).unwrap();
+            let exact = exhaustive(&costs, rows, cols);
+            assert!((found - exact).abs() < 1e-12, "{rows}x{cols}: {found} vs {exact}");
+            // The reported columns are distinct and add up to the optimum.
+            let mut columns = solver.columns().to_vec();
+            let sum: f64 =
+                columns.iter().enumerate().rev().map(|(i, &j)| costs[i * cols + j]).sum();
+            assert_eq!(sum, found);
+            columns.sort_unstable();
+            columns.dedup();
+            assert_eq!(columns.len(), rows);
+        }
+    }
+
+    #[test]
+    fn optimum_equals_the_lsap_crate_on_patch_sized_matrices() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut solver = Assignment::new();
+        for _ in 0..20 {
+            let rows = rng.random_range(60..110);
+            let cols = rng.random_range(rows..120);
+            let costs = random(&mut rng, rows, cols, None);
+            let found =
+                solver.solve(&costs, rows, cols, &minima(&costs, rows, cols), None).unwrap();
+            let (r, c) = lsap::solve(rows, cols, &costs, false).unwrap();
+            let reference: f64 = r.iter().zip(&c).map(|(&i, &j)| costs[i * cols + j]).sum();
+            assert!((found - reference).abs() < 1e-9 * reference, "{found} vs {reference}");
+        }
+    }
+
+    #[test]
+    fn a_cutoff_stops_only_solves_whose_optimum_exceeds_it() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut solver = Assignment::new();
+        let mut stopped = 0;
+        for _ in 0..300 {
+            let rows = rng.random_range(1..30);
+            let cols = rng.random_range(rows..40);
+            let costs = random(&mut rng, rows, cols, None);
+            let row_minima = minima(&costs, rows, cols);
+            let optimum = solver.solve(&costs, rows, cols, &row_minima, None).unwrap();
+            let cutoff = optimum * rng.random_range(0.8..1.2);
+            match solver.solve(&costs, rows, cols, &row_minima, Some(cutoff)) {
+                Some(value) => assert_eq!(value, optimum),
+                None => {
+                    assert!(optimum > cutoff, "stopped although {optimum} <= {cutoff}");
+                    stopped += 1;
+                }
+            }
+            // An optimum exactly at the cut-off always completes.
+            assert_eq!(solver.solve(&costs, rows, cols, &row_minima, Some(optimum)), Some(optimum));
+        }
+        assert!(stopped > 50, "the cut-off stopped only {stopped} of 300 solves");
+    }
+}

@@ -1,0 +1,122 @@
+//! A warp candidate (a target surflet and a turn) and the shape terms of all of a contact's
+//! candidates, computed on demand and kept: the nearest-neighbour bound and Delta itself.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::shape::{Patch, ShapeDistance};
+use crate::geometry::{Surflet, SurfletCloud};
+
+/// The cheap terms of one candidate (target surflet `k`, turn `t`).
+pub(super) struct Candidate {
+    pub(super) k: usize,
+    pub(super) turn: usize,
+    pub(super) position: f64,
+    pub(super) angle: f64,
+    pub(super) rotation: UnitQuaternion<f64>,
+}
+
+/// Delta of eq. 5 and its lower bound per candidate, computed on demand and kept.
+pub(super) struct Shapes<'a> {
+    target: &'a SurfletCloud,
+    radius: f64,
+    /// The aligned source patch, relative to A(c).
+    patch: &'a [Vector3<f64>],
+    targets: &'a [&'a Surflet],
+    /// Each target surflet's patch relative to it, gathered when first needed.
+    target_patches: Vec<Option<Patch>>,
+    pub(super) exact: Vec<Option<f64>>,
+    /// The best proven lower bound of Delta (nearest-neighbour, or a stopped assignment's).
+    pub(super) lower: Vec<Option<f64>>,
+    moved: Patch,
+    distance: ShapeDistance,
+    pub(super) assignments: usize,
+}
+
+impl<'a> Shapes<'a> {
+    /// Nothing computed yet for `count` candidates on `targets`, whose patches of radius
+    /// `radius` (m) are gathered from `target`; `patch` is the aligned source patch relative
+    /// to A(c).
+    pub(super) fn new(
+        target: &'a SurfletCloud,
+        radius: f64,
+        patch: &'a [Vector3<f64>],
+        targets: &'a [&'a Surflet],
+        count: usize,
+    ) -> Self {
+        Self {
+            target,
+            radius,
+            patch,
+            targets,
+            target_patches: vec![None; targets.len()],
+            exact: vec![None; count],
+            lower: vec![None; count],
+            moved: Patch::new(),
+            distance: ShapeDistance::new(),
+            assignments: 0,
+        }
+    }
+
+    /// M_phi applied to the source patch, relative to the target surflet: turned onto it.
+    /// Gathers the target surflet's patch on first use.
+    fn prepare(&mut self, c: &Candidate) {
+        let rotation = c.rotation.to_rotation_matrix();
+        self.moved.clear();
+        self.moved.extend(self.patch.iter().map(|d| rotation * d));
+        if self.target_patches[c.k].is_none() {
+            let centre = self.targets[c.k].point;
+            let surflets = self.target.surflets();
+            let mut patch = Patch::new();
+            patch.extend(
+                self.target
+                    .within_radius(&centre, self.radius)
+                    .iter()
+                    .map(|n| surflets[n.index].point - centre),
+            );
+            self.target_patches[c.k] = Some(patch);
+        }
+    }
+
+    pub(super) fn exact(&mut self, i: usize, c: &Candidate) -> f64 {
+        self.exact_within(i, c, None).expect("no cut-off")
+    }
+
+    /// Delta, or `None` when it is proven above `cutoff` (m); the proof is kept as a bound.
+    pub(super) fn exact_within(
+        &mut self,
+        i: usize,
+        c: &Candidate,
+        cutoff: Option<f64>,
+    ) -> Option<f64> {
+        if let Some(value) = self.exact[i] {
+            return cutoff.is_none_or(|cutoff| value <= cutoff).then_some(value);
+        }
+        self.prepare(c);
+        self.assignments += 1;
+        let target = self.target_patches[c.k].as_ref().expect("prepared");
+        let value = self.distance.distance(&self.moved, target, cutoff);
+        match value {
+            Some(value) => self.exact[i] = Some(value),
+            None => self.lower[i] = cutoff,
+        }
+        value
+    }
+
+    /// The nearest-neighbour bound of Delta, or `None` when it is proven above `cutoff` (m);
+    /// the partial bound is kept.
+    pub(super) fn lower_within(
+        &mut self,
+        i: usize,
+        c: &Candidate,
+        cutoff: Option<f64>,
+    ) -> Option<f64> {
+        if let Some(value) = self.exact[i].or(self.lower[i]) {
+            return cutoff.is_none_or(|cutoff| value <= cutoff).then_some(value);
+        }
+        self.prepare(c);
+        let target = self.target_patches[c.k].as_ref().expect("prepared");
+        let (value, complete) = self.distance.lower_bound(&self.moved, target, cutoff);
+        self.lower[i] = Some(value);
+        complete.then_some(value)
+    }
+}
