@@ -61,19 +61,9 @@ impl Patch {
     }
 }
 
-/// The squared distances from `p` to every point of `to`, handed to `each` in order. The one
-/// expression both the bound and the cost matrix use.
-#[inline(always)]
-fn squared_distances(p: [f64; 3], to: &Patch, mut each: impl FnMut(usize, f64)) {
-    let points = to.xs.iter().zip(&to.ys).zip(&to.zs);
-    for (j, ((x, y), z)) in points.enumerate() {
-        let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
-        each(j, dx * dx + dy * dy + dz * dz);
-    }
-}
-
-/// The smallest squared distance from `p` to `to`: [`squared_distances`]' expression in four
-/// lanes, which the compiler turns into vector instructions.
+/// The smallest squared distance from `p` to `to`, in four lanes, which the compiler turns into
+/// vector instructions. `dx * dx + dy * dy + dz * dz` here and in the cost matrix of
+/// [`ShapeDistance::distance`]: the same expression, so the same values.
 fn nearest_squared(p: [f64; 3], to: &Patch) -> f64 {
     let whole = to.len() - to.len() % 4;
     let mut lanes = [f64::INFINITY; 4];
@@ -95,6 +85,19 @@ fn nearest_squared(p: [f64; 3], to: &Patch) -> f64 {
         nearest = if d < nearest { d } else { nearest };
     }
     nearest
+}
+
+/// The smallest value of `values` (infinity when empty), in four lanes.
+fn smallest(values: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; 4];
+    let chunks = values.chunks_exact(4);
+    let tail = chunks.remainder();
+    for chunk in chunks {
+        for k in 0..4 {
+            lanes[k] = if chunk[k] < lanes[k] { chunk[k] } else { lanes[k] };
+        }
+    }
+    tail.iter().fold(lanes[0].min(lanes[1]).min(lanes[2].min(lanes[3])), |a, &b| a.min(b))
 }
 
 /// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
@@ -147,14 +150,18 @@ impl ShapeDistance {
             return Some(0.0);
         }
         self.costs.clear();
+        self.costs.resize(n * m, 0.0);
         self.row_minima.clear();
-        for i in 0..n {
-            let mut nearest = f64::INFINITY;
-            squared_distances(rows.point(i), cols, |_, d| {
-                nearest = if d < nearest { d } else { nearest };
-                self.costs.push(d.sqrt());
-            });
-            self.row_minima.push(nearest.sqrt());
+        for (i, row) in self.costs.chunks_exact_mut(m).enumerate() {
+            // Squared distances, their minimum, then the roots: three loops that vectorise.
+            let p = rows.point(i);
+            let points = cols.xs.iter().zip(&cols.ys).zip(&cols.zs);
+            for (cost, ((x, y), z)) in row.iter_mut().zip(points) {
+                let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
+                *cost = dx * dx + dy * dy + dz * dz;
+            }
+            self.row_minima.push(smallest(row).sqrt());
+            row.iter_mut().for_each(|c| *c = c.sqrt());
         }
         let cutoff = cutoff.map(|c| c * n as f64);
         if let Some(cutoff) = cutoff
