@@ -89,6 +89,20 @@ pub enum Error {
         detail: String,
     },
 
+    /// An output file or folder could not be written: the disk is full, the folder is not
+    /// writable or is a file. What was finished before stays (checkpoints are atomic).
+    #[error(
+        "cannot write {}: {detail}; work finished before this is kept: fix the cause (free \
+         space, permissions, the path) and rerun with --resume",
+        path.display()
+    )]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating system's or the writer's reason.
+        detail: String,
+    },
+
     /// A parameter is out of its valid range.
     #[error("invalid {name}: {detail}")]
     InvalidParameter {

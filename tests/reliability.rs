@@ -1,7 +1,8 @@
 //! Reliability of `warpgrasp generate`: a run killed (SIGKILL) at several moments and resumed
 //! gives the uninterrupted run's rows, and no file under a final `.parquet` name is ever partial;
 //! no float in the database is NaN or infinite; an output path that cannot be a folder is a
-//! clear error.
+//! clear error; a full disk stops the run with exit status 4, keeps finished units and resumes;
+//! a mesh that vanishes mid-run fails its units only (exit status 3).
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -13,13 +14,22 @@ use arrow_array::types::Float64Type;
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use warpgrasp::output::read_rows;
+use warpgrasp::output::{StoredRow, read_rows};
 
 fn repo(path: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
 }
 
 fn manifest(dir: &Path) -> PathBuf {
+    manifest_onto(
+        dir,
+        &repo("datasets/default/bottle_01.ply"),
+        &repo("datasets/default/bottle_02.ply"),
+    )
+}
+
+/// The test manifest with the two given target meshes.
+fn manifest_onto(dir: &Path, a: &str, b: &str) -> PathBuf {
     let path = dir.join("manifest.toml");
     std::fs::write(
         &path,
@@ -43,8 +53,6 @@ meshes = [{a:?}, {b:?}]
             source = repo("datasets/default/bottle_00.ply"),
             grasp = repo("datasets/grasps/bottle_00_body.toml"),
             neck = repo("datasets/grasps/bottle_00_neck.toml"),
-            a = repo("datasets/default/bottle_01.ply"),
-            b = repo("datasets/default/bottle_02.ply"),
         ),
     )
     .unwrap();
@@ -177,4 +185,79 @@ fn no_float_in_a_database_is_nan_or_infinite_and_a_bad_output_path_is_a_clear_er
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("not-a-folder"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&blocker).unwrap(), "x");
+}
+
+/// The exit status of a finished command.
+fn code(output: &std::process::Output) -> i32 {
+    output.status.code().expect("exited, not killed")
+}
+
+#[test]
+fn a_full_disk_stops_the_run_with_status_4_keeps_finished_units_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = manifest(dir.path());
+    let (full, faulty) = (dir.path().join("full"), dir.path().join("faulty"));
+    assert!(generate(&manifest, &full, false).status().unwrap().success());
+    let checkpoints: Vec<PathBuf> = parquet_files(&full.join(".units"));
+    assert!(checkpoints.len() >= 4, "{checkpoints:?}");
+
+    // One unit's checkpoint goes to /dev/full: its writes fail with ENOSPC, as on a full disk.
+    let folder = faulty.join(".units/0-of-1");
+    std::fs::create_dir_all(&folder).unwrap();
+    let name = checkpoints[1].file_name().unwrap().to_string_lossy().into_owned();
+    let trap = folder.join(format!("{name}.partial"));
+    std::os::unix::fs::symlink("/dev/full", &trap).unwrap();
+    let run = generate(&manifest, &faulty, true).output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(code(&run), 4, "{stderr}");
+    assert!(stderr.contains("No space left on device"), "{stderr}");
+    assert!(stderr.contains(&name) && stderr.contains("--resume"), "{stderr}");
+    // Nothing under the failed unit's name, no part file, and what is there is complete.
+    assert!(!folder.join(&name).exists() && !trap.exists());
+    assert!(!faulty.join("part-0-of-1.parquet").exists());
+    for file in parquet_files(&faulty) {
+        assert!(ParquetRecordBatchReaderBuilder::try_new(File::open(&file).unwrap()).is_ok());
+    }
+
+    // Space again: the rerun completes to the uninterrupted rows.
+    let rerun = generate(&manifest, &faulty, true).output().unwrap();
+    assert_eq!(code(&rerun), 0, "{}", String::from_utf8_lossy(&rerun.stderr));
+    assert_eq!(rows(&full), rows(&faulty));
+}
+
+#[test]
+fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let copy = |name: &str| {
+        let path = dir.path().join(name);
+        std::fs::copy(repo(&format!("datasets/default/{name}")), &path).unwrap();
+        path.display().to_string()
+    };
+    let (a, b) = (copy("bottle_01.ply"), copy("bottle_02.ply"));
+    let path = manifest_onto(dir.path(), &a, &b);
+    // Checked when the manifest loads; gone by the time its units need it.
+    let manifest = warpgrasp::pipeline::load_manifest(&path).unwrap();
+    std::fs::remove_file(&b).unwrap();
+    let options = warpgrasp::pipeline::GenerateOptions {
+        out: dir.path().join("db"),
+        shard: warpgrasp::pipeline::Shard::ALL,
+        resume: false,
+        threads: Some(2),
+    };
+    let summary = warpgrasp::pipeline::generate(&manifest, &options, &|_| {}).unwrap();
+    let rows = read_rows(&summary.part).unwrap();
+    let (gone, kept): (Vec<_>, Vec<_>) = rows.iter().partition(|r| b.contains(&r.target_object));
+    assert!(!gone.is_empty() && gone.iter().all(|r| r.status == "failed"), "{gone:?}");
+    let named = |r: &&StoredRow| r.message.as_ref().is_some_and(|m| m.contains("bottle_02.ply"));
+    assert!(gone.iter().all(named), "{:?}", gone[0].message);
+    assert!(kept.iter().any(|r| r.status == "ok"));
+    assert!(kept.iter().all(|r| r.status != "failed"));
+    assert_eq!(summary.failed, summary.units / 2);
+
+    // On the command line a run with failed units (here the mesh is back, but garbage)
+    // finishes with status 3.
+    std::fs::write(&b, "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n").unwrap();
+    let run = generate(&path, &dir.path().join("cli"), false).output().unwrap();
+    assert_eq!(code(&run), 3, "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(read_rows(dir.path().join("cli")).unwrap().iter().any(|r| r.status == "failed"));
 }

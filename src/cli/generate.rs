@@ -34,9 +34,6 @@ pub struct Args {
     /// Skip the units an interrupted run already finished.
     #[arg(long)]
     resume: bool,
-    /// Exit with status 1 if any unit failed.
-    #[arg(long)]
-    fail_fast: bool,
 }
 
 /// The manifest parameters `generate` and `eval` let the command line override.
@@ -111,12 +108,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    let exit = if summary.failed == summary.units && summary.units > 0
-        || args.fail_fast && summary.failed > 0
-    {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
+    let exit = match summary.failed {
+        0 => ExitCode::SUCCESS,
+        _ => ExitCode::from(super::status::UNITS_FAILED),
     };
     if output.json {
         outln!("{}", serde_json::to_string(&summary)?);

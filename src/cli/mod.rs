@@ -79,7 +79,19 @@ struct Output {
     quiet: bool,
 }
 
-/// Parses the command line, runs the verb and turns failure into a message and exit code 1.
+/// The exit statuses of every verb (2 is clap's, for a bad command line).
+mod status {
+    /// An error stopped the verb (a bad input, a limit), or it found a problem it checks for.
+    pub const ERROR: u8 = 1;
+    /// `generate`: the run finished, but some units failed; their `failed` rows say why.
+    pub const UNITS_FAILED: u8 = 3;
+    /// Output could not be written (disk full, permissions): finished work is kept, rerun with
+    /// `--resume` once fixed.
+    pub const WRITE_FAILED: u8 = 4;
+}
+
+/// Parses the command line, runs the verb and turns failure into a message and an exit status
+/// ([`status`]).
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     init_logging(cli.verbose, cli.quiet);
@@ -102,7 +114,8 @@ pub fn main() -> ExitCode {
         Err(error) if is_broken_pipe(&error) => ExitCode::SUCCESS,
         Err(error) => {
             report(&error);
-            ExitCode::FAILURE
+            let write = matches!(error.downcast_ref(), Some(warpgrasp::Error::Write { .. }));
+            ExitCode::from(if write { status::WRITE_FAILED } else { status::ERROR })
         }
     }
 }

@@ -40,6 +40,11 @@ impl std::fmt::Debug for CandidateWriter {
     }
 }
 
+/// A failure writing `path` (the disk, the folder), as [`Error::Write`].
+fn write_failed(path: &Path, detail: impl std::fmt::Display) -> Error {
+    Error::Write { path: path.into(), detail: crate::error::one_line(detail) }
+}
+
 fn failed(path: &Path, detail: impl std::fmt::Display) -> Error {
     Error::InvalidFile { path: path.into(), kind: "Parquet output", detail: detail.to_string() }
 }
@@ -108,8 +113,7 @@ impl CandidateWriter {
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
-        let file =
-            File::create(&partial).map_err(|source| Error::Io { path: partial.clone(), source })?;
+        let file = File::create(&partial).map_err(|e| write_failed(&partial, e))?;
         let properties = WriterProperties::builder()
             .set_compression(Compression::ZSTD(ZstdLevel::default()))
             .set_key_value_metadata(Some(
@@ -128,7 +132,7 @@ impl CandidateWriter {
             return Ok(());
         }
         let batch = record_batch(&self.schema, rows).map_err(|e| failed(&self.path, e))?;
-        self.writer.write(&batch).map_err(|e| failed(&self.path, e))?;
+        self.writer.write(&batch).map_err(|e| write_failed(&self.partial, e))?;
         self.rows += rows.len();
         Ok(())
     }
@@ -138,15 +142,25 @@ impl CandidateWriter {
         self.rows
     }
 
-    /// Closes the file and renames it into place; returns the number of rows.
+    /// Closes the file and renames it into place; returns the number of rows. On failure the
+    /// partial file is removed and nothing appears under the final name.
     pub fn finish(self) -> Result<usize> {
         let Self { path, partial, writer, rows, .. } = self;
-        let file = writer.into_inner().map_err(|e| failed(&path, e))?;
-        file.sync_all().map_err(|source| Error::Io { path: partial.clone(), source })?;
-        drop(file);
-        std::fs::rename(&partial, &path)
-            .map_err(|source| Error::Io { path: path.clone(), source })?;
-        Ok(rows)
+        let closed = writer
+            .into_inner()
+            .map_err(|e| write_failed(&partial, e))
+            .and_then(|file| file.sync_all().map_err(|e| write_failed(&partial, e)))
+            .and_then(|()| std::fs::rename(&partial, &path).map_err(|e| write_failed(&path, e)));
+        if closed.is_err() {
+            let _ = std::fs::remove_file(&partial);
+        }
+        closed.map(|()| rows)
+    }
+
+    /// Gives the file up after a failure: removes the partial file.
+    pub fn abandon(self) {
+        drop(self.writer);
+        let _ = std::fs::remove_file(&self.partial);
     }
 }
 
@@ -157,7 +171,10 @@ pub fn write_candidates(
     metadata: &[(String, String)],
 ) -> Result<usize> {
     let mut writer = CandidateWriter::create(path, metadata)?;
-    writer.write(rows)?;
+    if let Err(error) = writer.write(rows) {
+        writer.abandon();
+        return Err(error);
+    }
     writer.finish()
 }
 
@@ -169,7 +186,7 @@ pub fn merge_candidate_files(
     metadata: &[(String, String)],
 ) -> Result<usize> {
     let mut writer = CandidateWriter::create(path, metadata)?;
-    for input in inputs {
+    let copied = inputs.iter().try_for_each(|input| {
         let file = File::open(input).map_err(|source| Error::Io { path: input.clone(), source })?;
         let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
             .and_then(|b| b.build())
@@ -177,10 +194,17 @@ pub fn merge_candidate_files(
         for batch in reader {
             let batch = batch.map_err(|e| failed(input, e))?;
             writer.rows += batch.num_rows();
-            writer.writer.write(&batch).map_err(|e| failed(input, e))?;
+            writer.writer.write(&batch).map_err(|e| write_failed(&writer.partial, e))?;
+        }
+        Ok(())
+    });
+    match copied {
+        Ok(()) => writer.finish(),
+        Err(error) => {
+            writer.abandon();
+            Err(error)
         }
     }
-    writer.finish()
 }
 
 /// The number of rows of a candidate file whose status is `status`.

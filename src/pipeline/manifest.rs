@@ -80,6 +80,10 @@ pub struct Parameters {
     pub max_candidates: u64,
     /// The largest mesh file read (MB); bigger ones are refused before any work. Default 512.
     pub max_mesh_mb: f64,
+    /// The most surflets one object may need at the paper's density; an object with a larger
+    /// surface fails its units with its area (usually a mesh in millimetres read as metres).
+    /// Default 2,000,000 (about 10.6 m^2).
+    pub max_surflets: usize,
 }
 
 /// Which candidates the physics validation simulates.
@@ -143,6 +147,7 @@ impl Default for Parameters {
             early_stop: None,
             max_candidates: 100_000_000,
             max_mesh_mb: 512.0,
+            max_surflets: 2_000_000,
         }
     }
 }

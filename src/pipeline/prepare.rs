@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Rotation3};
 use crate::align::{AlignConfig, Alignment, align};
 use crate::datasets::GroundTruth;
 use crate::eval::{CanonicalContact, KeyContact, canonical_source_contacts};
-use crate::geometry::{Mesh, SamplingConfig, SurfletCloud, sample_surface};
+use crate::geometry::{Mesh, PAPER_DENSITY, SamplingConfig, SurfletCloud, sample_surface};
 use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
 use crate::io::load_mesh;
 use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
@@ -17,7 +17,7 @@ use crate::replan::load_source_grasp;
 use crate::validate::{SimObject, ValidateConfig};
 use crate::warp::SourceContact;
 
-use super::manifest::GenerateManifest;
+use super::manifest::{GenerateManifest, Parameters};
 
 /// An object ready for every stage.
 pub(crate) struct Prepared {
@@ -83,7 +83,7 @@ impl<'a> Caches<'a> {
     pub(crate) fn source(&self, s: usize) -> Result<&Prepared, String> {
         let path = &self.manifest.sources[s].mesh;
         self.sources[s]
-            .get_or_init(|| prepare(path, self.manifest.seed))
+            .get_or_init(|| prepare(path, self.manifest.seed, &self.manifest.parameters))
             .as_ref()
             .map_err(Clone::clone)
     }
@@ -91,7 +91,9 @@ impl<'a> Caches<'a> {
     pub(crate) fn target(&self, t: usize) -> Result<&Prepared, String> {
         let path = &self.manifest.targets[t].mesh;
         self.targets[t]
-            .get_or_init(|| prepare(path, self.manifest.seed.wrapping_add(1)))
+            .get_or_init(|| {
+                prepare(path, self.manifest.seed.wrapping_add(1), &self.manifest.parameters)
+            })
             .as_ref()
             .map_err(Clone::clone)
     }
@@ -190,8 +192,33 @@ fn slots<T>(n: usize) -> Vec<Slot<T>> {
     (0..n).map(|_| OnceLock::new()).collect()
 }
 
-fn prepare(path: &std::path::Path, seed: u64) -> Result<Prepared, String> {
+/// Fewer surflets than this cannot be aligned meaningfully (a patch alone holds 100).
+const MIN_SURFLETS: f64 = 100.0;
+
+fn prepare(path: &std::path::Path, seed: u64, limits: &Parameters) -> Result<Prepared, String> {
     let mesh = load_mesh(path, &Default::default()).map_err(|e| e.to_string())?;
+    let needed = PAPER_DENSITY * mesh.area();
+    if needed > limits.max_surflets as f64 {
+        let extent = mesh.bounds().size().max();
+        return Err(format!(
+            "{}: its surface of {:.1} m^2 ({extent:.2} m across) needs {needed:.0} surflets, over \
+             parameters.max_surflets = {}; a hand-sized object is under 1 m across (is the mesh \
+             in millimetres?), else raise the limit",
+            path.display(),
+            mesh.area(),
+            limits.max_surflets
+        ));
+    }
+    if needed < MIN_SURFLETS {
+        return Err(format!(
+            "{}: its surface of {:.1} mm^2 ({:.1} mm across) gives only {needed:.0} surflets at \
+             the paper's density, fewer than the {MIN_SURFLETS} needed to align it: too small for a \
+             hand, or its units are wrong",
+            path.display(),
+            mesh.area() * 1e6,
+            mesh.bounds().size().max() * 1e3,
+        ));
+    }
     let samples = sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })
         .map_err(|e| format!("{}: {e}", path.display()))?;
     let collider = ObjectCollider::new(&mesh).map_err(|e| format!("{}: {e}", path.display()))?;

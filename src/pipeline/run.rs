@@ -6,9 +6,10 @@
 //! dot-folder, which pyarrow and pandas skip). `resume` reuses the checkpoints of a killed run.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crossbeam::channel::bounded;
+use crossbeam::channel::{Receiver, bounded};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -99,7 +100,7 @@ pub fn generate(
     let checkpoints =
         options.out.join(".units").join(format!("{}-of-{}", shard.index, shard.count));
     fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-        move |source| Error::Io { path: path.into(), source }
+        move |e| Error::Write { path: path.into(), detail: e.to_string() }
     }
     if !options.resume && checkpoints.exists() {
         std::fs::remove_dir_all(&checkpoints).map_err(io(&checkpoints))?;
@@ -124,60 +125,24 @@ pub fn generate(
     let caches = Caches::new(manifest, &hand, &shapes);
     let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
     let total = units.len();
+    // Set when the writer fails (a full disk): the workers start no more units.
+    let stopped = AtomicBool::new(false);
     let tally = std::thread::scope(|scope| -> Result<Tally> {
         // The writer: one checkpoint per unit, as units finish.
-        let writer = scope.spawn(|| -> Result<Tally> {
-            let (mut done, mut resumed, mut failed) = (0, 0, 0);
-            let (mut selected, mut functional) = ((0, 0), (0, 0));
-            for (index, rows) in receiver {
-                let unit = &units[index];
-                done += 1;
-                let report = match rows {
-                    Some(rows) => {
-                        write_candidates(checkpoint(unit), &rows, &metadata)?;
-                        let failed_unit = rows.iter().any(|r| r.candidate.status == Status::Failed);
-                        failed += usize::from(failed_unit);
-                        for r in
-                            rows.iter().filter(|r| r.selected && r.candidate.status == Status::Ok)
-                        {
-                            let good = usize::from(r.truth.functional == Some(true));
-                            if r.ids.method == "naive" {
-                                selected.1 += 1;
-                                functional.1 += good;
-                            } else {
-                                selected.0 += 1;
-                                functional.0 += good;
-                            }
-                        }
-                        UnitReport {
-                            key: unit.key(manifest),
-                            rows: rows.len(),
-                            valid: rows.iter().filter(|r| r.candidate.status == Status::Ok).count(),
-                            failed: failed_unit,
-                            resumed: false,
-                            done,
-                            total,
-                        }
-                    }
-                    None => {
-                        resumed += 1;
-                        UnitReport {
-                            key: unit.key(manifest),
-                            rows: 0,
-                            valid: 0,
-                            failed: false,
-                            resumed: true,
-                            done,
-                            total,
-                        }
-                    }
-                };
-                progress(&report);
+        let (stopped, units, metadata, checkpoint) = (&stopped, &units, &metadata, &checkpoint);
+        let writer = scope.spawn(move || -> Result<Tally> {
+            let written =
+                write_checkpoints(receiver, units, manifest, checkpoint, metadata, progress);
+            if written.is_err() {
+                stopped.store(true, Ordering::Relaxed);
             }
-            Ok((done, resumed, failed, selected, functional))
+            written
         });
         pool.install(|| {
             units.par_iter().enumerate().for_each_with(sender, |sender, (index, unit)| {
+                if stopped.load(Ordering::Relaxed) {
+                    return;
+                }
                 // A checkpoint counts only if written with this manifest and these parameters.
                 let reusable = |path: &Path| {
                     path.is_file()
@@ -216,6 +181,65 @@ pub fn generate(
         wall_s: clock.elapsed().as_secs_f64(),
         threads,
     })
+}
+
+/// The writer's loop: one checkpoint per unit as units finish, with progress reports and the
+/// tally. Returns at the first write error (the workers then start no more units).
+fn write_checkpoints(
+    receiver: Receiver<(usize, Option<Vec<CandidateRow>>)>,
+    units: &[Unit],
+    manifest: &GenerateManifest,
+    checkpoint: &dyn Fn(&Unit) -> PathBuf,
+    metadata: &[(String, String)],
+    progress: &(dyn Fn(&UnitReport) + Sync),
+) -> Result<Tally> {
+    let total = units.len();
+    let (mut done, mut resumed, mut failed) = (0, 0, 0);
+    let (mut selected, mut functional) = ((0, 0), (0, 0));
+    for (index, rows) in receiver {
+        let unit = &units[index];
+        done += 1;
+        let report = match rows {
+            Some(rows) => {
+                write_candidates(checkpoint(unit), &rows, metadata)?;
+                let failed_unit = rows.iter().any(|r| r.candidate.status == Status::Failed);
+                failed += usize::from(failed_unit);
+                for r in rows.iter().filter(|r| r.selected && r.candidate.status == Status::Ok) {
+                    let good = usize::from(r.truth.functional == Some(true));
+                    if r.ids.method == "naive" {
+                        selected.1 += 1;
+                        functional.1 += good;
+                    } else {
+                        selected.0 += 1;
+                        functional.0 += good;
+                    }
+                }
+                UnitReport {
+                    key: unit.key(manifest),
+                    rows: rows.len(),
+                    valid: rows.iter().filter(|r| r.candidate.status == Status::Ok).count(),
+                    failed: failed_unit,
+                    resumed: false,
+                    done,
+                    total,
+                }
+            }
+            None => {
+                resumed += 1;
+                UnitReport {
+                    key: unit.key(manifest),
+                    rows: 0,
+                    valid: 0,
+                    failed: false,
+                    resumed: true,
+                    done,
+                    total,
+                }
+            }
+        };
+        progress(&report);
+    }
+    Ok((done, resumed, failed, selected, functional))
 }
 
 /// Rows with status ok in the checkpoint files (read back, so resumed units count too).
