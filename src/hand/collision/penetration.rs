@@ -301,7 +301,7 @@ fn distance(
             best = best.min(coarse);
             continue;
         }
-        let (lower, upper) = probe_bounds(shape, link_pose, object, exact_below);
+        let (lower, upper) = probe_bounds(shape, link_pose, object, exact_below, side);
         let lower = lower.max(coarse);
         if lower >= exact_below.min(best) {
             best = best.min(lower);
@@ -319,7 +319,7 @@ fn distance(
             ) {
                 Ok(Some(found)) => found.dist.max(0.0),
                 // Farther than `exact_below` from every triangle: outside, or wholly inside.
-                _ if object.contains(&centre) => 0.0,
+                _ if side == Side::Unknown && object.contains(&centre) => 0.0,
                 _ => lower.max(exact_below),
             };
             best = best.min(exact);
@@ -364,12 +364,14 @@ fn coarse_bound(
 }
 
 /// Lower and upper bounds of a shape's distance from its probes; exact where they meet. Probes
-/// whose surface is farther than `exact_below` plus their radius count as that far.
+/// whose surface is farther than `exact_below` plus their radius count as that far. A shape
+/// known to be outside skips the test for lying wholly inside.
 fn probe_bounds(
     shape: &LinkShape,
     link_pose: &nalgebra::Isometry3<f64>,
     object: &ObjectCollider,
     exact_below: f64,
+    side: Side,
 ) -> (f64, f64) {
     let (mut lower, mut upper) = (f64::INFINITY, f64::INFINITY);
     let mut any_near = false;
@@ -391,7 +393,11 @@ fn probe_bounds(
         }
     }
     // Every probe far from the surface but inside the box: the shape may be wholly inside.
-    if !any_near && lower <= exact_below && object.contains(&(link_pose * shape.centre)) {
+    if side == Side::Unknown
+        && !any_near
+        && lower <= exact_below
+        && object.contains(&(link_pose * shape.centre))
+    {
         return (0.0, 0.0);
     }
     (lower, upper)
