@@ -1,9 +1,9 @@
 //! Legal but nasty geometry through every stage: target meshes made from a real bottle with
 //! duplicated vertices, slivers, non-manifold fins, holes, inverted winding, a second closed
-//! body, scaled to 1 mm or 10 m, and moved far from the origin. `warpgrasp generate` (load,
-//! surflets, alignment, warp, replanning, quality, simulation) must either handle each or fail
-//! its unit with a message; it must never panic, and no float in the database may be NaN or
-//! infinite.
+//! body, scaled to 1 mm or 10 m, and moved far from the origin. `warpgrasp inspect` must
+//! describe each with finite numbers; `warpgrasp generate` (load, surflets, alignment, warp,
+//! replanning, quality, simulation) must either handle each or fail its unit with a message; it
+//! must never panic, and no float in the database may be NaN or infinite.
 
 use std::fmt::Write as _;
 use std::fs::File;
@@ -172,6 +172,17 @@ proptest! {
                 path
             })
             .collect();
+        // `inspect` reads them all and reports finite numbers (JSON has no NaN: it would be null).
+        let inspect = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
+            .arg("inspect")
+            .args(&targets)
+            .arg("--json")
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&inspect.stdout);
+        prop_assert!(inspect.status.success(), "{a:?} {b:?}: {text}");
+        prop_assert!(!text.contains("null") && text.matches("\"area\"").count() == 2, "{text}");
+
         let out = dir.path().join("db");
         let mut child = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
             .args(["generate", manifest(dir.path(), &targets).to_str().unwrap()])
