@@ -2,8 +2,6 @@
 //! geometry (a cylinder) and against parry's exact shape-mesh contact queries, which the
 //! library's own probe-based queries do not use.
 
-use std::path::{Path, PathBuf};
-
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::PointQuery;
@@ -12,9 +10,8 @@ use rand::{RngExt, SeedableRng};
 use warpgrasp::geometry::{Mesh, primitives};
 use warpgrasp::hand::*;
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
+mod common;
+use common::repo;
 
 fn dlr() -> Hand {
     load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()

@@ -1,7 +1,7 @@
 //! The functional judge on constructed cases over real dataset instances, and `warpgrasp eval`
 //! on a reduced manifest with consistent tables.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use nalgebra::{UnitVector3, Vector3};
@@ -11,9 +11,8 @@ use warpgrasp::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider, load_hand
 use warpgrasp::io::load_mesh;
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
+mod common;
+use common::repo;
 
 /// The committed drill trigger grasp's contacts on drill_00, as candidate contacts.
 fn drill_contacts(hand: &Hand) -> (warpgrasp::geometry::Mesh, Vec<CandidateContact>) {

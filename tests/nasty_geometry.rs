@@ -11,17 +11,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use arrow_array::cast::AsArray;
-use arrow_array::types::Float64Type;
-use arrow_array::{Array, ArrayRef};
-use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use proptest::prelude::*;
 use warpgrasp::io::{LoadOptions, load_mesh};
 
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
-}
+mod common;
+use common::{floats, repo_str};
 
 /// What is done to the bottle.
 #[derive(Debug, Clone)]
@@ -64,7 +59,8 @@ fn nasty() -> impl Strategy<Value = Nasty> {
 
 /// The bottle made nasty, as OBJ text.
 fn nasty_obj(how: &Nasty) -> String {
-    let mesh = load_mesh(repo("datasets/default/bottle_01.ply"), &LoadOptions::default()).unwrap();
+    let mesh =
+        load_mesh(repo_str("datasets/default/bottle_01.ply"), &LoadOptions::default()).unwrap();
     let mut vertices: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
     let mut faces: Vec<[usize; 3]> =
         mesh.triangles().iter().map(|t| t.map(|i| i as usize)).collect();
@@ -137,24 +133,14 @@ grasps = [{{ name = "body", file = {grasp:?} }}]
 category = "bottle"
 meshes = [{meshes}]
 "#,
-            hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-            source = repo("datasets/default/bottle_00.ply"),
-            grasp = repo("datasets/grasps/bottle_00_body.toml"),
+            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            source = repo_str("datasets/default/bottle_00.ply"),
+            grasp = repo_str("datasets/grasps/bottle_00_body.toml"),
             meshes = meshes.join(", "),
         ),
     )
     .unwrap();
     path
-}
-
-/// Every float in `column` (plain, list or fixed-size list of float64).
-fn floats(column: &ArrayRef) -> Vec<f64> {
-    match column.data_type() {
-        DataType::Float64 => column.as_primitive::<Float64Type>().iter().flatten().collect(),
-        DataType::List(_) => floats(column.as_list::<i32>().values()),
-        DataType::FixedSizeList(..) => floats(column.as_fixed_size_list().values()),
-        _ => Vec::new(),
-    }
 }
 
 proptest! {

@@ -10,9 +10,8 @@ use arrow_array::{Array, RecordBatch};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
-}
+mod common;
+use common::repo_str;
 
 /// A small manifest: the demo bottle's grasp onto two default bottles and one broken mesh.
 fn manifest(dir: &Path, broken_target: bool) -> PathBuf {
@@ -36,11 +35,11 @@ grasps = [{{ name = "wrap", file = {grasp:?} }}]
 category = "bottle"
 meshes = [{a:?}, {b:?}{extra}]
 "#,
-        hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-        mesh = repo("datasets/demo/bottle.obj"),
-        grasp = repo("datasets/demo/bottle_grasp.toml"),
-        a = repo("datasets/default/bottle_00.ply"),
-        b = repo("datasets/default/bottle_01.ply"),
+        hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+        mesh = repo_str("datasets/demo/bottle.obj"),
+        grasp = repo_str("datasets/demo/bottle_grasp.toml"),
+        a = repo_str("datasets/default/bottle_00.ply"),
+        b = repo_str("datasets/default/bottle_01.ply"),
     );
     let path = dir.join("manifest.toml");
     std::fs::write(&path, text).unwrap();

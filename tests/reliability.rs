@@ -9,22 +9,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-use arrow_array::cast::AsArray;
-use arrow_array::types::Float64Type;
-use arrow_array::{Array, ArrayRef};
-use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::output::{StoredRow, read_rows};
 
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
-}
+mod common;
+use common::{floats, repo_str};
 
 fn manifest(dir: &Path) -> PathBuf {
     manifest_onto(
         dir,
-        &repo("datasets/default/bottle_01.ply"),
-        &repo("datasets/default/bottle_02.ply"),
+        &repo_str("datasets/default/bottle_01.ply"),
+        &repo_str("datasets/default/bottle_02.ply"),
     )
 }
 
@@ -49,10 +44,10 @@ grasps = [{{ name = "body", file = {grasp:?} }}, {{ name = "neck", file = {neck:
 category = "bottle"
 meshes = [{a:?}, {b:?}]
 "#,
-            hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-            source = repo("datasets/default/bottle_00.ply"),
-            grasp = repo("datasets/grasps/bottle_00_body.toml"),
-            neck = repo("datasets/grasps/bottle_00_neck.toml"),
+            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            source = repo_str("datasets/default/bottle_00.ply"),
+            grasp = repo_str("datasets/grasps/bottle_00_body.toml"),
+            neck = repo_str("datasets/grasps/bottle_00_neck.toml"),
         ),
     )
     .unwrap();
@@ -139,19 +134,6 @@ fn a_killed_run_resumes_to_the_uninterrupted_rows_and_never_shows_a_partial_file
     assert_eq!(rows(&full), rows(&killed));
 }
 
-/// Every float in `column` (plain, list or fixed-size list of float64).
-fn floats(column: &ArrayRef) -> Vec<f64> {
-    match column.data_type() {
-        DataType::Float64 => column.as_primitive::<Float64Type>().iter().flatten().collect(),
-        DataType::List(_) => {
-            let list = column.as_list::<i32>();
-            floats(list.values())
-        }
-        DataType::FixedSizeList(..) => floats(column.as_fixed_size_list().values()),
-        _ => Vec::new(),
-    }
-}
-
 #[test]
 fn no_float_in_a_database_is_nan_or_infinite_and_a_bad_output_path_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
@@ -230,7 +212,7 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
     let dir = tempfile::tempdir().unwrap();
     let copy = |name: &str| {
         let path = dir.path().join(name);
-        std::fs::copy(repo(&format!("datasets/default/{name}")), &path).unwrap();
+        std::fs::copy(repo_str(&format!("datasets/default/{name}")), &path).unwrap();
         path.display().to_string()
     };
     let (a, b) = (copy("bottle_01.ply"), copy("bottle_02.ply"));

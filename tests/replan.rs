@@ -1,16 +1,13 @@
 //! Grasp replanning (Algorithm 1) and the naive baseline.
 
-use std::path::{Path, PathBuf};
-
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::geometry::{Mesh, primitives};
 use warpgrasp::hand::*;
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::*;
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
+mod common;
+use common::repo;
 
 fn dlr() -> Hand {
     load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()

@@ -11,9 +11,8 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 use warpgrasp::render::{Camera, grasp_scene};
 
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
-}
+mod common;
+use common::repo_str;
 
 /// A one-transfer database (the drill trigger grasp onto drill_03) in `dir`/db.
 fn database(dir: &Path) -> PathBuf {
@@ -37,10 +36,10 @@ grasps = [{{ name = "trigger", file = {grasp:?} }}]
 category = "drill"
 meshes = [{target:?}]
 "#,
-            hand = repo("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-            mesh = repo("datasets/default/drill_00.ply"),
-            grasp = repo("datasets/grasps/drill_00_trigger.toml"),
-            target = repo("datasets/default/drill_03.ply"),
+            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            mesh = repo_str("datasets/default/drill_00.ply"),
+            grasp = repo_str("datasets/grasps/drill_00_trigger.toml"),
+            target = repo_str("datasets/default/drill_03.ply"),
         ),
     )
     .unwrap();
@@ -86,7 +85,7 @@ fn show_writes_a_valid_glb_and_a_faithful_png() {
             }
         }
     }
-    let object = load_mesh(repo("datasets/default/drill_03.ply"), &Default::default()).unwrap();
+    let object = load_mesh(repo_str("datasets/default/drill_03.ply"), &Default::default()).unwrap();
     let b = object.bounds();
     for i in 0..3 {
         // The object's box lies within the scene's, which the hand enlarges by under 25 cm.
@@ -114,7 +113,7 @@ fn show_writes_a_valid_glb_and_a_faithful_png() {
 
 #[test]
 fn the_object_is_drawn_where_its_vertices_project() {
-    let object = load_mesh(repo("datasets/default/mug_00.ply"), &Default::default()).unwrap();
+    let object = load_mesh(repo_str("datasets/default/mug_00.ply"), &Default::default()).unwrap();
     let scene = grasp_scene(&object, None, &[], &[]);
     let (w, h) = (200, 160);
     let image = scene.render(w, h, [255, 255, 255]);

@@ -2,7 +2,7 @@
 //! must, re-evaluated from its file alone, close to a force-closure grasp on its source object
 //! and pass the functional judge against the recipe it was authored from.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use warpgrasp::datasets::{GroundTruth, InstanceInfo};
 use warpgrasp::eval::{JudgeConfig, canonical_contacts, judge, load_recipe, recipe_targets};
@@ -11,9 +11,8 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::quality::{Contact, QualityConfig, QualityEvaluator, WrenchFrame};
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
+mod common;
+use common::repo;
 
 #[test]
 fn every_committed_source_grasp_is_fc_and_functional_against_its_recipe() {

@@ -2,7 +2,7 @@
 //! and slips out without; an open hand holds nothing; an authored power grasp from the default
 //! set holds in all six directions, and the open hand at its pose does not.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Isometry3;
 use warpgrasp::geometry::primitives::cuboid;
@@ -11,9 +11,8 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::replan::load_source_grasp;
 use warpgrasp::validate::{SimObject, ValidateConfig, validate_grasp};
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
+mod common;
+use common::repo;
 
 /// A parallel gripper: a palm box and two flat pads (1 x 2 x 2 cm) on prismatic joints that
 /// close along x towards the palm's axis, their inner faces 6 cm from it when open.
