@@ -16,7 +16,7 @@ use proptest::prelude::*;
 use warpgrasp::io::{LoadOptions, load_mesh};
 
 mod common;
-use common::{floats, repo_str};
+use common::{TestManifest, floats, repo_str};
 
 /// What is done to the bottle.
 #[derive(Debug, Clone)]
@@ -112,35 +112,15 @@ fn nasty_obj(how: &Nasty) -> String {
 }
 
 fn manifest(dir: &Path, targets: &[PathBuf]) -> PathBuf {
-    let path = dir.join("manifest.toml");
-    let meshes: Vec<String> =
-        targets.iter().map(|t| format!("{:?}", t.display().to_string())).collect();
-    std::fs::write(
-        &path,
-        format!(
-            r#"hand = {hand:?}
-seed = 3
-[parameters]
-variants = 1
-pose_samples = 4
-realignments = 1
-[[source]]
-name = "bottle_00"
-category = "bottle"
-mesh = {source:?}
-grasps = [{{ name = "body", file = {grasp:?} }}]
-[[target]]
-category = "bottle"
-meshes = [{meshes}]
-"#,
-            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-            source = repo_str("datasets/default/bottle_00.ply"),
-            grasp = repo_str("datasets/grasps/bottle_00_body.toml"),
-            meshes = meshes.join(", "),
-        ),
-    )
-    .unwrap();
-    path
+    TestManifest {
+        seed: Some(3),
+        parameters: "variants = 1\npose_samples = 4\nrealignments = 1",
+        category: "bottle",
+        source: ("bottle_00", repo_str("datasets/default/bottle_00.ply")),
+        grasps: vec![("body", repo_str("datasets/grasps/bottle_00_body.toml"))],
+        targets: targets.iter().map(|t| t.display().to_string()).collect(),
+    }
+    .write(dir)
 }
 
 proptest! {

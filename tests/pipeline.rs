@@ -11,39 +11,28 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
 mod common;
-use common::repo_str;
+use common::{TestManifest, repo_str};
 
 /// A small manifest: the demo bottle's grasp onto two default bottles and one broken mesh.
 fn manifest(dir: &Path, broken_target: bool) -> PathBuf {
     let broken = dir.join("broken.ply");
     std::fs::write(&broken, "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n0 0\n").unwrap();
-    let extra =
-        if broken_target { format!(", {:?}", broken.display().to_string()) } else { String::new() };
-    let text = format!(
-        r#"hand = {hand:?}
-seed = 3
-[parameters]
-variants = 2
-pose_samples = 4
-realignments = 2
-[[source]]
-name = "demo_bottle"
-category = "bottle"
-mesh = {mesh:?}
-grasps = [{{ name = "wrap", file = {grasp:?} }}]
-[[target]]
-category = "bottle"
-meshes = [{a:?}, {b:?}{extra}]
-"#,
-        hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-        mesh = repo_str("datasets/demo/bottle.obj"),
-        grasp = repo_str("datasets/demo/bottle_grasp.toml"),
-        a = repo_str("datasets/default/bottle_00.ply"),
-        b = repo_str("datasets/default/bottle_01.ply"),
-    );
-    let path = dir.join("manifest.toml");
-    std::fs::write(&path, text).unwrap();
-    path
+    let mut targets = vec![
+        repo_str("datasets/default/bottle_00.ply"),
+        repo_str("datasets/default/bottle_01.ply"),
+    ];
+    if broken_target {
+        targets.push(broken.display().to_string());
+    }
+    TestManifest {
+        seed: Some(3),
+        parameters: "variants = 2\npose_samples = 4\nrealignments = 2",
+        category: "bottle",
+        source: ("demo_bottle", repo_str("datasets/demo/bottle.obj")),
+        grasps: vec![("wrap", repo_str("datasets/demo/bottle_grasp.toml"))],
+        targets,
+    }
+    .write(dir)
 }
 
 /// Every row of the Parquet files in `dir` (the top level only, as pandas reads a dataset) as

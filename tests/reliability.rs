@@ -13,7 +13,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::output::{StoredRow, read_rows};
 
 mod common;
-use common::{floats, repo_str};
+use common::{TestManifest, floats, repo_str};
 
 fn manifest(dir: &Path) -> PathBuf {
     manifest_onto(
@@ -25,33 +25,18 @@ fn manifest(dir: &Path) -> PathBuf {
 
 /// The test manifest with the two given target meshes.
 fn manifest_onto(dir: &Path, a: &str, b: &str) -> PathBuf {
-    let path = dir.join("manifest.toml");
-    std::fs::write(
-        &path,
-        format!(
-            r#"hand = {hand:?}
-seed = 5
-[parameters]
-variants = 2
-pose_samples = 6
-realignments = 2
-[[source]]
-name = "bottle_00"
-category = "bottle"
-mesh = {source:?}
-grasps = [{{ name = "body", file = {grasp:?} }}, {{ name = "neck", file = {neck:?} }}]
-[[target]]
-category = "bottle"
-meshes = [{a:?}, {b:?}]
-"#,
-            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-            source = repo_str("datasets/default/bottle_00.ply"),
-            grasp = repo_str("datasets/grasps/bottle_00_body.toml"),
-            neck = repo_str("datasets/grasps/bottle_00_neck.toml"),
-        ),
-    )
-    .unwrap();
-    path
+    TestManifest {
+        seed: Some(5),
+        parameters: "variants = 2\npose_samples = 6\nrealignments = 2",
+        category: "bottle",
+        source: ("bottle_00", repo_str("datasets/default/bottle_00.ply")),
+        grasps: vec![
+            ("body", repo_str("datasets/grasps/bottle_00_body.toml")),
+            ("neck", repo_str("datasets/grasps/bottle_00_neck.toml")),
+        ],
+        targets: vec![a.to_string(), b.to_string()],
+    }
+    .write(dir)
 }
 
 fn generate(manifest: &Path, out: &Path, resume: bool) -> Command {

@@ -12,37 +12,19 @@ use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 use warpgrasp::render::{Camera, grasp_scene};
 
 mod common;
-use common::repo_str;
+use common::{TestManifest, repo_str};
 
 /// A one-transfer database (the drill trigger grasp onto drill_03) in `dir`/db.
 fn database(dir: &Path) -> PathBuf {
-    let manifest = dir.join("manifest.toml");
-    std::fs::write(
-        &manifest,
-        format!(
-            r#"hand = {hand:?}
-[parameters]
-variants = 1
-pose_samples = 6
-realignments = 1
-naive = false
-validate = "none"
-[[source]]
-name = "drill_00"
-category = "drill"
-mesh = {mesh:?}
-grasps = [{{ name = "trigger", file = {grasp:?} }}]
-[[target]]
-category = "drill"
-meshes = [{target:?}]
-"#,
-            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
-            mesh = repo_str("datasets/default/drill_00.ply"),
-            grasp = repo_str("datasets/grasps/drill_00_trigger.toml"),
-            target = repo_str("datasets/default/drill_03.ply"),
-        ),
-    )
-    .unwrap();
+    let manifest = TestManifest {
+        seed: None,
+        parameters: "variants = 1\npose_samples = 6\nrealignments = 1\nnaive = false\nvalidate = \"none\"",
+        category: "drill",
+        source: ("drill_00", repo_str("datasets/default/drill_00.ply")),
+        grasps: vec![("trigger", repo_str("datasets/grasps/drill_00_trigger.toml"))],
+        targets: vec![repo_str("datasets/default/drill_03.ply")],
+    }
+    .write(dir);
     let out = dir.join("db");
     let options =
         GenerateOptions { out: out.clone(), shard: Shard::ALL, resume: false, threads: Some(2) };

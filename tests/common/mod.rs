@@ -27,3 +27,44 @@ pub fn floats(column: &ArrayRef) -> Vec<f64> {
         _ => Vec::new(),
     }
 }
+
+/// A one-category `generate` manifest for tests, with the DLR/HIT hand.
+pub struct TestManifest<'a> {
+    /// The top-level seed; `None` for the default.
+    pub seed: Option<u64>,
+    /// The lines of `[parameters]`, verbatim.
+    pub parameters: &'a str,
+    /// The category of source and targets.
+    pub category: &'a str,
+    /// The source object's name and mesh path.
+    pub source: (&'a str, String),
+    /// The source grasps: name and file.
+    pub grasps: Vec<(&'a str, String)>,
+    /// The target mesh paths.
+    pub targets: Vec<String>,
+}
+
+impl TestManifest<'_> {
+    /// Writes the manifest as `dir/manifest.toml` and returns its path.
+    pub fn write(&self, dir: &Path) -> PathBuf {
+        let list = |items: Vec<String>| items.join(", ");
+        let grasps = list(
+            self.grasps.iter().map(|(n, f)| format!("{{ name = {n:?}, file = {f:?} }}")).collect(),
+        );
+        let targets = list(self.targets.iter().map(|t| format!("{t:?}")).collect());
+        let seed = self.seed.map(|s| format!("seed = {s}\n")).unwrap_or_default();
+        let text = format!(
+            "hand = {hand:?}\n{seed}[parameters]\n{parameters}\n[[source]]\nname = {name:?}\n\
+             category = {category:?}\nmesh = {mesh:?}\ngrasps = [{grasps}]\n[[target]]\n\
+             category = {category:?}\nmeshes = [{targets}]\n",
+            hand = repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+            parameters = self.parameters.trim(),
+            name = self.source.0,
+            category = self.category,
+            mesh = self.source.1,
+        );
+        let path = dir.join("manifest.toml");
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+}
