@@ -113,6 +113,13 @@ pub enum Error {
     },
 }
 
+impl Error {
+    /// An [`Error::Write`] of `path`, the reason on one line.
+    pub(crate) fn write(path: impl Into<PathBuf>, reason: impl std::fmt::Display) -> Self {
+        Error::Write { path: path.into(), detail: one_line(reason) }
+    }
+}
+
 /// A triangle mesh whose content is unusable, independent of where it came from.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]

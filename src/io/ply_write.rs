@@ -65,7 +65,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         .and_then(|()| std::fs::rename(&temporary, path));
     written.map_err(|e| {
         let _ = std::fs::remove_file(&temporary);
-        Error::Write { path: path.to_path_buf(), detail: e.to_string() }
+        Error::write(path, e)
     })
 }
 

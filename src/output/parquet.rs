@@ -40,11 +40,6 @@ impl std::fmt::Debug for CandidateWriter {
     }
 }
 
-/// A failure writing `path` (the disk, the folder), as [`Error::Write`].
-fn write_failed(path: &Path, detail: impl std::fmt::Display) -> Error {
-    Error::Write { path: path.into(), detail: crate::error::one_line(detail) }
-}
-
 fn failed(path: &Path, detail: impl std::fmt::Display) -> Error {
     Error::InvalidFile { path: path.into(), kind: "Parquet output", detail: detail.to_string() }
 }
@@ -113,7 +108,7 @@ impl CandidateWriter {
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
-        let file = File::create(&partial).map_err(|e| write_failed(&partial, e))?;
+        let file = File::create(&partial).map_err(|e| Error::write(&partial, e))?;
         let properties = WriterProperties::builder()
             .set_compression(Compression::ZSTD(ZstdLevel::default()))
             .set_key_value_metadata(Some(
@@ -132,7 +127,7 @@ impl CandidateWriter {
             return Ok(());
         }
         let batch = record_batch(&self.schema, rows).map_err(|e| failed(&self.path, e))?;
-        self.writer.write(&batch).map_err(|e| write_failed(&self.partial, e))?;
+        self.writer.write(&batch).map_err(|e| Error::write(&self.partial, e))?;
         self.rows += rows.len();
         Ok(())
     }
@@ -148,9 +143,9 @@ impl CandidateWriter {
         let Self { path, partial, writer, rows, .. } = self;
         let closed = writer
             .into_inner()
-            .map_err(|e| write_failed(&partial, e))
-            .and_then(|file| file.sync_all().map_err(|e| write_failed(&partial, e)))
-            .and_then(|()| std::fs::rename(&partial, &path).map_err(|e| write_failed(&path, e)));
+            .map_err(|e| Error::write(&partial, e))
+            .and_then(|file| file.sync_all().map_err(|e| Error::write(&partial, e)))
+            .and_then(|()| std::fs::rename(&partial, &path).map_err(|e| Error::write(&path, e)));
         if closed.is_err() {
             let _ = std::fs::remove_file(&partial);
         }
@@ -194,7 +189,7 @@ pub fn merge_candidate_files(
         for batch in reader {
             let batch = batch.map_err(|e| failed(input, e))?;
             writer.rows += batch.num_rows();
-            writer.writer.write(&batch).map_err(|e| write_failed(&writer.partial, e))?;
+            writer.writer.write(&batch).map_err(|e| Error::write(&writer.partial, e))?;
         }
         Ok(())
     });

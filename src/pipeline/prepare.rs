@@ -197,15 +197,15 @@ const MIN_SURFLETS: f64 = 100.0;
 
 fn prepare(path: &std::path::Path, seed: u64, limits: &Parameters) -> Result<Prepared, String> {
     let mesh = load_mesh(path, &Default::default()).map_err(|e| e.to_string())?;
-    let needed = PAPER_DENSITY * mesh.area();
+    let area = mesh.area();
+    let extent = mesh.bounds().size().max();
+    let needed = PAPER_DENSITY * area;
     if needed > limits.max_surflets as f64 {
-        let extent = mesh.bounds().size().max();
         return Err(format!(
-            "{}: its surface of {:.1} m^2 ({extent:.2} m across) needs {needed:.0} surflets, over \
-             parameters.max_surflets = {}; a hand-sized object is under 1 m across (is the mesh \
-             in millimetres?), else raise the limit",
+            "{}: its surface of {area:.1} m^2 ({extent:.2} m across) needs {needed:.0} surflets, \
+             over parameters.max_surflets = {}; a hand-sized object is under 1 m across (is the \
+             mesh in millimetres?), else raise the limit",
             path.display(),
-            mesh.area(),
             limits.max_surflets
         ));
     }
@@ -215,8 +215,8 @@ fn prepare(path: &std::path::Path, seed: u64, limits: &Parameters) -> Result<Pre
              the paper's density, fewer than the {MIN_SURFLETS} needed to align it: too small for a \
              hand, or its units are wrong",
             path.display(),
-            mesh.area() * 1e6,
-            mesh.bounds().size().max() * 1e3,
+            area * 1e6,
+            extent * 1e3,
         ));
     }
     let samples = sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })

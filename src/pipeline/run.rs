@@ -100,7 +100,7 @@ pub fn generate(
     let checkpoints =
         options.out.join(".units").join(format!("{}-of-{}", shard.index, shard.count));
     fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-        move |e| Error::Write { path: path.into(), detail: e.to_string() }
+        move |e| Error::write(path, e)
     }
     if !options.resume && checkpoints.exists() {
         std::fs::remove_dir_all(&checkpoints).map_err(io(&checkpoints))?;
