@@ -156,9 +156,9 @@ fn warp_one(
                     std::f64::consts::PI,
                 )
             });
+        let position = (t.point - aligned.point).norm();
         for (turn, &phi) in config.turns.iter().enumerate() {
             let rotation = UnitQuaternion::from_axis_angle(&t.normal, phi) * align;
-            let position = (t.point - aligned.point).norm();
             candidates.push(Candidate { k, turn, position, angle: rotation.angle(), rotation });
         }
     }
@@ -184,6 +184,18 @@ fn warp_one(
                 }
             }
             WarpSearch::Pruned => {
+                // A first upper bound, so the bounds below can stop early: the last alpha's
+                // minimiser, or else the candidate with the smallest cheap terms (its entry
+                // then starts exact).
+                let seed = previous.or_else(|| {
+                    (0..candidates.len()).min_by(|&a, &b| {
+                        cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
+                    })
+                });
+                if let Some(i) = seed {
+                    let c = &candidates[i];
+                    best = Some((cheap(c) + config.gamma * shapes.exact(i, c), i));
+                }
                 // Best first by the best lower bound known: the cheap terms, then with the
                 // nearest-neighbour bound, then exact. Only candidates whose bound is below the
                 // best D found are ever refined, and an assignment stops once it cannot win.
@@ -198,17 +210,6 @@ fn warp_one(
                         Reverse(Entry { key: base + config.gamma * shape, index: i, level })
                     })
                     .collect();
-                // A first upper bound, so the bounds below can stop early: the last alpha's
-                // minimiser, or else the candidate with the smallest cheap terms.
-                let seed = previous.or_else(|| {
-                    (0..candidates.len()).min_by(|&a, &b| {
-                        cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
-                    })
-                });
-                if let Some(i) = seed {
-                    let c = &candidates[i];
-                    best = Some((cheap(c) + config.gamma * shapes.exact(i, c), i));
-                }
                 while let Some(Reverse(entry)) = queue.pop() {
                     let i = entry.index;
                     // Keys are lower bounds in order: nothing from here on can win.
