@@ -90,36 +90,68 @@ pub fn close_fingers(
             .filter_map(|(&j, &c)| model.joints[j].dof.map(|dof| (dof, c.signum())))
             .collect();
         let drives = finger_drives(hand, shapes, &closing);
+        // Per link: a lower bound of its gap (m), exact where `fresh`. Queried links keep it
+        // true as the finger moves by subtracting how far they can have moved; a link is only
+        // queried again when its bound could limit the step or report a touch.
+        let mut bounds = vec![f64::NEG_INFINITY; drives.len()];
+        let mut fresh = vec![false; drives.len()];
         for step_index in 0..config.max_iterations {
             if closing.is_empty() {
                 break;
             }
             iterations += 1;
             kinematics.update(model, pose, &q);
-            let mut step = config.max_step;
-            let mut touching = Vec::new();
-            for (link, link_drives) in &drives {
-                let active: f64 = link_drives
-                    .iter()
-                    .filter(|d| closing.iter().any(|&(dof, _)| dof == d.dof))
-                    .map(|d| d.rate.abs() * d.lever)
-                    .sum();
-                if active == 0.0 {
-                    continue;
-                }
-                // Checked with inside tests once; conservative steps keep a link outside.
-                let exact_below = 4.0 * config.contact_distance;
-                let gap = if step_index == 0 {
-                    link_distance(shapes, kinematics, object, *link, exact_below)
+            let speeds: Vec<f64> = drives
+                .iter()
+                .map(|(_, link_drives)| {
+                    link_drives
+                        .iter()
+                        .filter(|d| closing.iter().any(|&(dof, _)| dof == d.dof))
+                        .map(|d| d.rate.abs() * d.lever)
+                        .sum()
+                })
+                .collect();
+            // Checked with inside tests once; conservative steps keep a link outside.
+            let exact_below = 4.0 * config.contact_distance;
+            let query = |k: usize, bounds: &mut [f64], fresh: &mut [bool]| {
+                let link = drives[k].0;
+                bounds[k] = if step_index == 0 {
+                    link_distance(shapes, kinematics, object, link, exact_below)
                 } else {
-                    link_clearance(shapes, kinematics, object, *link, exact_below)
+                    link_clearance(shapes, kinematics, object, link, exact_below)
                 };
-                if gap < config.contact_distance {
-                    touching.push(*link);
-                } else {
-                    step = step.min((gap - 0.25 * config.contact_distance) / active);
+                fresh[k] = true;
+            };
+            // Every link that may touch is measured.
+            for k in 0..drives.len() {
+                if speeds[k] > 0.0 && !fresh[k] && bounds[k] < config.contact_distance {
+                    query(k, &mut bounds, &mut fresh);
                 }
             }
+            // The step is the smallest over links of gap over speed; measuring the link whose
+            // bound gives the smallest until that link is fresh gives the same minimum as
+            // measuring them all, since a bound never exceeds what a query would return.
+            let allowed =
+                |k: usize, bounds: &[f64]| (bounds[k] - 0.25 * config.contact_distance) / speeds[k];
+            let mut step = config.max_step;
+            loop {
+                let limiting = (0..drives.len())
+                    .filter(|&k| speeds[k] > 0.0 && bounds[k] >= config.contact_distance)
+                    .filter(|&k| allowed(k, &bounds) < config.max_step)
+                    .min_by(|&a, &b| allowed(a, &bounds).total_cmp(&allowed(b, &bounds)));
+                match limiting {
+                    Some(k) if !fresh[k] => query(k, &mut bounds, &mut fresh),
+                    Some(k) => {
+                        step = allowed(k, &bounds);
+                        break;
+                    }
+                    None => break,
+                }
+            }
+            let touching: Vec<usize> = (0..drives.len())
+                .filter(|&k| speeds[k] > 0.0 && bounds[k] < config.contact_distance)
+                .map(|k| drives[k].0)
+                .collect();
             // A touching link stops every joint that moves it.
             closing.retain(|&(dof, _)| !touching.iter().any(|l| drives_link(&drives, *l, dof)));
             // Each joint stops at its limit.
@@ -134,6 +166,10 @@ pub fn close_fingers(
             for &(dof, direction) in &closing {
                 let (lo, hi) = model.joints[model.dofs[dof]].limits;
                 q[dof] = (q[dof] + direction * step).clamp(lo, hi);
+            }
+            for k in 0..drives.len() {
+                bounds[k] -= speeds[k] * step;
+                fresh[k] = false;
             }
             closing.retain(|&(dof, direction)| {
                 let (lo, hi) = model.joints[model.dofs[dof]].limits;
