@@ -24,6 +24,8 @@ pub struct Assignment {
     remaining: Vec<usize>,
     scanned_from: usize,
     pending_minima: Vec<f64>,
+    /// The cost of the current matching, kept up to date along each augmenting path.
+    matched_cost: f64,
 }
 
 impl Assignment {
@@ -54,9 +56,11 @@ impl Assignment {
         for row in (0..rows).rev() {
             let (sink, min_value) = self.augmenting_path(costs, cols, row);
             self.update_duals(row, min_value, rows);
-            self.augment(sink, row);
+            self.augment(costs, cols, sink, row);
             if let Some(cutoff) = cutoff {
-                let bound = self.partial_cost(costs, cols, row, rows) + self.pending_minima[row];
+                // The running cost differs from the ordered sum by rounding only, far inside
+                // the margin below.
+                let bound = self.matched_cost + self.pending_minima[row];
                 // A relative margin keeps rounding from cutting an optimum equal to the cut-off.
                 if bound > cutoff + cutoff.abs() * 1e-9 {
                     return None;
@@ -90,6 +94,7 @@ impl Assignment {
         self.remaining.clear();
         self.remaining.resize(cols, 0);
         // pending_minima[i]: the smallest costs of rows ..i (those added after row i), summed.
+        self.matched_cost = 0.0;
         fill(&mut self.pending_minima, rows + 1, 0.0);
         for (i, &minimum) in row_minima.iter().enumerate() {
             self.pending_minima[i + 1] = self.pending_minima[i] + minimum;
@@ -152,19 +157,22 @@ impl Assignment {
     }
 
     /// Flips the matching along the path from `sink` back to `row`.
-    fn augment(&mut self, sink: usize, row: usize) {
+    fn augment(&mut self, costs: &[f64], cols: usize, sink: usize, row: usize) {
         let mut j = sink;
         loop {
             let i = self.path[j];
             self.row_of_col[j] = i;
+            self.matched_cost += costs[i * cols + j];
             std::mem::swap(&mut self.col_of_row[i], &mut j);
+            if j != NONE {
+                self.matched_cost -= costs[i * cols + j];
+            }
             if i == row {
                 break;
             }
         }
     }
 
-    /// The cost of the current matching of rows `row..rows`, summed from the last row down.
     fn partial_cost(&self, costs: &[f64], cols: usize, row: usize, rows: usize) -> f64 {
         (row..rows).rev().map(|i| costs[i * cols + self.col_of_row[i]]).sum()
     }
