@@ -29,6 +29,9 @@ pub struct Args {
     /// Hand orientations tried as starts of the reach optimisation.
     #[arg(long, default_value_t = AuthorConfig::default().starts)]
     starts: usize,
+    /// Of the starts, the ones with the lowest f_c that are replanned in full.
+    #[arg(long, default_value_t = AuthorConfig::default().replans)]
+    replans: usize,
     /// Seed of the starts and the replanner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -57,10 +60,12 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     })?;
     let mesh = load_mesh(&object, &Default::default())?;
     let info = InstanceInfo::load(object.with_extension("json"))?;
+    let defaults = AuthorConfig::default();
     let config = AuthorConfig {
         starts: args.starts,
-        replan: ReplanConfig { seed: args.seed, ..ReplanConfig::default() },
-        ..AuthorConfig::default()
+        replans: args.replans,
+        replan: ReplanConfig { seed: args.seed, ..defaults.replan.clone() },
+        ..defaults
     };
     let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config)?;
     let folder = args.out.parent().unwrap_or(Path::new("."));

@@ -24,8 +24,8 @@ use crate::geometry::Mesh;
 use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider};
 use crate::quality::WrenchFrame;
 use crate::replan::{
-    Candidate, Pregrasp, ReachTarget, ReplanConfig, Scene, SourceGrasp, Status, optimise_reach,
-    replan, sample_rotation_within,
+    Candidate, ReachTarget, ReplanConfig, Scene, SourceGrasp, Status, optimise_reach, replan,
+    sample_rotation_within,
 };
 
 /// Settings of [`author_grasp`].
@@ -36,8 +36,11 @@ pub struct AuthorConfig {
     /// Of them, the lowest-f_c ones replanned in full. Default 6.
     pub replans: usize,
     /// The replanner's settings (its seed also seeds the starts). Default: the replanner's
-    /// defaults with [`Pregrasp::Optimised`], so the fingers keep the placement that reaches
-    /// the recipe's contacts.
+    /// defaults, with the open pre-grasp that transfers use too
+    /// ([`Pregrasp::Open`](crate::replan::Pregrasp::Open), the paper's), so closing the open
+    /// hand at the grasp's pose reproduces it. Grasps authored from the optimised finger
+    /// placement transfer much worse: in one trial (with a larger search as well) the default
+    /// evaluation's successes fell from 23 to 9 of 32 warped and from 14 to 3 naive.
     pub replan: ReplanConfig,
     /// The judge the result must pass against the recipe.
     pub judge: JudgeConfig,
@@ -48,7 +51,7 @@ impl Default for AuthorConfig {
         Self {
             starts: 256,
             replans: 6,
-            replan: ReplanConfig { pregrasp: Pregrasp::Optimised, ..ReplanConfig::default() },
+            replan: ReplanConfig::default(),
             judge: JudgeConfig::default(),
         }
     }
