@@ -220,6 +220,16 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
     assert!(kept.iter().any(|r| r.status == "ok"));
     assert!(kept.iter().all(|r| r.status != "failed"));
     assert_eq!(summary.failed, summary.units / 2);
+    // A resumed run reuses every checkpoint and reports the same counts, failures included
+    // (so its exit status is the same too).
+    let resumed_options = warpgrasp::pipeline::GenerateOptions { resume: true, ..options };
+    let again = warpgrasp::pipeline::generate(&manifest, &resumed_options, &|_| {}).unwrap();
+    assert_eq!(again.resumed, again.units);
+    assert_eq!(
+        (again.failed, again.valid, again.selected, again.functional),
+        (summary.failed, summary.valid, summary.selected, summary.functional)
+    );
+    assert!(summary.selected.0 > 0);
 
     // On the command line a run with failed units (here the mesh is back, but garbage)
     // finishes with status 3.

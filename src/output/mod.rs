@@ -7,7 +7,7 @@ mod read;
 mod row;
 
 pub use self::parquet::{
-    CandidateWriter, candidate_schema, count_status, merge_candidate_files, write_candidates,
+    CandidateWriter, candidate_schema, merge_candidate_files, write_candidates,
 };
 pub use read::{StoredRow, part_files, read_metadata, read_rows};
 pub use row::{CandidateRow, RowIds, Truth};

@@ -202,30 +202,6 @@ pub fn merge_candidate_files(
     }
 }
 
-/// The number of rows of a candidate file whose status is `status`.
-pub fn count_status(path: &Path, status: &str) -> Result<usize> {
-    use arrow_array::cast::AsArray;
-    let file = File::open(path).map_err(|source| Error::Io { path: path.into(), source })?;
-    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
-        .and_then(|b| b.build())
-        .map_err(|e| failed(path, e))?;
-    let mut count = 0;
-    for batch in reader {
-        let batch = batch.map_err(|e| failed(path, e))?;
-        let column =
-            batch.column_by_name("status").ok_or_else(|| failed(path, "no status column"))?;
-        let dictionary = column.as_dictionary::<Int32Type>();
-        let values = dictionary.values().as_string::<i32>();
-        count += dictionary
-            .keys()
-            .iter()
-            .flatten()
-            .filter(|&k| values.value(k as usize) == status)
-            .count();
-    }
-    Ok(count)
-}
-
 fn record_batch(
     schema: &Arc<Schema>,
     rows: &[CandidateRow],

@@ -22,9 +22,8 @@ use crate::hand::{HandShapes, load_hand_description};
 use crate::output::{CandidateRow, merge_candidate_files, read_metadata, write_candidates};
 use crate::replan::Status;
 
-/// What the writer counts: units done, resumed, failed; selected valid and functional grasps
-/// (warped, naive).
-type Tally = (usize, usize, usize, (usize, usize), (usize, usize));
+/// What the writer counts: units done, and of them resumed from checkpoints.
+type Tally = (usize, usize);
 
 /// Settings of [`generate`].
 #[derive(Debug, Clone, PartialEq)]
@@ -164,11 +163,12 @@ pub fn generate(
         });
         writer.join().expect("the writer thread does not panic")
     })?;
-    let (_, resumed, failed, selected, functional) = tally;
+    let (_, resumed) = tally;
     let inputs: Vec<PathBuf> = units.iter().map(checkpoint).collect();
     let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
     let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
-    let valid = count_valid(&inputs)?;
+    // Counted from the checkpoints read back, so resumed units count as they did when run.
+    let Counts { valid, failed, selected, functional } = count_checkpoints(&inputs)?;
     Ok(Summary {
         part,
         units: total,
@@ -194,31 +194,18 @@ fn write_checkpoints(
     progress: &(dyn Fn(&UnitReport) + Sync),
 ) -> Result<Tally> {
     let total = units.len();
-    let (mut done, mut resumed, mut failed) = (0, 0, 0);
-    let (mut selected, mut functional) = ((0, 0), (0, 0));
+    let (mut done, mut resumed) = (0, 0);
     for (index, rows) in receiver {
         let unit = &units[index];
         done += 1;
         let report = match rows {
             Some(rows) => {
                 write_candidates(checkpoint(unit), &rows, metadata)?;
-                let failed_unit = rows.iter().any(|r| r.candidate.status == Status::Failed);
-                failed += usize::from(failed_unit);
-                for r in rows.iter().filter(|r| r.selected && r.candidate.status == Status::Ok) {
-                    let good = usize::from(r.truth.functional == Some(true));
-                    if r.ids.method == "naive" {
-                        selected.1 += 1;
-                        functional.1 += good;
-                    } else {
-                        selected.0 += 1;
-                        functional.0 += good;
-                    }
-                }
                 UnitReport {
                     key: unit.key(manifest),
                     rows: rows.len(),
                     valid: rows.iter().filter(|r| r.candidate.status == Status::Ok).count(),
-                    failed: failed_unit,
+                    failed: rows.iter().any(|r| r.candidate.status == Status::Failed),
                     resumed: false,
                     done,
                     total,
@@ -239,14 +226,35 @@ fn write_checkpoints(
         };
         progress(&report);
     }
-    Ok((done, resumed, failed, selected, functional))
+    Ok((done, resumed))
 }
 
-/// Rows with status ok in the checkpoint files (read back, so resumed units count too).
-fn count_valid(files: &[PathBuf]) -> Result<usize> {
-    let mut valid = 0;
+/// What the summary counts of the finished units.
+struct Counts {
+    valid: usize,
+    failed: usize,
+    selected: (usize, usize),
+    functional: (usize, usize),
+}
+
+/// Counts the rows of the checkpoint files (one per unit): valid rows, failed units, and the
+/// valid selected and functional grasps per method (warped, naive).
+fn count_checkpoints(files: &[PathBuf]) -> Result<Counts> {
+    let mut counts = Counts { valid: 0, failed: 0, selected: (0, 0), functional: (0, 0) };
     for file in files {
-        valid += crate::output::count_status(file, "ok")?;
+        let rows = crate::output::read_rows(file)?;
+        counts.valid += rows.iter().filter(|r| r.status == Status::Ok.name()).count();
+        counts.failed += usize::from(rows.iter().any(|r| r.status == Status::Failed.name()));
+        for r in rows.iter().filter(|r| r.selected && r.status == Status::Ok.name()) {
+            let good = usize::from(r.functional == Some(true));
+            let (selected, functional) = if r.method == "naive" {
+                (&mut counts.selected.1, &mut counts.functional.1)
+            } else {
+                (&mut counts.selected.0, &mut counts.functional.0)
+            };
+            *selected += 1;
+            *functional += good;
+        }
     }
-    Ok(valid)
+    Ok(counts)
 }
