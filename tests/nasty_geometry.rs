@@ -6,17 +6,15 @@
 //! must never panic, and no float in the database may be NaN or infinite.
 
 use std::fmt::Write as _;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use proptest::prelude::*;
 use warpgrasp::io::{LoadOptions, load_mesh};
 
 mod common;
-use common::{TestManifest, floats, repo_str};
+use common::{TestManifest, file_floats, repo_str};
 
 /// What is done to the bottle.
 #[derive(Debug, Clone)]
@@ -175,18 +173,8 @@ proptest! {
         for row in rows.iter().filter(|r| r.status == "failed") {
             prop_assert!(row.message.as_ref().is_some_and(|m| m.len() > 10), "{row:?}");
         }
-        let part = out.join("part-0-of-1.parquet");
-        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&part).unwrap())
-            .unwrap()
-            .build()
-            .unwrap();
-        for batch in reader {
-            let batch = batch.unwrap();
-            for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
-                for v in floats(column) {
-                    prop_assert!(v.is_finite(), "{a:?} {b:?}: {v} in {}", field.name());
-                }
-            }
+        for (column, v) in file_floats(&out.join("part-0-of-1.parquet")) {
+            prop_assert!(v.is_finite(), "{a:?} {b:?}: {v} in {column}");
         }
     }
 }

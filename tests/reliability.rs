@@ -13,7 +13,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::output::{StoredRow, read_rows};
 
 mod common;
-use common::{TestManifest, floats, repo_str};
+use common::{TestManifest, file_floats, repo_str};
 
 fn manifest(dir: &Path) -> PathBuf {
     manifest_onto(
@@ -128,18 +128,9 @@ fn no_float_in_a_database_is_nan_or_infinite_and_a_bad_output_path_is_a_clear_er
     let mut checked = 0;
     for file in parquet_files(&out).into_iter().filter(|f| !f.to_string_lossy().contains(".units"))
     {
-        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&file).unwrap())
-            .unwrap()
-            .build()
-            .unwrap();
-        for batch in reader {
-            let batch = batch.unwrap();
-            for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
-                for v in floats(column) {
-                    assert!(v.is_finite(), "{}: {v} in column {}", file.display(), field.name());
-                    checked += 1;
-                }
-            }
+        for (column, v) in file_floats(&file) {
+            assert!(v.is_finite(), "{}: {v} in column {column}", file.display());
+            checked += 1;
         }
     }
     assert!(checked > 10_000, "only {checked} floats checked");

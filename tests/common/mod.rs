@@ -7,6 +7,7 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::Float64Type;
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 /// `path` inside the repository.
 pub fn repo(path: &str) -> PathBuf {
@@ -26,6 +27,20 @@ pub fn floats(column: &ArrayRef) -> Vec<f64> {
         DataType::FixedSizeList(..) => floats(column.as_fixed_size_list().values()),
         _ => Vec::new(),
     }
+}
+
+/// Every float of the Parquet file at `path`, with the name of its column, nulls skipped.
+pub fn file_floats(path: &Path) -> Vec<(String, f64)> {
+    let file = std::fs::File::open(path).unwrap();
+    let reader = ParquetRecordBatchReaderBuilder::try_new(file).unwrap().build().unwrap();
+    let mut found = Vec::new();
+    for batch in reader {
+        let batch = batch.unwrap();
+        for (field, column) in batch.schema().fields().iter().zip(batch.columns()) {
+            found.extend(floats(column).into_iter().map(|v| (field.name().clone(), v)));
+        }
+    }
+    found
 }
 
 /// A one-category `generate` manifest for tests, with the DLR/HIT hand.
