@@ -198,31 +198,24 @@ fn write_checkpoints(
     for (index, rows) in receiver {
         let unit = &units[index];
         done += 1;
-        let report = match rows {
+        let from_checkpoint = rows.is_none();
+        let (rows, valid, failed) = match rows {
             Some(rows) => {
                 write_candidates(checkpoint(unit), &rows, metadata)?;
-                UnitReport {
-                    key: unit.key(manifest),
-                    rows: rows.len(),
-                    valid: rows.iter().filter(|r| r.candidate.status == Status::Ok).count(),
-                    failed: rows.iter().any(|r| r.candidate.status == Status::Failed),
-                    resumed: false,
-                    done,
-                    total,
-                }
+                let count = |status| rows.iter().filter(|r| r.candidate.status == status).count();
+                (rows.len(), count(Status::Ok), count(Status::Failed) > 0)
             }
-            None => {
-                resumed += 1;
-                UnitReport {
-                    key: unit.key(manifest),
-                    rows: 0,
-                    valid: 0,
-                    failed: false,
-                    resumed: true,
-                    done,
-                    total,
-                }
-            }
+            None => (0, 0, false),
+        };
+        resumed += usize::from(from_checkpoint);
+        let report = UnitReport {
+            key: unit.key(manifest),
+            rows,
+            valid,
+            failed,
+            resumed: from_checkpoint,
+            done,
+            total,
         };
         progress(&report);
     }

@@ -67,7 +67,7 @@ impl Assignment {
                 }
             }
         }
-        Some(self.partial_cost(costs, cols, 0, rows))
+        Some(self.total_cost(costs, cols))
     }
 
     /// The column assigned to each row by the last complete [`Assignment::solve`].
@@ -173,8 +173,10 @@ impl Assignment {
         }
     }
 
-    fn partial_cost(&self, costs: &[f64], cols: usize, row: usize, rows: usize) -> f64 {
-        (row..rows).rev().map(|i| costs[i * cols + self.col_of_row[i]]).sum()
+    /// The cost of the complete matching, summed from the last row down (the order the bounds
+    /// of `shape.rs` sum in, so none exceeds it in floating point).
+    fn total_cost(&self, costs: &[f64], cols: usize) -> f64 {
+        self.col_of_row.iter().enumerate().rev().map(|(i, &j)| costs[i * cols + j]).sum()
     }
 }
 
