@@ -8,6 +8,41 @@
 //! solve given a cut-off stops as soon as that bound exceeds it. (Patches list their points
 //! nearest the centre first, so the costly rows of the rim come first and the bound rises early.)
 
+use super::simd::{LANES, widest_method};
+
+/// A cost matrix read row by row, so that rows can be computed when first read.
+pub trait CostRows {
+    /// The costs of row `i`, one per column: finite and non-negative.
+    fn row(&mut self, i: usize) -> &[f64];
+}
+
+/// A dense row-major matrix as [`CostRows`].
+struct Dense<'a> {
+    costs: &'a [f64],
+    cols: usize,
+}
+
+impl CostRows for Dense<'_> {
+    #[inline(always)]
+    fn row(&mut self, i: usize) -> &[f64] {
+        &self.costs[i * self.cols..(i + 1) * self.cols]
+    }
+}
+
+/// The smallest of `values` (infinity when empty), in [`LANES`] lanes so that it vectorises.
+#[inline(always)]
+fn smallest(values: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; LANES];
+    let chunks = values.chunks_exact(LANES);
+    let tail = chunks.remainder();
+    for chunk in chunks {
+        for k in 0..LANES {
+            lanes[k] = if chunk[k] < lanes[k] { chunk[k] } else { lanes[k] };
+        }
+    }
+    lanes.iter().chain(tail).fold(f64::INFINITY, |a, &b| if b < a { b } else { a })
+}
+
 /// Marks an unassigned row or column.
 const NONE: usize = usize::MAX;
 
@@ -16,13 +51,19 @@ const NONE: usize = usize::MAX;
 pub struct Assignment {
     u: Vec<f64>,
     v: Vec<f64>,
+    /// The tentative path length of each column not yet scanned; infinity once scanned.
     shortest: Vec<f64>,
+    /// 0 for a column not yet scanned, infinity once scanned (so it is never relaxed again).
+    closed: Vec<f64>,
+    /// The path length of each scanned column, fixed when it was scanned.
+    settled: Vec<f64>,
+    /// The row each column's shortest path comes from.
     path: Vec<usize>,
     col_of_row: Vec<usize>,
     row_of_col: Vec<usize>,
     scanned_rows: Vec<bool>,
-    remaining: Vec<usize>,
-    scanned_from: usize,
+    /// The columns scanned by the last path search, in order.
+    scanned_cols: Vec<usize>,
     pending_minima: Vec<f64>,
     /// The cost of the current matching, kept up to date along each augmenting path.
     matched_cost: f64,
@@ -34,14 +75,27 @@ impl Assignment {
         Self::default()
     }
 
-    /// The optimal assignment of every row of the `rows x cols` matrix `costs` (row-major,
-    /// `rows <= cols`, finite, non-negative) to a distinct column, as the sum of its costs added
-    /// from the last row to the first. With `cutoff`, returns `None` as soon as the optimum is proven greater than
-    /// it. `row_minima[i]` must be the smallest cost of row `i` (it drives the cut-off).
-    ///
-    /// # Panics
-    /// If `rows > cols` or the slices do not match the sizes.
-    pub fn solve(
+    widest_method! {
+        /// The optimal assignment of every row of the `rows x cols` matrix `costs` (row-major,
+        /// `rows <= cols`, finite, non-negative) to a distinct column, as the sum of its costs added
+        /// from the last row to the first. With `cutoff`, returns `None` as soon as the optimum is proven greater than
+        /// it. `row_minima[i]` must be the smallest cost of row `i` (it drives the cut-off).
+        ///
+        /// # Panics
+        /// If `rows > cols` or the slices do not match the sizes.
+        pub fn solve(
+            &mut Assignment,
+            costs: &[f64],
+            rows: usize,
+            cols: usize,
+            row_minima: &[f64],
+            cutoff: Option<f64>,
+        ) -> Option<f64>
+            => solve_dense
+    }
+
+    #[inline(always)]
+    fn solve_dense(
         &mut self,
         costs: &[f64],
         rows: usize,
@@ -49,14 +103,29 @@ impl Assignment {
         row_minima: &[f64],
         cutoff: Option<f64>,
     ) -> Option<f64> {
-        assert!(rows <= cols, "{rows} rows cannot be assigned to {cols} columns");
         assert_eq!(costs.len(), rows * cols);
+        self.solve_kernel(&mut Dense { costs, cols }, rows, cols, row_minima, cutoff)
+    }
+
+    /// [`Assignment::solve`] on costs read row by row, as compiled for the caller, which inlines
+    /// it into its own vectorised kernel. Reads only the rows of columns its paths scan; every
+    /// row when it completes.
+    #[inline(always)]
+    pub(super) fn solve_kernel<C: CostRows>(
+        &mut self,
+        costs: &mut C,
+        rows: usize,
+        cols: usize,
+        row_minima: &[f64],
+        cutoff: Option<f64>,
+    ) -> Option<f64> {
+        assert!(rows <= cols, "{rows} rows cannot be assigned to {cols} columns");
         assert_eq!(row_minima.len(), rows);
         self.reset(rows, cols, row_minima);
         for row in (0..rows).rev() {
-            let (sink, min_value) = self.augmenting_path(costs, cols, row);
+            let (sink, min_value) = self.augmenting_path(costs, row);
             self.update_duals(row, min_value, rows);
-            self.augment(costs, cols, sink, row);
+            self.augment(costs, sink, row);
             if let Some(cutoff) = cutoff {
                 // The running cost differs from the ordered sum by rounding only, far inside
                 // the margin below.
@@ -67,7 +136,7 @@ impl Assignment {
                 }
             }
         }
-        Some(self.total_cost(costs, cols))
+        Some(self.total_cost(costs))
     }
 
     /// The column assigned to each row by the last complete [`Assignment::solve`].
@@ -75,6 +144,7 @@ impl Assignment {
         &self.col_of_row
     }
 
+    #[inline(always)]
     fn reset(&mut self, rows: usize, cols: usize, row_minima: &[f64]) {
         let fill = |buffer: &mut Vec<f64>, len: usize, value: f64| {
             buffer.clear();
@@ -83,6 +153,8 @@ impl Assignment {
         fill(&mut self.u, rows, 0.0);
         fill(&mut self.v, cols, 0.0);
         fill(&mut self.shortest, cols, f64::INFINITY);
+        fill(&mut self.closed, cols, 0.0);
+        fill(&mut self.settled, cols, 0.0);
         self.path.clear();
         self.path.resize(cols, NONE);
         self.col_of_row.clear();
@@ -91,8 +163,6 @@ impl Assignment {
         self.row_of_col.resize(cols, NONE);
         self.scanned_rows.clear();
         self.scanned_rows.resize(rows, false);
-        self.remaining.clear();
-        self.remaining.resize(cols, 0);
         // pending_minima[i]: the smallest costs of rows ..i (those added after row i), summed.
         self.matched_cost = 0.0;
         fill(&mut self.pending_minima, rows + 1, 0.0);
@@ -102,70 +172,100 @@ impl Assignment {
     }
 
     /// Dijkstra over reduced costs from the free row `row` to the nearest free column. Returns
-    /// that column and the path length; `path` and `shortest` describe the tree.
-    fn augmenting_path(&mut self, costs: &[f64], cols: usize, row: usize) -> (usize, f64) {
+    /// that column and the path length; `path`, `settled` and `scanned_cols` describe the tree.
+    #[inline(always)]
+    fn augmenting_path<C: CostRows>(&mut self, costs: &mut C, row: usize) -> (usize, f64) {
         let mut min_value = 0.0;
-        let mut count = cols;
-        // Filled in reverse so that a constant matrix gives the identity (as SciPy does).
-        for (k, slot) in self.remaining.iter_mut().enumerate() {
-            *slot = cols - k - 1;
-        }
         self.scanned_rows.fill(false);
         self.shortest.fill(f64::INFINITY);
+        self.closed.fill(0.0);
+        self.scanned_cols.clear();
         let mut i = row;
         loop {
             self.scanned_rows[i] = true;
             let base = min_value - self.u[i];
-            let costs_of_i = &costs[i * cols..(i + 1) * cols];
-            let mut lowest = f64::INFINITY;
-            let mut index = NONE;
-            for (k, &j) in self.remaining[..count].iter().enumerate() {
-                let reduced = base + costs_of_i[j] - self.v[j];
-                if reduced < self.shortest[j] {
-                    self.path[j] = i;
-                    self.shortest[j] = reduced;
-                }
-                let s = self.shortest[j];
-                if s < lowest || (s == lowest && self.row_of_col[j] == NONE) {
-                    lowest = s;
-                    index = k;
-                }
-            }
-            assert!(index != NONE, "finite costs always leave a free column");
+            let lowest = self.relax(costs.row(i), base, i);
+            assert!(lowest < f64::INFINITY, "finite costs always leave a free column");
+            let j = self.nearest_column(lowest);
             min_value = lowest;
-            let j = self.remaining[index];
-            count -= 1;
-            self.remaining.swap(index, count);
+            self.settled[j] = lowest;
+            self.shortest[j] = f64::INFINITY;
+            self.closed[j] = f64::INFINITY;
+            self.scanned_cols.push(j);
             if self.row_of_col[j] == NONE {
-                // The scanned columns are the ones moved out of `remaining[..count]`.
-                self.scanned_from = count;
                 return (j, min_value);
             }
             i = self.row_of_col[j];
         }
     }
 
+    /// Relaxes every open column through row `i`, whose reduced costs are `base` plus its
+    /// cost less the column's dual, and returns the smallest tentative length. Branch-free, so
+    /// that it vectorises; a scanned column adds infinity and so is left alone.
+    #[inline(always)]
+    fn relax(&mut self, costs_of_i: &[f64], base: f64, i: usize) -> f64 {
+        let cols = costs_of_i.len();
+        let (v, closed) = (&self.v[..cols], &self.closed[..cols]);
+        let (shortest, path) = (&mut self.shortest[..cols], &mut self.path[..cols]);
+        for j in 0..cols {
+            let reduced = base + costs_of_i[j] - v[j] + closed[j];
+            let old = shortest[j];
+            let shorter = reduced < old;
+            shortest[j] = if shorter { reduced } else { old };
+            path[j] = if shorter { i } else { path[j] };
+        }
+        smallest(shortest)
+    }
+
+    /// The open column to scan next: of those at the tentative length `lowest`, the first free
+    /// one, else the first (which ends the search at once when it can). Finds the chunks of
+    /// [`LANES`] that hold `lowest` without branching, then looks inside them.
+    #[inline(always)]
+    fn nearest_column(&self, lowest: f64) -> usize {
+        let mut first = NONE;
+        for (c, chunk) in self.shortest.chunks(LANES).enumerate() {
+            if !chunk.iter().fold(false, |hit, &s| hit | (s == lowest)) {
+                continue;
+            }
+            for (k, &s) in chunk.iter().enumerate() {
+                let j = c * LANES + k;
+                if s == lowest {
+                    if self.row_of_col[j] == NONE {
+                        return j;
+                    }
+                    if first == NONE {
+                        first = j;
+                    }
+                }
+            }
+        }
+        first
+    }
+
     /// Moves the duals so that reduced costs stay non-negative and the path's are zero.
+    #[inline(always)]
     fn update_duals(&mut self, row: usize, min_value: f64, rows: usize) {
         self.u[row] += min_value;
         for i in (0..rows).filter(|&i| i != row && self.scanned_rows[i]) {
-            self.u[i] += min_value - self.shortest[self.col_of_row[i]];
+            self.u[i] += min_value - self.settled[self.col_of_row[i]];
         }
-        for &j in &self.remaining[self.scanned_from..] {
-            self.v[j] -= min_value - self.shortest[j];
+        for &j in &self.scanned_cols {
+            self.v[j] -= min_value - self.settled[j];
         }
     }
 
     /// Flips the matching along the path from `sink` back to `row`.
-    fn augment(&mut self, costs: &[f64], cols: usize, sink: usize, row: usize) {
+    #[inline(always)]
+    fn augment<C: CostRows>(&mut self, costs: &mut C, sink: usize, row: usize) {
         let mut j = sink;
         loop {
             let i = self.path[j];
             self.row_of_col[j] = i;
-            self.matched_cost += costs[i * cols + j];
+            let costs_of_i = costs.row(i);
+            self.matched_cost += costs_of_i[j];
             std::mem::swap(&mut self.col_of_row[i], &mut j);
             if j != NONE {
-                self.matched_cost -= costs[i * cols + j];
+                self.matched_cost -= costs_of_i[j];
             }
             if i == row {
                 break;
@@ -175,8 +275,9 @@ impl Assignment {
 
     /// The cost of the complete matching, summed from the last row down (the order the bounds
     /// of `shape.rs` sum in, so none exceeds it in floating point).
-    fn total_cost(&self, costs: &[f64], cols: usize) -> f64 {
-        self.col_of_row.iter().enumerate().rev().map(|(i, &j)| costs[i * cols + j]).sum()
+    #[inline(always)]
+    fn total_cost<C: CostRows>(&self, costs: &mut C) -> f64 {
+        self.col_of_row.iter().enumerate().rev().map(|(i, &j)| costs.row(i)[j]).sum()
     }
 }
 

@@ -10,6 +10,7 @@ mod config;
 mod contact;
 mod search;
 mod shape;
+mod simd;
 mod variants;
 
 pub use assignment::Assignment;

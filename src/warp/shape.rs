@@ -7,7 +7,8 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::assignment::Assignment;
+use super::assignment::{Assignment, CostRows};
+use super::simd::{LANES, widest_method};
 
 /// A point set stored by coordinate, for the distance kernels (m).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -61,24 +62,25 @@ impl Patch {
     }
 }
 
-/// The smallest squared distance from `p` to `to`, in four lanes, which the compiler turns into
-/// vector instructions. `dx * dx + dy * dy + dz * dz` here and in the cost matrix of
+/// The smallest squared distance from `p` to `to`, in [`LANES`] lanes, which the compiler turns
+/// into vector instructions. `dx * dx + dy * dy + dz * dz` here and in the cost matrix of
 /// [`ShapeDistance::distance`]: the same expression, so the same values.
+#[inline(always)]
 fn nearest_squared(p: [f64; 3], to: &Patch) -> f64 {
-    let whole = to.len() - to.len() % 4;
-    let mut lanes = [f64::INFINITY; 4];
+    let whole = to.len() - to.len() % LANES;
+    let mut lanes = [f64::INFINITY; LANES];
     let points = to.xs[..whole]
-        .chunks_exact(4)
-        .zip(to.ys[..whole].chunks_exact(4))
-        .zip(to.zs[..whole].chunks_exact(4));
+        .chunks_exact(LANES)
+        .zip(to.ys[..whole].chunks_exact(LANES))
+        .zip(to.zs[..whole].chunks_exact(LANES));
     for ((x, y), z) in points {
-        for k in 0..4 {
+        for k in 0..LANES {
             let (dx, dy, dz) = (p[0] - x[k], p[1] - y[k], p[2] - z[k]);
             let d = dx * dx + dy * dy + dz * dz;
             lanes[k] = if d < lanes[k] { d } else { lanes[k] };
         }
     }
-    let mut nearest = lanes[0].min(lanes[1]).min(lanes[2].min(lanes[3]));
+    let mut nearest = smallest(&lanes);
     for j in whole..to.len() {
         let (dx, dy, dz) = (p[0] - to.xs[j], p[1] - to.ys[j], p[2] - to.zs[j]);
         let d = dx * dx + dy * dy + dz * dz;
@@ -87,17 +89,25 @@ fn nearest_squared(p: [f64; 3], to: &Patch) -> f64 {
     nearest
 }
 
-/// The smallest value of `values` (infinity when empty), in four lanes.
+/// The smallest value of `values` (infinity when empty), in [`LANES`] lanes.
+#[inline(always)]
 fn smallest(values: &[f64]) -> f64 {
-    let mut lanes = [f64::INFINITY; 4];
-    let chunks = values.chunks_exact(4);
+    let mut lanes = [f64::INFINITY; LANES];
+    let chunks = values.chunks_exact(LANES);
     let tail = chunks.remainder();
     for chunk in chunks {
-        for k in 0..4 {
+        for k in 0..LANES {
             lanes[k] = if chunk[k] < lanes[k] { chunk[k] } else { lanes[k] };
         }
     }
-    tail.iter().fold(lanes[0].min(lanes[1]).min(lanes[2].min(lanes[3])), |a, &b| a.min(b))
+    let mut width = LANES;
+    while width > 1 {
+        width /= 2;
+        for k in 0..width {
+            lanes[k] = if lanes[k + width] < lanes[k] { lanes[k + width] } else { lanes[k] };
+        }
+    }
+    tail.iter().fold(lanes[0], |a, &b| if b < a { b } else { a })
 }
 
 /// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
@@ -105,7 +115,7 @@ fn smallest(values: &[f64]) -> f64 {
 pub struct ShapeDistance {
     costs: Vec<f64>,
     row_minima: Vec<f64>,
-    column_minima: Vec<f64>,
+    rooted: Vec<bool>,
     solver: Assignment,
 }
 
@@ -115,12 +125,18 @@ impl ShapeDistance {
         Self::default()
     }
 
-    /// A lower bound of [`ShapeDistance::distance`] (m): the mean, over the smaller set, of each
-    /// point's distance to its nearest point of the larger (each assigned distance is at least
-    /// that). 0 when either set is empty. With `cutoff` (m), stops once the bound is proven
-    /// above it. Returns the bound (partial when stopped, still a lower bound) and whether it
-    /// is complete.
-    pub fn lower_bound(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool) {
+    widest_method! {
+        /// A lower bound of [`ShapeDistance::distance`] (m): the mean, over the smaller set, of each
+        /// point's distance to its nearest point of the larger (each assigned distance is at least
+        /// that). 0 when either set is empty. With `cutoff` (m), stops once the bound is proven
+        /// above it. Returns the bound (partial when stopped, still a lower bound) and whether it
+        /// is complete.
+        pub fn lower_bound(&mut ShapeDistance, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool)
+            => lower_bound_kernel
+    }
+
+    #[inline(always)]
+    fn lower_bound_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool) {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
         let n = rows.len();
         if n == 0 {
@@ -140,60 +156,61 @@ impl ShapeDistance {
         (sum / n as f64, true)
     }
 
-    /// Delta of eq. 5 between two point sets (m): the mean distance of the optimal assignment of
-    /// the smaller set into the larger. With `cutoff` (m), returns `None` as soon as Delta is
-    /// proven greater. 0 when either set is empty.
-    pub fn distance(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
+    widest_method! {
+        /// Delta of eq. 5 between two point sets (m): the mean distance of the optimal assignment of
+        /// the smaller set into the larger. With `cutoff` (m), returns `None` as soon as Delta is
+        /// proven greater. 0 when either set is empty.
+        pub fn distance(&mut ShapeDistance, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64>
+            => distance_kernel
+    }
+
+    #[inline(always)]
+    fn distance_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
         let (n, m) = (rows.len(), cols.len());
         if n == 0 {
             return Some(0.0);
         }
         self.costs.clear();
-        self.costs.resize(n * m, 0.0);
         self.row_minima.clear();
-        for (i, row) in self.costs.chunks_exact_mut(m).enumerate() {
-            // Squared distances, their minimum, then the roots: three loops that vectorise.
+        for i in 0..n {
+            // Squared distances, then their minimum: loops that vectorise. The roots are taken
+            // row by row as the assignment reads them.
             let p = rows.point(i);
             let points = cols.xs.iter().zip(&cols.ys).zip(&cols.zs);
-            for (cost, ((x, y), z)) in row.iter_mut().zip(points) {
+            self.costs.extend(points.map(|((x, y), z)| {
                 let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
-                *cost = dx * dx + dy * dy + dz * dz;
-            }
-            self.row_minima.push(smallest(row).sqrt());
-            row.iter_mut().for_each(|c| *c = c.sqrt());
+                dx * dx + dy * dy + dz * dz
+            }));
+            self.row_minima.push(smallest(&self.costs[i * m..]).sqrt());
         }
+        self.rooted.clear();
+        self.rooted.resize(n, false);
+        let mut costs =
+            RootedOnRead { squared: &mut self.costs, rooted: &mut self.rooted, cols: m };
         let cutoff = cutoff.map(|c| c * n as f64);
-        if let Some(cutoff) = cutoff
-            && self.reduced_bound(n, m) > cutoff
-        {
-            return None;
-        }
-        let sum = self.solver.solve(&self.costs, n, m, &self.row_minima, cutoff)?;
+        let sum = self.solver.solve_kernel(&mut costs, n, m, &self.row_minima, cutoff)?;
         Some(sum / n as f64)
     }
+}
 
-    /// A lower bound of the optimal assignment's cost sum from the cost matrix: each row's
-    /// minimum u_i, plus the n smallest column minima of the reduced costs c_ij - u_i (the
-    /// assigned columns are distinct, and each adds at least its reduced minimum). Shaved by a
-    /// relative 1e-10, since it is summed in another order than the optimum.
-    fn reduced_bound(&mut self, n: usize, m: usize) -> f64 {
-        self.column_minima.clear();
-        self.column_minima.resize(m, f64::INFINITY);
-        for (row, &u) in self.costs.chunks_exact(m).zip(&self.row_minima) {
-            for (minimum, &c) in self.column_minima.iter_mut().zip(row) {
-                let reduced = c - u;
-                *minimum = if reduced < *minimum { reduced } else { *minimum };
-            }
+/// Squared distances, each row replaced by its square roots when the assignment first reads it:
+/// a solve stopped by its cut-off leaves most rows unread.
+struct RootedOnRead<'a> {
+    squared: &'a mut [f64],
+    rooted: &'a mut [bool],
+    cols: usize,
+}
+
+impl CostRows for RootedOnRead<'_> {
+    #[inline(always)]
+    fn row(&mut self, i: usize) -> &[f64] {
+        let row = &mut self.squared[i * self.cols..(i + 1) * self.cols];
+        if !self.rooted[i] {
+            row.iter_mut().for_each(|c| *c = c.sqrt());
+            self.rooted[i] = true;
         }
-        let smallest = if n < m {
-            self.column_minima.select_nth_unstable_by(n - 1, f64::total_cmp);
-            &self.column_minima[..n]
-        } else {
-            &self.column_minima[..]
-        };
-        let rows: f64 = self.row_minima.iter().sum();
-        (rows + smallest.iter().map(|r| r.max(0.0)).sum::<f64>()) * (1.0 - 1e-10)
+        row
     }
 }
 
@@ -239,6 +256,42 @@ mod tests {
             assert!(shapes.lower_bound(&pa, &pb, None).0 <= found);
             assert_eq!(shapes.distance(&pa, &pb, Some(found)), Some(found));
             assert_eq!(shapes.distance(&pa, &pb, Some(found * 0.5)).is_none(), found > 0.0);
+        }
+    }
+
+    #[test]
+    fn the_avx512_copy_gives_the_baseline_values_bit_for_bit() {
+        // `distance` and `lower_bound` run the AVX-512 copy where the CPU has it; the kernels
+        // called directly here are compiled for the baseline. (Without AVX-512 both are the
+        // baseline and this checks nothing more.)
+        eprintln!("AVX-512 copy in use: {}", super::super::simd::has_avx512());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let (mut wide, mut base) = (ShapeDistance::new(), ShapeDistance::new());
+        let bits = |v: Option<f64>| v.map(f64::to_bits);
+        for _ in 0..60 {
+            // Patch-like sets: points on a bumpy disc of radius 13 mm.
+            let disc = |rng: &mut rand_chacha::ChaCha8Rng| {
+                let len = rng.random_range(1..130);
+                let points: Vec<Point3<f64>> = (0..len)
+                    .map(|_| {
+                        let (x, y): (f64, f64) =
+                            (rng.random_range(-0.013..0.013), rng.random_range(-0.013..0.013));
+                        Point3::new(x, y, 0.002 * (x * 300.0).sin() + rng.random_range(0.0..1e-4))
+                    })
+                    .collect();
+                Patch::from_points(&points)
+            };
+            let (a, b) = (disc(&mut rng), disc(&mut rng));
+            let exact = wide.distance(&a, &b, None);
+            assert_eq!(bits(exact), bits(base.distance_kernel(&a, &b, None)));
+            let cutoff = exact.map(|e| e * rng.random_range(0.9..1.1));
+            assert_eq!(
+                bits(wide.distance(&a, &b, cutoff)),
+                bits(base.distance_kernel(&a, &b, cutoff))
+            );
+            let (wide_bound, wide_done) = wide.lower_bound(&a, &b, cutoff);
+            let (base_bound, base_done) = base.lower_bound_kernel(&a, &b, cutoff);
+            assert_eq!((wide_bound.to_bits(), wide_done), (base_bound.to_bits(), base_done));
         }
     }
 }
