@@ -61,7 +61,6 @@ pub struct Assignment {
     path: Vec<usize>,
     col_of_row: Vec<usize>,
     row_of_col: Vec<usize>,
-    scanned_rows: Vec<bool>,
     /// The columns scanned by the last path search, in order.
     scanned_cols: Vec<usize>,
     pending_minima: Vec<f64>,
@@ -124,7 +123,7 @@ impl Assignment {
         self.reset(rows, cols, row_minima);
         for row in (0..rows).rev() {
             let (sink, min_value) = self.augmenting_path(costs, row);
-            self.update_duals(row, min_value, rows);
+            self.update_duals(row, min_value);
             self.augment(costs, sink, row);
             if let Some(cutoff) = cutoff {
                 // The running cost differs from the ordered sum by rounding only, far inside
@@ -161,8 +160,7 @@ impl Assignment {
         self.col_of_row.resize(rows, NONE);
         self.row_of_col.clear();
         self.row_of_col.resize(cols, NONE);
-        self.scanned_rows.clear();
-        self.scanned_rows.resize(rows, false);
+        self.scanned_cols.clear();
         // pending_minima[i]: the smallest costs of rows ..i (those added after row i), summed.
         self.matched_cost = 0.0;
         fill(&mut self.pending_minima, rows + 1, 0.0);
@@ -176,13 +174,13 @@ impl Assignment {
     #[inline(always)]
     fn augmenting_path<C: CostRows>(&mut self, costs: &mut C, row: usize) -> (usize, f64) {
         let mut min_value = 0.0;
-        self.scanned_rows.fill(false);
         self.shortest.fill(f64::INFINITY);
-        self.closed.fill(0.0);
+        for &j in &self.scanned_cols {
+            self.closed[j] = 0.0;
+        }
         self.scanned_cols.clear();
         let mut i = row;
         loop {
-            self.scanned_rows[i] = true;
             let base = min_value - self.u[i];
             let lowest = self.relax(costs.row(i), base, i);
             assert!(lowest < f64::INFINITY, "finite costs always leave a free column");
@@ -244,13 +242,16 @@ impl Assignment {
 
     /// Moves the duals so that reduced costs stay non-negative and the path's are zero.
     #[inline(always)]
-    fn update_duals(&mut self, row: usize, min_value: f64, rows: usize) {
+    fn update_duals(&mut self, row: usize, min_value: f64) {
         self.u[row] += min_value;
-        for i in (0..rows).filter(|&i| i != row && self.scanned_rows[i]) {
-            self.u[i] += min_value - self.settled[self.col_of_row[i]];
-        }
+        // The other scanned rows are those of the scanned columns (all but the free sink).
         for &j in &self.scanned_cols {
-            self.v[j] -= min_value - self.settled[j];
+            let change = min_value - self.settled[j];
+            self.v[j] -= change;
+            let i = self.row_of_col[j];
+            if i != NONE {
+                self.u[i] += change;
+            }
         }
     }
 

@@ -62,31 +62,30 @@ impl Patch {
     }
 }
 
-/// The smallest squared distance from `p` to `to`, in [`LANES`] lanes, which the compiler turns
-/// into vector instructions. `dx * dx + dy * dy + dz * dz` here and in the cost matrix of
-/// [`ShapeDistance::distance`]: the same expression, so the same values.
+/// The smallest squared distance from each point `rows[block]` (at most [`LANES`] of them) to
+/// `to`, one row per lane so that it vectorises. `dx * dx + dy * dy + dz * dz` here and in the
+/// cost matrix of [`ShapeDistance::distance`]: the same expression, so the same values.
 #[inline(always)]
-fn nearest_squared(p: [f64; 3], to: &Patch) -> f64 {
-    let whole = to.len() - to.len() % LANES;
-    let mut lanes = [f64::INFINITY; LANES];
-    let points = to.xs[..whole]
-        .chunks_exact(LANES)
-        .zip(to.ys[..whole].chunks_exact(LANES))
-        .zip(to.zs[..whole].chunks_exact(LANES));
-    for ((x, y), z) in points {
+fn nearest_squared_block(
+    rows: &Patch,
+    block: std::ops::Range<usize>,
+    to: &Patch,
+) -> impl DoubleEndedIterator<Item = f64> + ExactSizeIterator {
+    let width = block.len();
+    // Unused lanes repeat the block's first row.
+    let lane = |k: usize| block.start + k.min(width - 1);
+    let px: [f64; LANES] = std::array::from_fn(|k| rows.xs[lane(k)]);
+    let py: [f64; LANES] = std::array::from_fn(|k| rows.ys[lane(k)]);
+    let pz: [f64; LANES] = std::array::from_fn(|k| rows.zs[lane(k)]);
+    let mut nearest = [f64::INFINITY; LANES];
+    for ((&x, &y), &z) in to.xs.iter().zip(&to.ys).zip(&to.zs) {
         for k in 0..LANES {
-            let (dx, dy, dz) = (p[0] - x[k], p[1] - y[k], p[2] - z[k]);
+            let (dx, dy, dz) = (px[k] - x, py[k] - y, pz[k] - z);
             let d = dx * dx + dy * dy + dz * dz;
-            lanes[k] = if d < lanes[k] { d } else { lanes[k] };
+            nearest[k] = if d < nearest[k] { d } else { nearest[k] };
         }
     }
-    let mut nearest = smallest(&lanes);
-    for j in whole..to.len() {
-        let (dx, dy, dz) = (p[0] - to.xs[j], p[1] - to.ys[j], p[2] - to.zs[j]);
-        let d = dx * dx + dy * dy + dz * dz;
-        nearest = if d < nearest { d } else { nearest };
-    }
-    nearest
+    nearest.into_iter().take(width)
 }
 
 /// The smallest value of `values` (infinity when empty), in [`LANES`] lanes.
@@ -145,13 +144,19 @@ impl ShapeDistance {
         let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
         let mut sum = 0.0;
         // From the last row down, as the assignment sums (so the bound never exceeds it), and
-        // patches list their points nearest first: the large terms of the rim come first.
-        for i in (0..n).rev() {
-            sum += nearest_squared(rows.point(i), cols).sqrt();
-            // The terms still to come are non-negative.
-            if sum > limit {
-                return (sum / n as f64, false);
+        // patches list their points nearest first: the large terms of the rim come first. The
+        // nearest distances come [`LANES`] rows at a time, one row per lane.
+        let mut end = n;
+        while end > 0 {
+            let start = end.saturating_sub(LANES);
+            for nearest in nearest_squared_block(rows, start..end, cols).rev() {
+                sum += nearest.sqrt();
+                // The terms still to come are non-negative.
+                if sum > limit {
+                    return (sum / n as f64, false);
+                }
             }
+            end = start;
         }
         (sum / n as f64, true)
     }
