@@ -88,33 +88,12 @@ fn nearest_squared_block(
     nearest.into_iter().take(width)
 }
 
-/// The smallest value of `values` (infinity when empty), in [`LANES`] lanes.
-#[inline(always)]
-fn smallest(values: &[f64]) -> f64 {
-    let mut lanes = [f64::INFINITY; LANES];
-    let chunks = values.chunks_exact(LANES);
-    let tail = chunks.remainder();
-    for chunk in chunks {
-        for k in 0..LANES {
-            lanes[k] = if chunk[k] < lanes[k] { chunk[k] } else { lanes[k] };
-        }
-    }
-    let mut width = LANES;
-    while width > 1 {
-        width /= 2;
-        for k in 0..width {
-            lanes[k] = if lanes[k + width] < lanes[k] { lanes[k + width] } else { lanes[k] };
-        }
-    }
-    tail.iter().fold(lanes[0], |a, &b| if b < a { b } else { a })
-}
-
 /// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
 #[derive(Debug, Clone, Default)]
 pub struct ShapeDistance {
     costs: Vec<f64>,
     row_minima: Vec<f64>,
-    rooted: Vec<bool>,
+    computed: Vec<bool>,
     solver: Assignment,
 }
 
@@ -176,44 +155,52 @@ impl ShapeDistance {
         if n == 0 {
             return Some(0.0);
         }
-        self.costs.clear();
+        // The nearest distances first, for the assignment's cut-off; the rows of costs are
+        // computed as the assignment reads them (a solve stopped by its cut-off leaves many
+        // unread), into a buffer that is only ever grown.
         self.row_minima.clear();
-        for i in 0..n {
-            // Squared distances, then their minimum: loops that vectorise. The roots are taken
-            // row by row as the assignment reads them.
-            let p = rows.point(i);
-            let points = cols.xs.iter().zip(&cols.ys).zip(&cols.zs);
-            self.costs.extend(points.map(|((x, y), z)| {
-                let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
-                dx * dx + dy * dy + dz * dz
-            }));
-            self.row_minima.push(smallest(&self.costs[i * m..]).sqrt());
+        let mut end = n;
+        while end > 0 {
+            let start = end.saturating_sub(LANES);
+            self.row_minima.extend(nearest_squared_block(rows, start..end, cols).rev());
+            end = start;
         }
-        self.rooted.clear();
-        self.rooted.resize(n, false);
+        self.row_minima.reverse();
+        self.row_minima.iter_mut().for_each(|d| *d = d.sqrt());
+        if self.costs.len() < n * m {
+            self.costs.resize(n * m, 0.0);
+        }
+        self.computed.clear();
+        self.computed.resize(n, false);
         let mut costs =
-            RootedOnRead { squared: &mut self.costs, rooted: &mut self.rooted, cols: m };
+            ComputedOnRead { rows, cols, costs: &mut self.costs, computed: &mut self.computed };
         let cutoff = cutoff.map(|c| c * n as f64);
         let sum = self.solver.solve_kernel(&mut costs, n, m, &self.row_minima, cutoff)?;
         Some(sum / n as f64)
     }
 }
 
-/// Squared distances, each row replaced by its square roots when the assignment first reads it:
-/// a solve stopped by its cut-off leaves most rows unread.
-struct RootedOnRead<'a> {
-    squared: &'a mut [f64],
-    rooted: &'a mut [bool],
-    cols: usize,
+/// The distances between two point sets, each row computed when the assignment first reads it.
+struct ComputedOnRead<'a> {
+    rows: &'a Patch,
+    cols: &'a Patch,
+    costs: &'a mut [f64],
+    computed: &'a mut [bool],
 }
 
-impl CostRows for RootedOnRead<'_> {
+impl CostRows for ComputedOnRead<'_> {
     #[inline(always)]
     fn row(&mut self, i: usize) -> &[f64] {
-        let row = &mut self.squared[i * self.cols..(i + 1) * self.cols];
-        if !self.rooted[i] {
-            row.iter_mut().for_each(|c| *c = c.sqrt());
-            self.rooted[i] = true;
+        let m = self.cols.len();
+        let row = &mut self.costs[i * m..(i + 1) * m];
+        if !self.computed[i] {
+            let p = self.rows.point(i);
+            let points = self.cols.xs.iter().zip(&self.cols.ys).zip(&self.cols.zs);
+            for (cost, ((x, y), z)) in row.iter_mut().zip(points) {
+                let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
+                *cost = (dx * dx + dy * dy + dz * dz).sqrt();
+            }
+            self.computed[i] = true;
         }
         row
     }
