@@ -440,3 +440,46 @@ fn a_urdf_with_a_missing_collision_mesh_names_the_mesh() {
         matches!(&model.collisions[0][0].geometry, CollisionGeometry::Mesh { path, .. } if path.ends_with("meshes/tip.ply"))
     );
 }
+
+#[test]
+fn the_distance_grid_bounds_the_exact_distance_and_changes_no_query_answer() {
+    let path = repo("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+    if !path.exists() {
+        eprintln!("skipped: {} not found", path.display());
+        return;
+    }
+    let mesh = warpgrasp::io::load_mesh(&path, &Default::default()).unwrap();
+    let object = ObjectCollider::new(&mesh).unwrap();
+    let exact = ExactCheck::new(&mesh);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    let bounds = mesh.bounds();
+    let (lo, hi) = (bounds.min - Vector3::repeat(0.02), bounds.max + Vector3::repeat(0.02));
+    let points: Vec<Point3<f64>> = (0..3000)
+        .map(|_| Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..hi[k]))))
+        .collect();
+    let radii: Vec<f64> = points.iter().map(|_| rng.random_range(0.0..0.03)).collect();
+    // Answers of the max-distance queries before the grid exists (parry alone) ...
+    let before: Vec<_> =
+        points.iter().zip(&radii).map(|(p, &r)| object.distance_within(p, r)).collect();
+    // ... and after it is built: the same, bit for bit, though many skip parry.
+    let mut loose = 0.0f64;
+    for ((p, &r), answer) in points.iter().zip(&radii).zip(&before) {
+        let (bound, inside) = object.clearance(p);
+        let point = Vector::new(p.x, p.y, p.z);
+        // parry's distance is negative inside.
+        let distance = exact.mesh.distance_to_local_point(point, false).abs();
+        assert!(bound <= distance + 1e-12, "bound {bound} above the distance {distance} at {p}");
+        if bound > 0.0 {
+            assert_eq!(inside, exact.mesh.contains_local_point(point), "side wrong at {p}");
+        }
+        if distance < 0.02 {
+            loose = loose.max(distance - bound);
+        }
+        assert_eq!(&object.distance_within(p, r), answer, "at {p} within {r}");
+    }
+    // Within 2 cm of the surface the nodes hold exact distances: the bound is loose by at most
+    // a cell's diagonal (cells are 1/48 of the grown box's diagonal).
+    let cell = ((hi - lo) + Vector3::repeat(0.02)).norm() / 48.0;
+    assert!(loose <= cell * 3f64.sqrt(), "loose by {loose} m, cell {cell} m");
+    eprintln!("the bound was loose by up to {:.2} mm (cell {:.2} mm)", loose * 1e3, cell * 1e3);
+}

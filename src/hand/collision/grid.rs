@@ -3,8 +3,8 @@
 
 use nalgebra::{Point3, Vector3};
 
-/// Distances (m) from grid nodes to the nearest surface sample, less the samples' gap, and
-/// whether each node is inside, over the object's bounding box grown by a margin. The distance
+/// Lower bounds (m) of the distance from grid nodes to the surface (the caller's: exact near
+/// it), and whether each node is inside, over the object's bounding box grown by a margin. The distance
 /// to the surface is 1-Lipschitz, so a node's value minus the distance to the node bounds it
 /// from below anywhere; where that bound is positive, no surface separates the point from the
 /// node, so it is on the node's side.
@@ -45,22 +45,30 @@ impl DistanceGrid {
     }
 
     /// A lower bound of the distance from `point` to the surface and, where it is positive,
-    /// whether `point` is inside; `None` outside the grid.
+    /// whether `point` is inside; `None` outside the grid. The best bound of the eight nodes of
+    /// the cell holding `point`.
     pub(crate) fn lower_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
         let local = (point - self.origin) / self.cell;
-        let mut index = [0; 3];
+        let mut low = [0; 3];
         for k in 0..3 {
-            let n = local[k].round();
-            if n < 0.0 || n >= self.dims[k] as f64 {
+            let n = local[k].floor();
+            if n < 0.0 || n + 1.0 >= self.dims[k] as f64 {
                 return None;
             }
-            index[k] = n as usize;
+            low[k] = n as usize;
         }
-        let node = self.origin
-            + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
-        let (value, inside) =
-            self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
-        let bound = (value - (point - node).norm()).max(0.0);
-        Some((bound, bound > 0.0 && inside))
+        let mut best = (0.0, false);
+        for corner in 0..8 {
+            let index = [0, 1, 2].map(|k| low[k] + (corner >> k & 1));
+            let node = self.origin
+                + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
+            let (value, inside) =
+                self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
+            let bound = value - (point - node).norm();
+            if bound > best.0 {
+                best = (bound, inside);
+            }
+        }
+        Some(best)
     }
 }

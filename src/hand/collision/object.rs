@@ -14,6 +14,10 @@ use super::grid::DistanceGrid;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 
+/// Grid nodes closer to the surface than this (by their k-d tree bound) hold their exact
+/// distance (m), so that conservative advancement near the object takes full steps.
+const EXACT_NODES: f64 = 0.02;
+
 /// A closed, outward-oriented object mesh ready for collision queries (object frame, m).
 /// `Send + Sync`: build it once per object and share it (by reference or `Arc`).
 pub struct ObjectCollider {
@@ -106,6 +110,9 @@ impl ObjectCollider {
 
     /// [`nearest`](Self::nearest), if the surface is within `max` (m) of `point`.
     pub fn nearest_within(&self, point: &Point3<f64>, max: f64) -> Option<SurfacePoint> {
+        if self.known_farther(point, max) {
+            return None;
+        }
         let p = to_vector(point);
         let (projection, (triangle, _)) =
             self.mesh.project_local_point_and_get_location_with_max_dist(p, false, max)?;
@@ -126,15 +133,31 @@ impl ObjectCollider {
     /// The distance (m) from `point` to the surface if it is at most `max`, and whether `point`
     /// is inside; `None` when the surface is farther than `max` (inside or out).
     pub fn distance_within(&self, point: &Point3<f64>, max: f64) -> Option<(f64, bool)> {
+        if self.known_farther(point, max) {
+            return None;
+        }
         let p = to_vector(point);
         let projection = self.mesh.project_local_point_with_max_dist(p, false, max)?;
         Some(((projection.point - p).length(), projection.is_inside))
     }
 
+    /// Whether the grid, if some caller has built it, proves the surface farther than `max` (m)
+    /// from `point`: then parry's query would find nothing, and it is skipped. (A margin of a
+    /// nanometre covers rounding in the grid's bound.)
+    fn known_farther(&self, point: &Point3<f64>, max: f64) -> bool {
+        self.grid
+            .get()
+            .and_then(|grid| grid.lower_bound(point))
+            .is_some_and(|(d, _)| d > max + 1e-9)
+    }
+
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
-    /// coarse grid (built on the first call: about 35k k-d tree queries and inside tests over the
-    /// bounding box grown by 3 cm), or from the bounding box beyond it. It is loose (by up to a
-    /// grid cell, about 1/48 of the box's diagonal) near the surface.
+    /// coarse grid (built on the first call, over the bounding box grown by 3 cm: about 35k
+    /// nodes, each the exact distance where the surface is within 2 cm of it and a
+    /// k-d tree bound elsewhere), or from the bounding box beyond it: the best over the eight
+    /// nodes of the point's cell of a node's distance less the point's distance from it. Near
+    /// the surface it is loose by at most a cell's diagonal (cells are about 1/48 of the grown
+    /// box's diagonal: 6.7 mm on the YCB mustard bottle, where it was loose by up to 4.9 mm).
     pub fn distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
         self.clearance(point).0
     }
@@ -148,7 +171,7 @@ impl ObjectCollider {
                 to_point(aabb.mins),
                 to_point(aabb.maxs),
                 0.03,
-                |p| self.sample_distance_lower_bound(p),
+                |p| self.node_distance(p),
                 |p| self.contains(p),
             )
         });
@@ -159,6 +182,18 @@ impl ObjectCollider {
                 Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
             (outside.norm(), false)
         })
+    }
+
+    /// The distance (m) from a grid node to the surface where it is within [`EXACT_NODES`],
+    /// else a lower bound of it.
+    fn node_distance(&self, point: &Point3<f64>) -> f64 {
+        let bound = self.sample_distance_lower_bound(point);
+        if bound < EXACT_NODES {
+            // Negative inside: the distance to the surface is its magnitude.
+            self.mesh.distance_to_local_point(to_vector(point), false).abs()
+        } else {
+            bound
+        }
     }
 
     /// A lower bound of the distance (m) from `point` to the surface from the nearest surface
