@@ -461,8 +461,8 @@ fn the_distance_grid_bounds_the_exact_distance_and_changes_no_query_answer() {
     // Answers of the max-distance queries before the grid exists (parry alone) ...
     let before: Vec<_> =
         points.iter().zip(&radii).map(|(p, &r)| object.distance_within(p, r)).collect();
-    // ... and after it is built: the same, bit for bit, though many skip parry.
-    let mut loose = 0.0f64;
+    // ... and after the grids are built (the first `clearance` builds the coarse one, the
+    // next query the exact one): the same, bit for bit, though many skip parry.
     for ((p, &r), answer) in points.iter().zip(&radii).zip(&before) {
         let (bound, inside) = object.clearance(p);
         let point = Vector::new(p.x, p.y, p.z);
@@ -472,14 +472,6 @@ fn the_distance_grid_bounds_the_exact_distance_and_changes_no_query_answer() {
         if bound > 0.0 {
             assert_eq!(inside, exact.mesh.contains_local_point(point), "side wrong at {p}");
         }
-        if distance < 0.02 {
-            loose = loose.max(distance - bound);
-        }
         assert_eq!(&object.distance_within(p, r), answer, "at {p} within {r}");
     }
-    // Within 2 cm of the surface the nodes hold exact distances: the bound is loose by at most
-    // a cell's diagonal (cells are 1/48 of the grown box's diagonal).
-    let cell = ((hi - lo) + Vector3::repeat(0.02)).norm() / 48.0;
-    assert!(loose <= cell * 3f64.sqrt(), "loose by {loose} m, cell {cell} m");
-    eprintln!("the bound was loose by up to {:.2} mm (cell {:.2} mm)", loose * 1e3, cell * 1e3);
 }

@@ -45,9 +45,23 @@ impl DistanceGrid {
     }
 
     /// A lower bound of the distance from `point` to the surface and, where it is positive,
-    /// whether `point` is inside; `None` outside the grid. The best bound of the eight nodes of
-    /// the cell holding `point`.
-    pub(crate) fn lower_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
+    /// whether `point` is inside, from the node nearest to it; `None` outside the grid.
+    pub(crate) fn nearest_node_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
+        let local = (point - self.origin) / self.cell;
+        let mut index = [0; 3];
+        for k in 0..3 {
+            let n = local[k].round();
+            if n < 0.0 || n >= self.dims[k] as f64 {
+                return None;
+            }
+            index[k] = n as usize;
+        }
+        Some(self.node_bound(index, point))
+    }
+
+    /// [`DistanceGrid::nearest_node_bound`], the best over the eight nodes of the cell holding
+    /// `point`: tighter, for eight lookups.
+    pub(crate) fn cell_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
         let local = (point - self.origin) / self.cell;
         let mut low = [0; 3];
         for k in 0..3 {
@@ -57,18 +71,18 @@ impl DistanceGrid {
             }
             low[k] = n as usize;
         }
-        let mut best = (0.0, false);
-        for corner in 0..8 {
-            let index = [0, 1, 2].map(|k| low[k] + (corner >> k & 1));
-            let node = self.origin
-                + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
-            let (value, inside) =
-                self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
-            let bound = value - (point - node).norm();
-            if bound > best.0 {
-                best = (bound, inside);
-            }
-        }
-        Some(best)
+        let corners =
+            (0..8).map(|c| self.node_bound([0, 1, 2].map(|k| low[k] + (c >> k & 1)), point));
+        Some(corners.fold((0.0, false), |best, b| if b.0 > best.0 { b } else { best }))
+    }
+
+    /// The bound at `point` from the node `index`.
+    fn node_bound(&self, index: [usize; 3], point: &Point3<f64>) -> (f64, bool) {
+        let node = self.origin
+            + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
+        let (value, inside) =
+            self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
+        let bound = (value - (point - node).norm()).max(0.0);
+        (bound, bound > 0.0 && inside)
     }
 }

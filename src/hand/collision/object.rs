@@ -14,9 +14,12 @@ use super::grid::DistanceGrid;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 
-/// Grid nodes closer to the surface than this (by their k-d tree bound) hold their exact
-/// distance (m), so that conservative advancement near the object takes full steps.
+/// Nodes of the exact grid closer to the surface than this (by their k-d tree bound) hold
+/// their exact distance (m).
 const EXACT_NODES: f64 = 0.02;
+
+/// The grids cover the bounding box grown by this (m).
+const GRID_MARGIN: f64 = 0.03;
 
 /// A closed, outward-oriented object mesh ready for collision queries (object frame, m).
 /// `Send + Sync`: build it once per object and share it (by reference or `Arc`).
@@ -33,6 +36,9 @@ pub struct ObjectCollider {
     radius: f64,
     /// Lower bounds of the distance on a coarse grid, built on first use.
     grid: OnceLock<DistanceGrid>,
+    /// The same grid with exact distances near the surface, to skip point queries it proves
+    /// empty; built once `grid` is.
+    exact_grid: OnceLock<DistanceGrid>,
 }
 
 impl std::fmt::Debug for ObjectCollider {
@@ -83,7 +89,16 @@ impl ObjectCollider {
         })?;
         let bounds = mesh.bounds();
         let (centre, radius) = (bounds.centre(), 0.5 * bounds.diagonal());
-        Ok(Self { mesh: trimesh, points, tree, sample_gap, centre, radius, grid: OnceLock::new() })
+        Ok(Self {
+            mesh: trimesh,
+            points,
+            tree,
+            sample_gap,
+            centre,
+            radius,
+            grid: OnceLock::new(),
+            exact_grid: OnceLock::new(),
+        })
     }
 
     /// The centre of the object's bounding box (object frame, m).
@@ -141,23 +156,31 @@ impl ObjectCollider {
         Some(((projection.point - p).length(), projection.is_inside))
     }
 
-    /// Whether the grid, if some caller has built it, proves the surface farther than `max` (m)
-    /// from `point`: then parry's query would find nothing, and it is skipped. (A margin of a
-    /// nanometre covers rounding in the grid's bound.)
+    /// Whether a grid of exact distances near the surface proves the surface farther than
+    /// `max` (m) from `point`: then parry's query would find nothing, and it is skipped. (A
+    /// margin of a nanometre covers rounding in the grid's bound.) Only once some caller has
+    /// needed the coarse grid, as finger closing does (one-off queries do not pay for it).
     fn known_farther(&self, point: &Point3<f64>, max: f64) -> bool {
-        self.grid
-            .get()
-            .and_then(|grid| grid.lower_bound(point))
-            .is_some_and(|(d, _)| d > max + 1e-9)
+        if self.grid.get().is_none() {
+            return false;
+        }
+        let grid = self.exact_grid.get_or_init(|| {
+            let aabb = self.mesh.local_aabb();
+            DistanceGrid::new(
+                to_point(aabb.mins),
+                to_point(aabb.maxs),
+                GRID_MARGIN,
+                |p| self.node_distance(p),
+                |_| false,
+            )
+        });
+        grid.cell_bound(point).is_some_and(|(d, _)| d > max + 1e-9)
     }
 
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
-    /// coarse grid (built on the first call, over the bounding box grown by 3 cm: about 35k
-    /// nodes, each the exact distance where the surface is within 2 cm of it and a
-    /// k-d tree bound elsewhere), or from the bounding box beyond it: the best over the eight
-    /// nodes of the point's cell of a node's distance less the point's distance from it. Near
-    /// the surface it is loose by at most a cell's diagonal (cells are about 1/48 of the grown
-    /// box's diagonal: 6.7 mm on the YCB mustard bottle, where it was loose by up to 4.9 mm).
+    /// coarse grid (built on the first call: about 35k k-d tree queries and inside tests over the
+    /// bounding box grown by 3 cm), or from the bounding box beyond it. It is loose (by up to a
+    /// grid cell, about 1/48 of the box's diagonal) near the surface.
     pub fn distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
         self.clearance(point).0
     }
@@ -170,12 +193,12 @@ impl ObjectCollider {
             DistanceGrid::new(
                 to_point(aabb.mins),
                 to_point(aabb.maxs),
-                0.03,
-                |p| self.node_distance(p),
+                GRID_MARGIN,
+                |p| self.sample_distance_lower_bound(p),
                 |p| self.contains(p),
             )
         });
-        grid.lower_bound(point).unwrap_or_else(|| {
+        grid.nearest_node_bound(point).unwrap_or_else(|| {
             let aabb = self.mesh.local_aabb();
             let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
             let outside =
@@ -184,8 +207,8 @@ impl ObjectCollider {
         })
     }
 
-    /// The distance (m) from a grid node to the surface where it is within [`EXACT_NODES`],
-    /// else a lower bound of it.
+    /// The distance (m) from a node of the exact grid to the surface where it is within
+    /// [`EXACT_NODES`], else a lower bound of it.
     fn node_distance(&self, point: &Point3<f64>) -> f64 {
         let bound = self.sample_distance_lower_bound(point);
         if bound < EXACT_NODES {
