@@ -16,6 +16,15 @@ pub trait CostRows {
     fn row(&mut self, i: usize) -> &[f64];
 }
 
+/// A row's smallest cost and its column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nearest {
+    /// The smallest cost of the row.
+    pub cost: f64,
+    /// A column where the row has it.
+    pub column: usize,
+}
+
 /// A dense row-major matrix as [`CostRows`].
 struct Dense<'a> {
     costs: &'a [f64],
@@ -63,6 +72,8 @@ pub struct Assignment {
     row_of_col: Vec<usize>,
     /// The columns scanned by the last path search, in order.
     scanned_cols: Vec<usize>,
+    /// Rows not matched to their nearest column at the start, in the order they are added.
+    pending: Vec<usize>,
     pending_minima: Vec<f64>,
     /// The cost of the current matching, kept up to date along each augmenting path.
     matched_cost: f64,
@@ -76,18 +87,17 @@ impl Assignment {
 
     widest_method! {
         /// The optimal assignment of every row of the `rows x cols` matrix `costs` (row-major,
-        /// `rows <= cols`, finite, non-negative) to a distinct column, as the sum of its costs added
-        /// from the last row to the first. With `cutoff`, returns `None` as soon as the optimum is proven greater than
-        /// it. `row_minima[i]` must be the smallest cost of row `i` (it drives the cut-off).
+        /// `rows <= cols`, finite, non-negative) to a distinct column, as the sum of its costs
+        /// added from the last row to the first. With `cutoff`, returns `None` as soon as the
+        /// optimum is proven greater than it.
         ///
         /// # Panics
-        /// If `rows > cols` or the slices do not match the sizes.
+        /// If `rows > cols` or `costs` does not hold `rows * cols` values.
         pub fn solve(
             &mut Assignment,
             costs: &[f64],
             rows: usize,
             cols: usize,
-            row_minima: &[f64],
             cutoff: Option<f64>,
         ) -> Option<f64>
             => solve_dense
@@ -99,40 +109,73 @@ impl Assignment {
         costs: &[f64],
         rows: usize,
         cols: usize,
-        row_minima: &[f64],
         cutoff: Option<f64>,
     ) -> Option<f64> {
         assert_eq!(costs.len(), rows * cols);
-        self.solve_kernel(&mut Dense { costs, cols }, rows, cols, row_minima, cutoff)
+        let nearest: Vec<Nearest> = costs
+            .chunks_exact(cols.max(1))
+            .take(rows)
+            .map(|row| {
+                let (column, &cost) = row
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| a.1.total_cmp(b.1))
+                    .expect("rows <= cols, so a row has a column");
+                Nearest { cost, column }
+            })
+            .collect();
+        self.solve_kernel(&mut Dense { costs, cols }, rows, cols, &nearest, cutoff)
     }
 
-    /// [`Assignment::solve`] on costs read row by row, as compiled for the caller, which inlines
-    /// it into its own vectorised kernel. Reads only the rows of columns its paths scan; every
-    /// row when it completes.
+    /// [`Assignment::solve`] on costs read row by row, given each row's smallest cost and its
+    /// column (`nearest`; the cost must equal the row's entry there, bit for bit), as compiled
+    /// for the caller, which inlines it into its own vectorised kernel.
+    ///
+    /// Every row whose nearest column no later row has taken starts matched to it, with its
+    /// cost as its dual: a matching optimal for those rows (JV's column reduction). The other
+    /// rows are added by shortest augmenting paths, the rim first. Reads only the rows its
+    /// paths scan; every row when it completes.
     #[inline(always)]
     pub(super) fn solve_kernel<C: CostRows>(
         &mut self,
         costs: &mut C,
         rows: usize,
         cols: usize,
-        row_minima: &[f64],
+        nearest: &[Nearest],
         cutoff: Option<f64>,
     ) -> Option<f64> {
         assert!(rows <= cols, "{rows} rows cannot be assigned to {cols} columns");
-        assert_eq!(row_minima.len(), rows);
-        self.reset(rows, cols, row_minima);
+        assert_eq!(nearest.len(), rows);
+        self.reset(rows, cols);
         for row in (0..rows).rev() {
+            let Nearest { cost, column } = nearest[row];
+            if self.row_of_col[column] == NONE {
+                self.row_of_col[column] = row;
+                self.col_of_row[row] = column;
+                self.u[row] = cost;
+                self.matched_cost += cost;
+            } else {
+                self.pending.push(row);
+            }
+        }
+        // pending_minima[k]: the smallest costs of the rows pending after the k-th, summed.
+        self.pending_minima.resize(self.pending.len() + 1, 0.0);
+        for k in (0..self.pending.len()).rev() {
+            self.pending_minima[k] = self.pending_minima[k + 1] + nearest[self.pending[k]].cost;
+        }
+        // The running cost differs from the ordered sum by rounding only, far inside the
+        // relative margin that keeps rounding from cutting an optimum equal to the cut-off.
+        let beyond = |bound: f64| cutoff.is_some_and(|c| bound > c + c.abs() * 1e-9);
+        if beyond(self.matched_cost + self.pending_minima[0]) {
+            return None;
+        }
+        for k in 0..self.pending.len() {
+            let row = self.pending[k];
             let (sink, min_value) = self.augmenting_path(costs, row);
             self.update_duals(row, min_value);
             self.augment(costs, sink, row);
-            if let Some(cutoff) = cutoff {
-                // The running cost differs from the ordered sum by rounding only, far inside
-                // the margin below.
-                let bound = self.matched_cost + self.pending_minima[row];
-                // A relative margin keeps rounding from cutting an optimum equal to the cut-off.
-                if bound > cutoff + cutoff.abs() * 1e-9 {
-                    return None;
-                }
+            if beyond(self.matched_cost + self.pending_minima[k + 1]) {
+                return None;
             }
         }
         Some(self.total_cost(costs))
@@ -144,7 +187,7 @@ impl Assignment {
     }
 
     #[inline(always)]
-    fn reset(&mut self, rows: usize, cols: usize, row_minima: &[f64]) {
+    fn reset(&mut self, rows: usize, cols: usize) {
         let fill = |buffer: &mut Vec<f64>, len: usize, value: f64| {
             buffer.clear();
             buffer.resize(len, value);
@@ -161,12 +204,9 @@ impl Assignment {
         self.row_of_col.clear();
         self.row_of_col.resize(cols, NONE);
         self.scanned_cols.clear();
-        // pending_minima[i]: the smallest costs of rows ..i (those added after row i), summed.
         self.matched_cost = 0.0;
-        fill(&mut self.pending_minima, rows + 1, 0.0);
-        for (i, &minimum) in row_minima.iter().enumerate() {
-            self.pending_minima[i + 1] = self.pending_minima[i] + minimum;
-        }
+        self.pending.clear();
+        self.pending_minima.clear();
     }
 
     /// Dijkstra over reduced costs from the free row `row` to the nearest free column. Returns
@@ -289,12 +329,6 @@ mod tests {
 
     use super::*;
 
-    fn minima(costs: &[f64], rows: usize, cols: usize) -> Vec<f64> {
-        (0..rows)
-            .map(|i| costs[i * cols..(i + 1) * cols].iter().copied().fold(f64::INFINITY, f64::min))
-            .collect()
-    }
-
     /// The best assignment by trying every one (for tiny matrices).
     fn exhaustive(costs: &[f64], rows: usize, cols: usize) -> f64 {
         fn best(costs: &[f64], cols: usize, row: usize, rows: usize, used: &mut [bool]) -> f64 {
@@ -332,8 +366,7 @@ mod tests {
             let rows = rng.random_range(1..6);
             let cols = rng.random_range(rows..8);
             let costs = random(&mut rng, rows, cols, (trial % 2 == 0).then_some(3));
-            let found =
-                solver.solve(&costs, rows, cols, &minima(&costs, rows, cols), None).unwrap();
+            let found = solver.solve(&costs, rows, cols, None).unwrap();
             let exact = exhaustive(&costs, rows, cols);
             assert!((found - exact).abs() < 1e-12, "{rows}x{cols}: {found} vs {exact}");
             // The reported columns are distinct and add up to the optimum.
@@ -355,8 +388,7 @@ mod tests {
             let rows = rng.random_range(60..110);
             let cols = rng.random_range(rows..120);
             let costs = random(&mut rng, rows, cols, None);
-            let found =
-                solver.solve(&costs, rows, cols, &minima(&costs, rows, cols), None).unwrap();
+            let found = solver.solve(&costs, rows, cols, None).unwrap();
             let (r, c) = lsap::solve(rows, cols, &costs, false).unwrap();
             let reference: f64 = r.iter().zip(&c).map(|(&i, &j)| costs[i * cols + j]).sum();
             assert!((found - reference).abs() < 1e-9 * reference, "{found} vs {reference}");
@@ -372,10 +404,9 @@ mod tests {
             let rows = rng.random_range(1..30);
             let cols = rng.random_range(rows..40);
             let costs = random(&mut rng, rows, cols, None);
-            let row_minima = minima(&costs, rows, cols);
-            let optimum = solver.solve(&costs, rows, cols, &row_minima, None).unwrap();
+            let optimum = solver.solve(&costs, rows, cols, None).unwrap();
             let cutoff = optimum * rng.random_range(0.8..1.2);
-            match solver.solve(&costs, rows, cols, &row_minima, Some(cutoff)) {
+            match solver.solve(&costs, rows, cols, Some(cutoff)) {
                 Some(value) => assert_eq!(value, optimum),
                 None => {
                     assert!(optimum > cutoff, "stopped although {optimum} <= {cutoff}");
@@ -383,7 +414,7 @@ mod tests {
                 }
             }
             // An optimum exactly at the cut-off always completes.
-            assert_eq!(solver.solve(&costs, rows, cols, &row_minima, Some(optimum)), Some(optimum));
+            assert_eq!(solver.solve(&costs, rows, cols, Some(optimum)), Some(optimum));
         }
         assert!(stopped > 50, "the cut-off stopped only {stopped} of 300 solves");
     }

@@ -7,7 +7,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::assignment::{Assignment, CostRows};
+use super::assignment::{Assignment, CostRows, Nearest};
 use super::simd::{LANES, widest_method};
 
 /// A point set stored by coordinate, for the distance kernels (m).
@@ -63,14 +63,15 @@ impl Patch {
 }
 
 /// The smallest squared distance from each point `rows[block]` (at most [`LANES`] of them) to
-/// `to`, one row per lane so that it vectorises. `dx * dx + dy * dy + dz * dz` here and in the
-/// cost matrix of [`ShapeDistance::distance`]: the same expression, so the same values.
+/// `to`, and the index of the first point at it, one row per lane so that it vectorises.
+/// `dx * dx + dy * dy + dz * dz` here and in the cost matrix of [`ShapeDistance::distance`]: the
+/// same expression, so the same values.
 #[inline(always)]
 fn nearest_squared_block(
     rows: &Patch,
     block: std::ops::Range<usize>,
     to: &Patch,
-) -> impl DoubleEndedIterator<Item = f64> + ExactSizeIterator {
+) -> impl DoubleEndedIterator<Item = (f64, usize)> + ExactSizeIterator {
     let width = block.len();
     // Unused lanes repeat the block's first row.
     let lane = |k: usize| block.start + k.min(width - 1);
@@ -78,21 +79,27 @@ fn nearest_squared_block(
     let py: [f64; LANES] = std::array::from_fn(|k| rows.ys[lane(k)]);
     let pz: [f64; LANES] = std::array::from_fn(|k| rows.zs[lane(k)]);
     let mut nearest = [f64::INFINITY; LANES];
+    // Indices as doubles (exact), so that every lane operation is on doubles.
+    let mut at = [0.0; LANES];
+    let mut column = 0.0;
     for ((&x, &y), &z) in to.xs.iter().zip(&to.ys).zip(&to.zs) {
         for k in 0..LANES {
             let (dx, dy, dz) = (px[k] - x, py[k] - y, pz[k] - z);
             let d = dx * dx + dy * dy + dz * dz;
-            nearest[k] = if d < nearest[k] { d } else { nearest[k] };
+            let nearer = d < nearest[k];
+            nearest[k] = if nearer { d } else { nearest[k] };
+            at[k] = if nearer { column } else { at[k] };
         }
+        column += 1.0;
     }
-    nearest.into_iter().take(width)
+    nearest.into_iter().zip(at).take(width).map(|(d, j)| (d, j as usize))
 }
 
 /// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
 #[derive(Debug, Clone, Default)]
 pub struct ShapeDistance {
     costs: Vec<f64>,
-    row_minima: Vec<f64>,
+    nearest: Vec<Nearest>,
     computed: Vec<bool>,
     solver: Assignment,
 }
@@ -128,7 +135,7 @@ impl ShapeDistance {
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
-            for nearest in nearest_squared_block(rows, start..end, cols).rev() {
+            for (nearest, _) in nearest_squared_block(rows, start..end, cols).rev() {
                 sum += nearest.sqrt();
                 // The terms still to come are non-negative.
                 if sum > limit {
@@ -158,15 +165,15 @@ impl ShapeDistance {
         // The nearest distances first, for the assignment's cut-off; the rows of costs are
         // computed as the assignment reads them (a solve stopped by its cut-off leaves many
         // unread), into a buffer that is only ever grown.
-        self.row_minima.clear();
+        self.nearest.clear();
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
-            self.row_minima.extend(nearest_squared_block(rows, start..end, cols).rev());
+            let block = nearest_squared_block(rows, start..end, cols).rev();
+            self.nearest.extend(block.map(|(d, column)| Nearest { cost: d.sqrt(), column }));
             end = start;
         }
-        self.row_minima.reverse();
-        self.row_minima.iter_mut().for_each(|d| *d = d.sqrt());
+        self.nearest.reverse();
         if self.costs.len() < n * m {
             self.costs.resize(n * m, 0.0);
         }
@@ -175,7 +182,7 @@ impl ShapeDistance {
         let mut costs =
             ComputedOnRead { rows, cols, costs: &mut self.costs, computed: &mut self.computed };
         let cutoff = cutoff.map(|c| c * n as f64);
-        let sum = self.solver.solve_kernel(&mut costs, n, m, &self.row_minima, cutoff)?;
+        let sum = self.solver.solve_kernel(&mut costs, n, m, &self.nearest, cutoff)?;
         Some(sum / n as f64)
     }
 }
