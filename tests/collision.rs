@@ -278,14 +278,19 @@ impl ExactCheck {
     }
 }
 
-#[test]
-fn collision_removal_frees_100_random_penetrating_poses_around_a_ycb_bottle() {
+/// The YCB mustard bottle (16k faces), or `None` where ../shared/objects is absent.
+fn ycb_bottle() -> Option<Mesh> {
     let path = repo("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
     if !path.exists() {
         eprintln!("skipped: {} not found", path.display());
-        return;
+        return None;
     }
-    let mesh = warpgrasp::io::load_mesh(&path, &Default::default()).unwrap();
+    Some(warpgrasp::io::load_mesh(&path, &Default::default()).unwrap())
+}
+
+#[test]
+fn collision_removal_frees_100_random_penetrating_poses_around_a_ycb_bottle() {
+    let Some(mesh) = ycb_bottle() else { return };
     let hand = dlr();
     let shapes = HandShapes::new(&hand).unwrap();
     let object = ObjectCollider::new(&mesh).unwrap();
@@ -443,12 +448,7 @@ fn a_urdf_with_a_missing_collision_mesh_names_the_mesh() {
 
 #[test]
 fn the_distance_grid_bounds_the_exact_distance_and_changes_no_query_answer() {
-    let path = repo("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
-    if !path.exists() {
-        eprintln!("skipped: {} not found", path.display());
-        return;
-    }
-    let mesh = warpgrasp::io::load_mesh(&path, &Default::default()).unwrap();
+    let Some(mesh) = ycb_bottle() else { return };
     let object = ObjectCollider::new(&mesh).unwrap();
     let exact = ExactCheck::new(&mesh);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);

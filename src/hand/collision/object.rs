@@ -164,16 +164,8 @@ impl ObjectCollider {
         if self.grid.get().is_none() {
             return false;
         }
-        let grid = self.exact_grid.get_or_init(|| {
-            let aabb = self.mesh.local_aabb();
-            DistanceGrid::new(
-                to_point(aabb.mins),
-                to_point(aabb.maxs),
-                GRID_MARGIN,
-                |p| self.node_distance(p),
-                |_| false,
-            )
-        });
+        let grid =
+            self.exact_grid.get_or_init(|| self.build_grid(|p| self.node_distance(p), |_| false));
         grid.cell_bound(point).is_some_and(|(d, _)| d > max + 1e-9)
     }
 
@@ -189,14 +181,7 @@ impl ObjectCollider {
     /// `point` is inside (where it is 0 the side is unknown and reported as outside).
     pub fn clearance(&self, point: &Point3<f64>) -> (f64, bool) {
         let grid = self.grid.get_or_init(|| {
-            let aabb = self.mesh.local_aabb();
-            DistanceGrid::new(
-                to_point(aabb.mins),
-                to_point(aabb.maxs),
-                GRID_MARGIN,
-                |p| self.sample_distance_lower_bound(p),
-                |p| self.contains(p),
-            )
+            self.build_grid(|p| self.sample_distance_lower_bound(p), |p| self.contains(p))
         });
         grid.nearest_node_bound(point).unwrap_or_else(|| {
             let aabb = self.mesh.local_aabb();
@@ -205,6 +190,23 @@ impl ObjectCollider {
                 Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
             (outside.norm(), false)
         })
+    }
+
+    /// A grid over the bounding box grown by [`GRID_MARGIN`], with `lower_bound` and `inside`
+    /// evaluated at its nodes.
+    fn build_grid(
+        &self,
+        lower_bound: impl Fn(&Point3<f64>) -> f64,
+        inside: impl Fn(&Point3<f64>) -> bool,
+    ) -> DistanceGrid {
+        let aabb = self.mesh.local_aabb();
+        DistanceGrid::new(
+            to_point(aabb.mins),
+            to_point(aabb.maxs),
+            GRID_MARGIN,
+            lower_bound,
+            inside,
+        )
     }
 
     /// The distance (m) from a node of the exact grid to the surface where it is within
