@@ -23,8 +23,18 @@ fn kinematics(c: &mut Criterion) {
     let mut kinematics = Kinematics::new(&model);
     let q: Vec<f64> = (0..model.dof()).map(|i| 0.1 * i as f64).collect();
     let pose = Isometry3::translation(0.0, 0.0, 0.2);
+    // Two configurations in turn, differing in the hand pose and every joint: an update keeps
+    // the poses of links that did not move, so the same configuration twice would cost nothing.
+    let other_q: Vec<f64> = q.iter().map(|v| v + 0.01).collect();
+    let other_pose = Isometry3::translation(0.0, 0.001, 0.2);
+    let configurations = [(pose, q.clone()), (other_pose, other_q)];
+    let mut turn = 0;
     c.bench_function("hand/allegro_forward_kinematics", |b| {
-        b.iter(|| kinematics.update(&model, black_box(&pose), black_box(&q)))
+        b.iter(|| {
+            turn ^= 1;
+            let (pose, q) = &configurations[turn];
+            kinematics.update(&model, black_box(pose), black_box(q))
+        })
     });
     kinematics.update(&model, &pose, &q);
     let tip = model.links.len() - 1;

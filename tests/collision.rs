@@ -458,11 +458,14 @@ fn the_distance_grid_bounds_the_exact_distance_and_changes_no_query_answer() {
         .map(|_| Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..hi[k]))))
         .collect();
     let radii: Vec<f64> = points.iter().map(|_| rng.random_range(0.0..0.03)).collect();
-    // Answers of the max-distance queries before the grid exists (parry alone) ...
-    let before: Vec<_> =
-        points.iter().zip(&radii).map(|(p, &r)| object.distance_within(p, r)).collect();
-    // ... and after the grids are built (the first `clearance` builds the coarse one, the
-    // next query the exact one): the same, bit for bit, though many skip parry.
+    // Answers of the queries before the grid exists (parry alone) ...
+    let answers = |p: &Point3<f64>, r: f64| {
+        (object.distance_within(p, r), object.nearest_within(p, r), object.contains(p))
+    };
+    let before: Vec<_> = points.iter().zip(&radii).map(|(p, &r)| answers(p, r)).collect();
+    // ... and after the grids are made (the first `clearance` builds the coarse one, the
+    // next query makes the exact one and fills its nodes as it goes): the same, bit for bit,
+    // though many skip parry.
     for ((p, &r), answer) in points.iter().zip(&radii).zip(&before) {
         let (bound, inside) = object.clearance(p);
         let point = Vector::new(p.x, p.y, p.z);
@@ -472,6 +475,6 @@ fn the_distance_grid_bounds_the_exact_distance_and_changes_no_query_answer() {
         if bound > 0.0 {
             assert_eq!(inside, exact.mesh.contains_local_point(point), "side wrong at {p}");
         }
-        assert_eq!(&object.distance_within(p, r), answer, "at {p} within {r}");
+        assert_eq!(&answers(p, r), answer, "at {p} within {r}");
     }
 }

@@ -11,26 +11,48 @@ pub struct Kinematics {
     poses: Vec<Isometry3<f64>>,
     /// For every link, the joint whose child it is (`None` for the root).
     parent_joint: Vec<Option<usize>>,
+    /// Each joint's value as of the last update.
+    values: Vec<f64>,
+    /// Whether an update has been made.
+    updated: bool,
+    /// Per link, whether the last update moved it (scratch).
+    moved: Vec<bool>,
 }
 
 impl Kinematics {
-    /// A workspace for `model` (poses start at the identity).
+    /// A workspace for `model`, and only for it (poses start at the identity).
     pub fn new(model: &HandModel) -> Self {
         let mut parent_joint = vec![None; model.links.len()];
         for (j, joint) in model.joints.iter().enumerate() {
             parent_joint[joint.child] = Some(j);
         }
-        Self { poses: vec![Isometry3::identity(); model.links.len()], parent_joint }
+        Self {
+            poses: vec![Isometry3::identity(); model.links.len()],
+            parent_joint,
+            values: vec![0.0; model.joints.len()],
+            updated: false,
+            moved: vec![true; model.links.len()],
+        }
     }
 
     /// Computes every link's pose in the object frame for the hand pose `pose` (hand frame to
-    /// object frame) and the actuated joint values `q` (rad or m, `model.dof()` of them).
+    /// object frame) and the actuated joint values `q` (rad or m, `model.dof()` of them). Links
+    /// whose parent and joint value are bit for bit as in the last update keep their pose (the
+    /// one this would compute again), so closing one finger recomputes only that finger.
     pub fn update(&mut self, model: &HandModel, pose: &Isometry3<f64>, q: &[f64]) {
         debug_assert_eq!(q.len(), model.dof());
+        self.moved[0] = !(self.updated && same_bits(&self.poses[0], pose));
         self.poses[0] = *pose;
-        for joint in &model.joints {
-            self.poses[joint.child] =
-                self.poses[joint.parent] * joint.origin * joint.motion(joint.value(q));
+        self.updated = true;
+        for (j, joint) in model.joints.iter().enumerate() {
+            let value = joint.value(q);
+            let moved = self.moved[joint.parent] || value.to_bits() != self.values[j].to_bits();
+            if moved {
+                self.poses[joint.child] =
+                    self.poses[joint.parent] * joint.origin * joint.motion(value);
+                self.values[j] = value;
+            }
+            self.moved[joint.child] = moved;
         }
     }
 
@@ -43,6 +65,15 @@ impl Kinematics {
     pub fn point(&self, link: usize, local: &Point3<f64>) -> Point3<f64> {
         self.poses[link] * local
     }
+}
+
+/// Whether two poses are equal bit for bit.
+fn same_bits(a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
+    let bits = |p: &Isometry3<f64>| {
+        let (t, r) = (p.translation.vector, p.rotation.coords);
+        [t.x, t.y, t.z, r.x, r.y, r.z, r.w].map(f64::to_bits)
+    };
+    bits(a) == bits(b)
 }
 
 /// The Jacobian of a point fixed in link `link` (`local`, link frame), as of the last

@@ -59,6 +59,15 @@ pub fn surface_contact(
             }
             continue;
         }
+        // The outer balls of the coarse probes hold the shape: when the surface is farther than
+        // `distance` from each of them, parry's query would find nothing.
+        if shape
+            .coarse
+            .iter()
+            .all(|p| object.known_farther(&(link_pose * p.centre), p.outer + distance))
+        {
+            continue;
+        }
         let pose = to_pose(&(link_pose * shape.origin));
         let Ok(Some(found)) =
             contact(&pose, shape.shape.as_ref(), &ObjectCollider::pose(), &object.mesh, distance)

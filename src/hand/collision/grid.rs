@@ -3,11 +3,11 @@
 
 use nalgebra::{Point3, Vector3};
 
-/// Lower bounds (m) of the distance from grid nodes to the surface (the caller's: exact near
-/// it), and whether each node is inside, over the object's bounding box grown by a margin. The distance
-/// to the surface is 1-Lipschitz, so a node's value minus the distance to the node bounds it
-/// from below anywhere; where that bound is positive, no surface separates the point from the
-/// node, so it is on the node's side.
+/// Lower bounds (m) of the distance from grid nodes to the surface, and whether each node is
+/// inside, over the object's bounding box grown by a margin. The distance to the surface is
+/// 1-Lipschitz, so a node's value minus the distance to the node bounds it from below anywhere;
+/// where that bound is positive, no surface separates the point from the node, so it is on the
+/// node's side.
 #[derive(Debug, Clone)]
 pub(crate) struct DistanceGrid {
     origin: Point3<f64>,
@@ -57,23 +57,6 @@ impl DistanceGrid {
             index[k] = n as usize;
         }
         Some(self.node_bound(index, point))
-    }
-
-    /// [`DistanceGrid::nearest_node_bound`], the best over the eight nodes of the cell holding
-    /// `point`: tighter, for eight lookups.
-    pub(crate) fn cell_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
-        let local = (point - self.origin) / self.cell;
-        let mut low = [0; 3];
-        for k in 0..3 {
-            let n = local[k].floor();
-            if n < 0.0 || n + 1.0 >= self.dims[k] as f64 {
-                return None;
-            }
-            low[k] = n as usize;
-        }
-        let corners =
-            (0..8).map(|c| self.node_bound([0, 1, 2].map(|k| low[k] + (c >> k & 1)), point));
-        Some(corners.fold((0.0, false), |best, b| if b.0 > best.0 { b } else { best }))
     }
 
     /// The bound at `point` from the node `index`.

@@ -6,6 +6,7 @@
 mod contact;
 mod convert;
 mod grid;
+mod lazy_grid;
 mod meshes;
 mod object;
 mod penetration;

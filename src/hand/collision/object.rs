@@ -11,12 +11,21 @@ use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
 use super::convert::{to_nalgebra, to_point, to_vector};
 use super::grid::DistanceGrid;
+use super::lazy_grid::LazyGrid;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 
-/// Nodes of the exact grid closer to the surface than this (by their k-d tree bound) hold
-/// their exact distance (m).
+/// Nodes of the exact grid closer to the surface than this hold their exact distance (m).
 const EXACT_NODES: f64 = 0.02;
+
+/// The cell of the exact grid (m), unless that would give it more than [`EXACT_GRID_NODES`].
+/// Finer cells prove more queries empty but cost more node queries per object: on the default
+/// dataset's drills 2 mm made finger closing 8 % faster than 4 mm and a whole transfer 15 %
+/// slower.
+const EXACT_GRID_CELL: f64 = 0.004;
+
+/// The most nodes the exact grid has (8 bytes each).
+const EXACT_GRID_NODES: f64 = (1 << 22) as f64;
 
 /// The grids cover the bounding box grown by this (m).
 const GRID_MARGIN: f64 = 0.03;
@@ -36,9 +45,9 @@ pub struct ObjectCollider {
     radius: f64,
     /// Lower bounds of the distance on a coarse grid, built on first use.
     grid: OnceLock<DistanceGrid>,
-    /// The same grid with exact distances near the surface, to skip point queries it proves
-    /// empty; built once `grid` is.
-    exact_grid: OnceLock<DistanceGrid>,
+    /// A fine grid of exact distances near the surface, computed node by node as queries need
+    /// them, to skip point queries it proves empty; made once `grid` is.
+    exact_grid: OnceLock<LazyGrid>,
 }
 
 impl std::fmt::Debug for ObjectCollider {
@@ -111,8 +120,20 @@ impl ObjectCollider {
         self.radius
     }
 
-    /// Whether `point` (object frame) is inside the object.
+    /// Whether `point` (object frame) is inside the object: by the pseudo-normals of the
+    /// nearest surface feature, or, once the coarse grid exists, from a grid node that no surface
+    /// separates from `point` (the same answer on a closed mesh, without a query).
     pub fn contains(&self, point: &Point3<f64>) -> bool {
+        if let Some((bound, inside)) = self.grid.get().and_then(|g| g.nearest_node_bound(point))
+            && bound > 0.0
+        {
+            return inside;
+        }
+        self.contains_by_query(point)
+    }
+
+    /// [`contains`](Self::contains) by parry's query alone.
+    fn contains_by_query(&self, point: &Point3<f64>) -> bool {
         self.mesh.contains_local_point(to_vector(point))
     }
 
@@ -160,13 +181,22 @@ impl ObjectCollider {
     /// `max` (m) from `point`: then parry's query would find nothing, and it is skipped. (A
     /// margin of a nanometre covers rounding in the grid's bound.) Only once some caller has
     /// needed the coarse grid, as finger closing does (one-off queries do not pay for it).
-    fn known_farther(&self, point: &Point3<f64>, max: f64) -> bool {
+    pub(crate) fn known_farther(&self, point: &Point3<f64>, max: f64) -> bool {
         if self.grid.get().is_none() {
             return false;
         }
-        let grid =
-            self.exact_grid.get_or_init(|| self.build_grid(|p| self.node_distance(p), |_| false));
-        grid.cell_bound(point).is_some_and(|(d, _)| d > max + 1e-9)
+        self.exact_grid().proves_farther(point, max + 1e-9, |p| self.node_distance(p))
+    }
+
+    /// The fine grid of exact distances, made (with no node computed) on first use.
+    fn exact_grid(&self) -> &LazyGrid {
+        self.exact_grid.get_or_init(|| {
+            let aabb = self.mesh.local_aabb();
+            let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
+            let volume = (hi - lo + Vector3::repeat(2.0 * GRID_MARGIN)).product();
+            let cell = (volume / EXACT_GRID_NODES).cbrt().max(EXACT_GRID_CELL);
+            LazyGrid::new(lo, hi, GRID_MARGIN, cell)
+        })
     }
 
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
@@ -181,7 +211,7 @@ impl ObjectCollider {
     /// `point` is inside (where it is 0 the side is unknown and reported as outside).
     pub fn clearance(&self, point: &Point3<f64>) -> (f64, bool) {
         let grid = self.grid.get_or_init(|| {
-            self.build_grid(|p| self.sample_distance_lower_bound(p), |p| self.contains(p))
+            self.build_grid(|p| self.sample_distance_lower_bound(p), |p| self.contains_by_query(p))
         });
         grid.nearest_node_bound(point).unwrap_or_else(|| {
             let aabb = self.mesh.local_aabb();
@@ -209,16 +239,19 @@ impl ObjectCollider {
         )
     }
 
-    /// The distance (m) from a node of the exact grid to the surface where it is within
-    /// [`EXACT_NODES`], else a lower bound of it.
+    /// The distance (m) from a node of the exact grid to the surface where that is below
+    /// [`EXACT_NODES`], else a lower bound of it: the coarse grid's where that reaches
+    /// `EXACT_NODES` (no query), else `EXACT_NODES` itself when parry finds no surface within it.
     fn node_distance(&self, point: &Point3<f64>) -> f64 {
-        let bound = self.sample_distance_lower_bound(point);
-        if bound < EXACT_NODES {
-            // Negative inside: the distance to the surface is its magnitude.
-            self.mesh.distance_to_local_point(to_vector(point), false).abs()
-        } else {
-            bound
+        if let Some((coarse, _)) = self.grid.get().and_then(|g| g.nearest_node_bound(point))
+            && coarse >= EXACT_NODES
+        {
+            return coarse;
         }
+        let p = to_vector(point);
+        self.mesh
+            .project_local_point_with_max_dist(p, false, EXACT_NODES)
+            .map_or(EXACT_NODES, |projection| (projection.point - p).length())
     }
 
     /// A lower bound of the distance (m) from `point` to the surface from the nearest surface
