@@ -368,3 +368,29 @@ fn reference_normal_jacobians_match_finite_differences_with_mimic_joints() {
         }
     }
 }
+
+#[test]
+fn an_update_that_moves_one_finger_gives_the_poses_a_fresh_workspace_computes() {
+    let hand = dlr();
+    let model = &hand.model;
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.01, -0.02, 0.3),
+        UnitQuaternion::from_euler_angles(0.2, -0.1, 0.4),
+    );
+    let mut q: Vec<f64> = (0..model.dof()).map(|i| 0.05 * i as f64).collect();
+    let mut kept = Kinematics::new(model);
+    kept.update(model, &pose, &q);
+    // One finger's joint, then the hand pose alone, then nothing at all changes.
+    let moved_pose = Isometry3::translation(0.0, 0.0, 0.001) * pose;
+    for (step, hand_pose) in [pose, moved_pose, moved_pose].iter().enumerate() {
+        if step == 0 {
+            q[4] += 0.1;
+        }
+        kept.update(model, hand_pose, &q);
+        let mut fresh = Kinematics::new(model);
+        fresh.update(model, hand_pose, &q);
+        for link in 0..model.links.len() {
+            assert_eq!(kept.link_pose(link), fresh.link_pose(link), "link {link}, step {step}");
+        }
+    }
+}
