@@ -92,9 +92,11 @@ pub(crate) fn shape_penetration(
     {
         return Some(p);
     }
-    let surface = object.nearest(&centre);
-    if surface.query_inside {
+    // The inside test first: often the grid knows the side, and the nearest point is then
+    // needed only for a centre inside.
+    if object.contains(&centre) {
         // Push along the outward normal until the shape's far side passes the surface point.
+        let surface = object.nearest(&centre);
         let normal = surface.normal;
         let away = to_vector(&Point3::from(-normal.into_inner()));
         let deepest = to_point(shape.shape.as_support_map()?.support_point(&pose, away));
