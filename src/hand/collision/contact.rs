@@ -2,9 +2,9 @@
 //! normal there.
 
 use nalgebra::{Point3, UnitVector3};
-use parry3d_f64::query::contact;
 
-use super::convert::{to_point, to_pose};
+use super::convert::to_point;
+use super::mesh_contact::shape_mesh_contact;
 use super::object::ObjectCollider;
 use super::shapes::HandShapes;
 use crate::hand::Kinematics;
@@ -68,9 +68,7 @@ pub fn surface_contact(
         {
             continue;
         }
-        let pose = to_pose(&(link_pose * shape.origin));
-        let Ok(Some(found)) =
-            contact(&pose, shape.shape.as_ref(), &ObjectCollider::pose(), &object.mesh, distance)
+        let Some(found) = shape_mesh_contact(shape, &(link_pose * shape.origin), object, distance)
         else {
             continue;
         };

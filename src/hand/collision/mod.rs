@@ -7,6 +7,7 @@ mod contact;
 mod convert;
 mod grid;
 mod lazy_grid;
+mod mesh_contact;
 mod meshes;
 mod object;
 mod penetration;

@@ -5,6 +5,7 @@ use nalgebra::{Point3, UnitVector3, Vector3};
 use parry3d_f64::query::contact;
 
 use super::convert::{to_nalgebra, to_point, to_pose, to_vector};
+use super::mesh_contact::shape_mesh_contact;
 use super::object::ObjectCollider;
 use super::shapes::{HandShapes, LinkShape};
 use crate::hand::Kinematics;
@@ -115,9 +116,8 @@ pub(crate) fn shape_penetration(
     if let (Some(half_extents), Exactness::Sampled) = (shape.half_extents, exactness) {
         return box_penetration(shape, &half_extents, kinematics, object);
     }
-    let found = contact(&pose, shape.shape.as_ref(), &ObjectCollider::pose(), &object.mesh, 0.0)
-        .ok()
-        .flatten()?;
+    let frame = kinematics.link_pose(shape.link) * shape.origin;
+    let found = shape_mesh_contact(shape, &frame, object, 0.0)?;
     let direction = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)?;
     Some(Penetration {
         link: shape.link,
@@ -310,20 +310,14 @@ fn distance(
         } else if shape.probes_exact {
             best = best.min(upper.max(0.0));
         } else {
-            let pose = to_pose(&(link_pose * shape.origin));
             let centre = link_pose * shape.centre;
-            let exact = match contact(
-                &pose,
-                shape.shape.as_ref(),
-                &ObjectCollider::pose(),
-                &object.mesh,
-                exact_below,
-            ) {
-                Ok(Some(found)) => found.dist.max(0.0),
-                // Farther than `exact_below` from every triangle: outside, or wholly inside.
-                _ if side == Side::Unknown && object.contains(&centre) => 0.0,
-                _ => lower.max(exact_below),
-            };
+            let exact =
+                match shape_mesh_contact(shape, &(link_pose * shape.origin), object, exact_below) {
+                    Some(found) => found.dist.max(0.0),
+                    // Farther than `exact_below` from every triangle: outside, or wholly inside.
+                    _ if side == Side::Unknown && object.contains(&centre) => 0.0,
+                    _ => lower.max(exact_below),
+                };
             best = best.min(exact);
         }
     }
