@@ -3,6 +3,7 @@
 //! shared read-only; the hand's links are convex shapes (URDF primitives, meshes as their convex
 //! hulls) placed by [`Kinematics`](super::Kinematics).
 
+mod capsule;
 mod contact;
 mod convert;
 mod grid;

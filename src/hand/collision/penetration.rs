@@ -4,6 +4,7 @@
 use nalgebra::{Point3, UnitVector3, Vector3};
 use parry3d_f64::query::contact;
 
+use super::capsule::capsules_apart;
 use super::convert::{to_nalgebra, to_point, to_pose, to_vector};
 use super::mesh_contact::shape_mesh_contact;
 use super::object::ObjectCollider;
@@ -202,9 +203,12 @@ pub fn self_penetrations(
     for &(a, b) in &shapes.self_pairs {
         for sa in shapes.of_link(a) {
             let (pose_a, centre_a) = placed(kinematics, sa);
+            let frame_a = kinematics.link_pose(a) * sa.origin;
             for sb in shapes.of_link(b) {
                 let (pose_b, centre_b) = placed(kinematics, sb);
-                if (centre_a - centre_b).norm() > sa.radius + sb.radius {
+                if (centre_a - centre_b).norm() > sa.radius + sb.radius
+                    || capsules_apart(sa, &frame_a, sb, &(kinematics.link_pose(b) * sb.origin))
+                {
                     continue;
                 }
                 let Ok(Some(found)) =
