@@ -131,13 +131,10 @@ mod tests {
     fn capsules_called_apart_have_no_parry_contact() {
         use parry3d_f64::query::contact;
 
+        use crate::hand::Kinematics;
         use crate::hand::collision::convert::to_pose;
-        use crate::hand::{HandShapes, Kinematics, load_hand_description};
 
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml"))
-            .expect("the committed hand loads");
-        let shapes = HandShapes::new(&hand).unwrap();
+        let (hand, shapes) = crate::hand::collision::dlr_hand();
         let model = &hand.model;
         let mut kinematics = Kinematics::new(model);
         let mut rng = ChaCha8Rng::seed_from_u64(8);

@@ -1,7 +1,82 @@
-//! A coarse grid of lower bounds of the distance to the object's surface, for O(1) bounds in
-//! conservative advancement far from the surface.
+//! Grids over the object's bounding box: the layout they share, and the coarse grid of lower
+//! bounds of the distance to the surface, for O(1) bounds in conservative advancement far from
+//! the surface.
 
 use nalgebra::{Point3, Vector3};
+
+/// Where the nodes of a grid over a box lie and how they are numbered: `dims` nodes per axis,
+/// `cell` (m) apart from `origin`, numbered x-major.
+#[derive(Debug, Clone)]
+pub(crate) struct GridLayout {
+    origin: Point3<f64>,
+    cell: f64,
+    dims: [usize; 3],
+}
+
+impl GridLayout {
+    /// Nodes over `lo..hi` grown by `margin` (m), with the cell (m) that `cell` chooses for the
+    /// grown box's size.
+    pub(crate) fn new(
+        lo: Point3<f64>,
+        hi: Point3<f64>,
+        margin: f64,
+        cell: impl FnOnce(&Vector3<f64>) -> f64,
+    ) -> Self {
+        let origin = lo - Vector3::repeat(margin);
+        let size = hi - lo + Vector3::repeat(2.0 * margin);
+        let cell = cell(&size);
+        let dims = [0, 1, 2].map(|k| (size[k] / cell).ceil() as usize + 1);
+        Self { origin, cell, dims }
+    }
+
+    /// The number of nodes.
+    pub(crate) fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// The node `index` (object frame, m).
+    pub(crate) fn node(&self, index: [usize; 3]) -> Point3<f64> {
+        self.origin + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell
+    }
+
+    /// The number of node `index`, in `0..len()`.
+    pub(crate) fn flat(&self, index: [usize; 3]) -> usize {
+        (index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]
+    }
+
+    /// The node nearest to `point`; `None` outside the grid.
+    pub(crate) fn nearest(&self, point: &Point3<f64>) -> Option<[usize; 3]> {
+        let local = (point - self.origin) / self.cell;
+        let mut index = [0; 3];
+        for k in 0..3 {
+            let n = local[k].round();
+            if n < 0.0 || n >= self.dims[k] as f64 {
+                return None;
+            }
+            index[k] = n as usize;
+        }
+        Some(index)
+    }
+
+    /// The lowest corner of the cell holding `point` and, bit k set where the point lies in the
+    /// upper half of the cell along axis k, which corner is nearest; `None` outside the grid.
+    pub(crate) fn cell_of(&self, point: &Point3<f64>) -> Option<([usize; 3], usize)> {
+        let local = (point - self.origin) / self.cell;
+        let mut low = [0; 3];
+        let mut near = 0;
+        for k in 0..3 {
+            let n = local[k].floor();
+            if !(n >= 0.0 && n + 1.0 < self.dims[k] as f64) {
+                return None;
+            }
+            low[k] = n as usize;
+            if local[k] - n > 0.5 {
+                near |= 1 << k;
+            }
+        }
+        Some((low, near))
+    }
+}
 
 /// Lower bounds (m) of the distance from grid nodes to the surface, and whether each node is
 /// inside, over the object's bounding box grown by a margin. The distance to the surface is
@@ -10,9 +85,7 @@ use nalgebra::{Point3, Vector3};
 /// node's side.
 #[derive(Debug, Clone)]
 pub(crate) struct DistanceGrid {
-    origin: Point3<f64>,
-    cell: f64,
-    dims: [usize; 3],
+    layout: GridLayout,
     values: Vec<(f64, bool)>,
 }
 
@@ -26,46 +99,28 @@ impl DistanceGrid {
         lower_bound: impl Fn(&Point3<f64>) -> f64,
         inside: impl Fn(&Point3<f64>) -> bool,
     ) -> Self {
-        let origin = lo - Vector3::repeat(margin);
-        let size = hi - lo + Vector3::repeat(2.0 * margin);
-        let cell = (size.norm() / 48.0).max(0.002);
-        let dims = [0, 1, 2].map(|k| (size[k] / cell).ceil() as usize + 1);
-        let mut values = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
-        for i in 0..dims[0] {
-            for j in 0..dims[1] {
-                for k in 0..dims[2] {
-                    let node = origin + Vector3::new(i as f64, j as f64, k as f64) * cell;
+        let layout = GridLayout::new(lo, hi, margin, |size| (size.norm() / 48.0).max(0.002));
+        let [ni, nj, nk] = layout.dims;
+        let mut values = Vec::with_capacity(layout.len());
+        for i in 0..ni {
+            for j in 0..nj {
+                for k in 0..nk {
+                    let node = layout.node([i, j, k]);
                     let bound = lower_bound(&node);
                     // The side matters only where the bound can be positive.
                     values.push((bound, bound > 0.0 && inside(&node)));
                 }
             }
         }
-        Self { origin, cell, dims, values }
+        Self { layout, values }
     }
 
     /// A lower bound of the distance from `point` to the surface and, where it is positive,
     /// whether `point` is inside, from the node nearest to it; `None` outside the grid.
     pub(crate) fn nearest_node_bound(&self, point: &Point3<f64>) -> Option<(f64, bool)> {
-        let local = (point - self.origin) / self.cell;
-        let mut index = [0; 3];
-        for k in 0..3 {
-            let n = local[k].round();
-            if n < 0.0 || n >= self.dims[k] as f64 {
-                return None;
-            }
-            index[k] = n as usize;
-        }
-        Some(self.node_bound(index, point))
-    }
-
-    /// The bound at `point` from the node `index`.
-    fn node_bound(&self, index: [usize; 3], point: &Point3<f64>) -> (f64, bool) {
-        let node = self.origin
-            + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
-        let (value, inside) =
-            self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
-        let bound = (value - (point - node).norm()).max(0.0);
-        (bound, bound > 0.0 && inside)
+        let index = self.layout.nearest(point)?;
+        let (value, inside) = self.values[self.layout.flat(index)];
+        let bound = (value - (point - self.layout.node(index)).norm()).max(0.0);
+        Some((bound, bound > 0.0 && inside))
     }
 }

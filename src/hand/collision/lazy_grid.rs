@@ -5,6 +5,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{Point3, Vector3};
 
+use super::grid::GridLayout;
+
 /// The bit pattern of a node not computed yet (a NaN no distance function returns).
 const UNSET: u64 = u64::MAX;
 
@@ -14,21 +16,23 @@ const UNSET: u64 = u64::MAX;
 /// query sees never depends on which thread computed a node, or when.
 #[derive(Debug)]
 pub(crate) struct LazyGrid {
-    origin: Point3<f64>,
-    cell: f64,
-    dims: [usize; 3],
+    layout: GridLayout,
     /// `f64::to_bits` of each node's value, or [`UNSET`].
     values: Vec<AtomicU64>,
 }
 
 impl LazyGrid {
-    /// A grid over `lo..hi` grown by `margin` (m) with cells of `cell` (m), none computed yet.
-    pub(crate) fn new(lo: Point3<f64>, hi: Point3<f64>, margin: f64, cell: f64) -> Self {
-        let origin = lo - Vector3::repeat(margin);
-        let size = hi - lo + Vector3::repeat(2.0 * margin);
-        let dims = [0, 1, 2].map(|k| (size[k] / cell).ceil() as usize + 1);
-        let values = (0..dims[0] * dims[1] * dims[2]).map(|_| AtomicU64::new(UNSET)).collect();
-        Self { origin, cell, dims, values }
+    /// A grid over `lo..hi` grown by `margin` (m) with the cell (m) that `cell` chooses for the
+    /// grown box's size, none of its nodes computed yet.
+    pub(crate) fn new(
+        lo: Point3<f64>,
+        hi: Point3<f64>,
+        margin: f64,
+        cell: impl FnOnce(&Vector3<f64>) -> f64,
+    ) -> Self {
+        let layout = GridLayout::new(lo, hi, margin, cell);
+        let values = (0..layout.len()).map(|_| AtomicU64::new(UNSET)).collect();
+        Self { layout, values }
     }
 
     /// Whether the grid proves the surface farther than `max` (m) from `point`: some node of
@@ -42,24 +46,13 @@ impl LazyGrid {
         max: f64,
         distance: impl Fn(&Point3<f64>) -> f64,
     ) -> bool {
-        let local = (point - self.origin) / self.cell;
-        let mut low = [0; 3];
-        let mut near = 0;
-        for k in 0..3 {
-            let n = local[k].floor();
-            if !(n >= 0.0 && n + 1.0 < self.dims[k] as f64) {
-                return false;
-            }
-            low[k] = n as usize;
-            if local[k] - n > 0.5 {
-                near |= 1 << k;
-            }
-        }
+        let Some((low, near)) = self.layout.cell_of(point) else {
+            return false;
+        };
         // Corner `near ^ c` for c = 0, 1, ...: the nearest corner first, the farthest last.
         (0..8).any(|c| {
             let index = [0, 1, 2].map(|k| low[k] + ((near ^ c) >> k & 1));
-            let node = self.origin
-                + Vector3::new(index[0] as f64, index[1] as f64, index[2] as f64) * self.cell;
+            let node = self.layout.node(index);
             self.value(index, &node, &distance) > max + (point - node).norm()
         })
     }
@@ -71,7 +64,7 @@ impl LazyGrid {
         node: &Point3<f64>,
         distance: &impl Fn(&Point3<f64>) -> f64,
     ) -> f64 {
-        let slot = &self.values[(index[0] * self.dims[1] + index[1]) * self.dims[2] + index[2]];
+        let slot = &self.values[self.layout.flat(index)];
         match slot.load(Ordering::Relaxed) {
             UNSET => {
                 let value = distance(node);
@@ -94,7 +87,9 @@ mod tests {
         // The distance to a sphere of radius 0.1 about the origin is | |p| - 0.1 |.
         let exact = |p: &Point3<f64>| (p.coords.norm() - 0.1).abs();
         let grid =
-            LazyGrid::new(Point3::new(-0.1, -0.1, -0.1), Point3::new(0.1, 0.1, 0.1), 0.02, 0.004);
+            LazyGrid::new(Point3::new(-0.1, -0.1, -0.1), Point3::new(0.1, 0.1, 0.1), 0.02, |_| {
+                0.004
+            });
         let calls = AtomicUsize::new(0);
         let counted = |p: &Point3<f64>| {
             calls.fetch_add(1, Ordering::Relaxed);

@@ -97,20 +97,17 @@ mod tests {
 
     use super::*;
     use crate::geometry::{Mesh, primitives};
-    use crate::hand::{HandShapes, load_hand_description};
 
     /// Against parry's own query: the DLR/HIT hand's palm box at random poses about a sphere
     /// and (where ../shared has it) the YCB mustard bottle, half of them touching.
     #[test]
     fn a_box_contact_is_parrys_bit_for_bit() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml"))
-            .expect("the committed hand loads");
-        let shapes = HandShapes::new(&hand).unwrap();
+        let (hand, shapes) = crate::hand::collision::dlr_hand();
         let palm = &shapes.of_link(hand.palm)[0];
         assert!(palm.half_extents.is_some(), "the palm is a box");
         let mut meshes: Vec<Mesh> = vec![primitives::icosphere(0.05, 4)];
-        let ycb = root.join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+        let ycb = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
         if let Ok(mesh) = crate::io::load_mesh(&ycb, &Default::default()) {
             meshes.push(mesh);
         }

@@ -21,3 +21,13 @@ pub use penetration::{
     Exactness, Penetration, link_clearance, link_distance, object_penetrations, self_penetrations,
 };
 pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};
+
+/// The committed DLR/HIT hand II and its collision shapes, for the unit tests here.
+#[cfg(test)]
+fn dlr_hand() -> (crate::hand::Hand, HandShapes) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("datasets/hands/dlr_hit2/dlr_hit2.toml");
+    let hand = crate::hand::load_hand_description(path).expect("the committed hand loads");
+    let shapes = HandShapes::new(&hand).expect("its shapes build");
+    (hand, shapes)
+}

@@ -192,10 +192,9 @@ impl ObjectCollider {
     fn exact_grid(&self) -> &LazyGrid {
         self.exact_grid.get_or_init(|| {
             let aabb = self.mesh.local_aabb();
-            let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
-            let volume = (hi - lo + Vector3::repeat(2.0 * GRID_MARGIN)).product();
-            let cell = (volume / EXACT_GRID_NODES).cbrt().max(EXACT_GRID_CELL);
-            LazyGrid::new(lo, hi, GRID_MARGIN, cell)
+            LazyGrid::new(to_point(aabb.mins), to_point(aabb.maxs), GRID_MARGIN, |size| {
+                (size.product() / EXACT_GRID_NODES).cbrt().max(EXACT_GRID_CELL)
+            })
         })
     }
 
@@ -213,13 +212,15 @@ impl ObjectCollider {
         let grid = self.grid.get_or_init(|| {
             self.build_grid(|p| self.sample_distance_lower_bound(p), |p| self.contains_by_query(p))
         });
-        grid.nearest_node_bound(point).unwrap_or_else(|| {
-            let aabb = self.mesh.local_aabb();
-            let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
-            let outside =
-                Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
-            (outside.norm(), false)
-        })
+        grid.nearest_node_bound(point).unwrap_or_else(|| (self.box_distance(point), false))
+    }
+
+    /// The distance (m) from `point` to the object's bounding box (0 inside it).
+    pub(crate) fn box_distance(&self, point: &Point3<f64>) -> f64 {
+        let aabb = self.mesh.local_aabb();
+        let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
+        let outside = Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
+        outside.norm()
     }
 
     /// A grid over the bounding box grown by [`GRID_MARGIN`], with `lower_bound` and `inside`

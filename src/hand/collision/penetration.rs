@@ -1,7 +1,7 @@
 //! Where the hand penetrates the object or itself, for one configuration: the deepest point of
 //! each colliding link shape, the way it must move to get out, and how far.
 
-use nalgebra::{Point3, UnitVector3, Vector3};
+use nalgebra::{Isometry3, Point3, UnitVector3, Vector3};
 use parry3d_f64::query::contact;
 
 use super::capsule::capsules_apart;
@@ -26,18 +26,10 @@ pub struct Penetration {
     pub depth: f64,
 }
 
-/// The world pose of a link shape, its centre, and the parry pose.
-fn placed(kinematics: &Kinematics, shape: &LinkShape) -> (parry3d_f64::math::Pose, Point3<f64>) {
+/// A link shape's frame (shape frame to object frame) and its centre in the object frame.
+fn placed(kinematics: &Kinematics, shape: &LinkShape) -> (Isometry3<f64>, Point3<f64>) {
     let link = kinematics.link_pose(shape.link);
-    (to_pose(&(link * shape.origin)), link * shape.centre)
-}
-
-/// Distance from `point` to the object's bounding box (0 inside it).
-fn box_distance(object: &ObjectCollider, point: &Point3<f64>) -> f64 {
-    let aabb = object.mesh.local_aabb();
-    let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
-    let outside = Vector3::from_fn(|k, _| (lo[k] - point[k]).max(point[k] - hi[k]).max(0.0));
-    outside.norm()
+    (link * shape.origin, link * shape.centre)
 }
 
 /// How exactly [`object_penetrations`] measures boxes and meshes.
@@ -80,8 +72,8 @@ pub(crate) fn shape_penetration(
     object: &ObjectCollider,
     exactness: Exactness,
 ) -> Option<Penetration> {
-    let (pose, centre) = placed(kinematics, shape);
-    if box_distance(object, &centre) > shape.radius {
+    let (frame, centre) = placed(kinematics, shape);
+    if object.box_distance(&centre) > shape.radius {
         return None;
     }
     // Clear of the surface by more than the shape's size, on the outside: nothing to find.
@@ -101,7 +93,7 @@ pub(crate) fn shape_penetration(
         let surface = object.nearest(&centre);
         let normal = surface.normal;
         let away = to_vector(&Point3::from(-normal.into_inner()));
-        let deepest = to_point(shape.shape.as_support_map()?.support_point(&pose, away));
+        let deepest = to_point(shape.shape.as_support_map()?.support_point(&to_pose(&frame), away));
         let depth = normal.dot(&(surface.point - deepest)).max(0.0);
         return Some(Penetration {
             link: shape.link,
@@ -115,9 +107,8 @@ pub(crate) fn shape_penetration(
         return None;
     }
     if let (Some(half_extents), Exactness::Sampled) = (shape.half_extents, exactness) {
-        return box_penetration(shape, &half_extents, kinematics, object);
+        return box_penetration(shape, &frame, &half_extents, object);
     }
-    let frame = kinematics.link_pose(shape.link) * shape.origin;
     let found = shape_mesh_contact(shape, &frame, object, 0.0)?;
     let direction = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)?;
     Some(Penetration {
@@ -132,13 +123,13 @@ pub(crate) fn shape_penetration(
 /// The deepest penetration of a box whose centre is outside, from the object's surface samples
 /// inside it: each is pushed out through the nearest face. parry's contact query would run
 /// GJK and EPA on every triangle the box overlaps, thousands for a palm on a dense mesh.
+/// `frame` is the box's frame (shape frame to object frame).
 fn box_penetration(
     shape: &LinkShape,
+    frame: &Isometry3<f64>,
     half_extents: &Vector3<f64>,
-    kinematics: &Kinematics,
     object: &ObjectCollider,
 ) -> Option<Penetration> {
-    let frame = kinematics.link_pose(shape.link) * shape.origin;
     let inverse = frame.inverse();
     let mut deepest: Option<(f64, Vector3<f64>, Point3<f64>)> = None;
     object.visit_surface_within(&(frame * Point3::origin()), shape.radius, |p| {
@@ -202,15 +193,15 @@ pub fn self_penetrations(
 ) {
     for &(a, b) in &shapes.self_pairs {
         for sa in shapes.of_link(a) {
-            let (pose_a, centre_a) = placed(kinematics, sa);
-            let frame_a = kinematics.link_pose(a) * sa.origin;
+            let (frame_a, centre_a) = placed(kinematics, sa);
             for sb in shapes.of_link(b) {
-                let (pose_b, centre_b) = placed(kinematics, sb);
+                let (frame_b, centre_b) = placed(kinematics, sb);
                 if (centre_a - centre_b).norm() > sa.radius + sb.radius
-                    || capsules_apart(sa, &frame_a, sb, &(kinematics.link_pose(b) * sb.origin))
+                    || capsules_apart(sa, &frame_a, sb, &frame_b)
                 {
                     continue;
                 }
+                let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
                 let Ok(Some(found)) =
                     contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
                 else {
@@ -342,7 +333,7 @@ fn coarse_bound(
     let mut unseen = None;
     for probe in &shape.coarse {
         let c = link_pose * probe.centre;
-        let far = box_distance(object, &c);
+        let far = object.box_distance(&c);
         if far > probe.outer + COARSE_REACH {
             lower = lower.min(far - probe.outer);
             continue;
@@ -377,7 +368,7 @@ fn probe_bounds(
     let mut any_near = false;
     for probe in &shape.probes {
         let c = link_pose * probe.centre;
-        let far = box_distance(object, &c);
+        let far = object.box_distance(&c);
         if far > probe.outer + exact_below {
             lower = lower.min(far - probe.outer);
             continue;
