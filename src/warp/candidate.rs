@@ -1,7 +1,7 @@
 //! A warp candidate (a target surflet and a turn) and the shape terms of all of a contact's
 //! candidates, computed on demand and kept: the nearest-neighbour bound and Delta itself.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::UnitQuaternion;
 
 use super::shape::{Patch, ShapeDistance};
 use crate::geometry::{Surflet, SurfletCloud};
@@ -20,13 +20,16 @@ pub(super) struct Shapes<'a> {
     target: &'a SurfletCloud,
     radius: f64,
     /// The aligned source patch, relative to A(c).
-    patch: &'a [Vector3<f64>],
+    patch: &'a Patch,
     targets: &'a [&'a Surflet],
     /// Each target surflet's patch relative to it, gathered when first needed.
     target_patches: Vec<Option<Patch>>,
     pub(super) exact: Vec<Option<f64>>,
     /// The best proven lower bound of Delta (nearest-neighbour, or a stopped assignment's).
     pub(super) lower: Vec<Option<f64>>,
+    /// A nearest-neighbour bound stopped part way, at a cut-off since lowered: still a lower
+    /// bound, and worth completing when that cut-off rises above it again.
+    pub(super) partial: Vec<Option<f64>>,
     moved: Patch,
     distance: ShapeDistance,
     pub(super) assignments: usize,
@@ -39,7 +42,7 @@ impl<'a> Shapes<'a> {
     pub(super) fn new(
         target: &'a SurfletCloud,
         radius: f64,
-        patch: &'a [Vector3<f64>],
+        patch: &'a Patch,
         targets: &'a [&'a Surflet],
         count: usize,
     ) -> Self {
@@ -51,6 +54,7 @@ impl<'a> Shapes<'a> {
             target_patches: vec![None; targets.len()],
             exact: vec![None; count],
             lower: vec![None; count],
+            partial: vec![None; count],
             moved: Patch::new(),
             distance: ShapeDistance::new(),
             assignments: 0,
@@ -61,8 +65,7 @@ impl<'a> Shapes<'a> {
     /// Gathers the target surflet's patch on first use.
     fn prepare(&mut self, c: &Candidate) {
         let rotation = c.rotation.to_rotation_matrix();
-        self.moved.clear();
-        self.moved.extend(self.patch.iter().map(|d| rotation * d));
+        self.moved.rotate_from(self.patch, rotation.matrix());
         if self.target_patches[c.k].is_none() {
             let centre = self.targets[c.k].point;
             let surflets = self.target.surflets();
@@ -103,7 +106,7 @@ impl<'a> Shapes<'a> {
     }
 
     /// The nearest-neighbour bound of Delta, or `None` when it is proven above `cutoff` (m);
-    /// the partial bound is kept.
+    /// a bound stopped part way is kept as `partial`.
     pub(super) fn lower_within(
         &mut self,
         i: usize,
@@ -116,7 +119,12 @@ impl<'a> Shapes<'a> {
         self.prepare(c);
         let target = self.target_patches[c.k].as_ref().expect("prepared");
         let (value, complete) = self.distance.lower_bound(&self.moved, target, cutoff);
-        self.lower[i] = Some(value);
-        complete.then_some(value)
+        if complete {
+            self.lower[i] = Some(value);
+            Some(value)
+        } else {
+            self.partial[i] = Some(value);
+            None
+        }
     }
 }

@@ -10,6 +10,7 @@ use serde::Serialize;
 use super::candidate::{Candidate, Shapes};
 use super::config::{WarpConfig, WarpSearch};
 use super::contact::SourceContact;
+use super::shape::Patch;
 use super::variants::{Variant, best_variants};
 use crate::error::{Error, Result};
 use crate::geometry::{Surflet, SurfletCloud};
@@ -135,11 +136,13 @@ fn warp_one(
 ) -> WarpedContact {
     let aligned = Surflet::new(alignment * c.point, alignment.rotation * c.normal);
     // The source patch, moved by the alignment and centred on A(c).
-    let patch: Vec<Vector3<f64>> = source
-        .within_radius(&c.point, config.patch_radius)
-        .iter()
-        .map(|n| alignment * source.surflets()[n.index].point - aligned.point)
-        .collect();
+    let mut patch = Patch::new();
+    patch.extend(
+        source
+            .within_radius(&c.point, config.patch_radius)
+            .iter()
+            .map(|n| alignment * source.surflets()[n.index].point - aligned.point),
+    );
     let nearest = target.k_nearest_surflets(&aligned, config.candidates);
     let targets: Vec<&Surflet> = nearest.iter().map(|n| &target.surflets()[n.index]).collect();
 
@@ -202,11 +205,12 @@ fn warp_one(
                 let mut queue: BinaryHeap<Reverse<Entry>> = (0..candidates.len())
                     .map(|i| {
                         let base = cheap(&candidates[i]);
-                        let (shape, level) = match (shapes.exact[i], shapes.lower[i]) {
-                            (Some(exact), _) => (exact, Level::Exact),
-                            (None, Some(lower)) => (lower, Level::Lower),
-                            (None, None) => (0.0, Level::Cheap),
-                        };
+                        let (shape, level) =
+                            match (shapes.exact[i], shapes.lower[i], shapes.partial[i]) {
+                                (Some(exact), _, _) => (exact, Level::Exact),
+                                (None, Some(lower), _) => (lower, Level::Lower),
+                                (None, None, partial) => (partial.unwrap_or(0.0), Level::Cheap),
+                            };
                         Reverse(Entry { key: base + config.gamma * shape, index: i, level })
                     })
                     .collect();
@@ -277,7 +281,8 @@ fn warp_one(
 /// How far a candidate's lower bound has been refined.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Level {
-    /// The position and angle terms only.
+    /// The position and angle terms only, plus gamma times a nearest-neighbour bound stopped
+    /// part way where there is one.
     Cheap,
     /// Plus gamma times the nearest-neighbour bound of Delta.
     Lower,

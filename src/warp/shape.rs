@@ -5,7 +5,7 @@
 //! Both read the same pairwise distances, computed by one expression and summed in row order, so
 //! the bound never exceeds the distance even in floating point: pruning by it is exact.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 
 use super::assignment::{Assignment, CostRows, Nearest};
 use super::simd::{LANES, widest_method};
@@ -44,6 +44,24 @@ impl Patch {
             self.xs.push(p.x);
             self.ys.push(p.y);
             self.zs.push(p.z);
+        }
+    }
+
+    /// Makes this patch `source` with every point multiplied by `rotation`, bit for bit as
+    /// nalgebra's `rotation * point` (each coordinate summed in column order), a coordinate
+    /// array at a time so that it vectorises.
+    pub fn rotate_from(&mut self, source: &Patch, rotation: &Matrix3<f64>) {
+        let n = source.len();
+        for (out, r) in [&mut self.xs, &mut self.ys, &mut self.zs].into_iter().zip(0..3) {
+            let (a, b, c) = (rotation[(r, 0)], rotation[(r, 1)], rotation[(r, 2)]);
+            out.clear();
+            out.extend(
+                source.xs[..n]
+                    .iter()
+                    .zip(&source.ys[..n])
+                    .zip(&source.zs[..n])
+                    .map(|((&x, &y), &z)| a * x + b * y + c * z),
+            );
         }
     }
 
@@ -95,13 +113,69 @@ fn nearest_squared_block(
     nearest.into_iter().zip(at).take(width).map(|(d, j)| (d, j as usize))
 }
 
+/// [`nearest_squared_block`] with, per row, the second smallest squared distance too (over
+/// every point but the first nearest; equal to the smallest on a tie).
+#[inline(always)]
+fn two_nearest_squared_block(
+    rows: &Patch,
+    block: std::ops::Range<usize>,
+    to: &Patch,
+) -> impl DoubleEndedIterator<Item = (f64, usize, f64)> + ExactSizeIterator {
+    let width = block.len();
+    // Unused lanes repeat the block's first row.
+    let lane = |k: usize| block.start + k.min(width - 1);
+    let px: [f64; LANES] = std::array::from_fn(|k| rows.xs[lane(k)]);
+    let py: [f64; LANES] = std::array::from_fn(|k| rows.ys[lane(k)]);
+    let pz: [f64; LANES] = std::array::from_fn(|k| rows.zs[lane(k)]);
+    let mut nearest = [f64::INFINITY; LANES];
+    let mut second = [f64::INFINITY; LANES];
+    let mut at = [0.0; LANES];
+    let mut column = 0.0;
+    for ((&x, &y), &z) in to.xs.iter().zip(&to.ys).zip(&to.zs) {
+        for k in 0..LANES {
+            let (dx, dy, dz) = (px[k] - x, py[k] - y, pz[k] - z);
+            let d = dx * dx + dy * dy + dz * dz;
+            let nearer = d < nearest[k];
+            let runner_up = if d < second[k] { d } else { second[k] };
+            second[k] = if nearer { nearest[k] } else { runner_up };
+            nearest[k] = if nearer { d } else { nearest[k] };
+            at[k] = if nearer { column } else { at[k] };
+        }
+        column += 1.0;
+    }
+    (0..width).map(move |k| (nearest[k], at[k] as usize, second[k]))
+}
+
 /// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
 #[derive(Debug, Clone, Default)]
 pub struct ShapeDistance {
     costs: Vec<f64>,
     nearest: Vec<Nearest>,
     computed: Vec<bool>,
+    claims: Vec<Claim>,
     solver: Assignment,
+}
+
+/// The points of the smaller set whose nearest point of the larger is one point: the gaps
+/// between their second nearest and nearest distances (m), summed, and the largest.
+#[derive(Debug, Clone, Copy, Default)]
+struct Claim {
+    count: usize,
+    gaps: f64,
+    largest: f64,
+}
+
+impl Claim {
+    fn add(&mut self, gap: f64) {
+        self.count += 1;
+        self.gaps += gap;
+        self.largest = if gap > self.largest { gap } else { self.largest };
+    }
+
+    /// The least the claimants pay beyond their nearest distances: all but one go elsewhere.
+    fn extra(&self) -> f64 {
+        if self.count < 2 { 0.0 } else { self.gaps - self.largest }
+    }
 }
 
 impl ShapeDistance {
@@ -111,11 +185,13 @@ impl ShapeDistance {
     }
 
     widest_method! {
-        /// A lower bound of [`ShapeDistance::distance`] (m): the mean, over the smaller set, of each
-        /// point's distance to its nearest point of the larger (each assigned distance is at least
-        /// that). 0 when either set is empty. With `cutoff` (m), stops once the bound is proven
-        /// above it. Returns the bound (partial when stopped, still a lower bound) and whether it
-        /// is complete.
+        /// A lower bound of [`ShapeDistance::distance`] (m). Each point of the smaller set is
+        /// assigned at least its nearest distance into the larger, and of the points that share
+        /// a nearest point at most one gets it: the others pay at least their second nearest
+        /// distance, and the one with the largest such gap is left out of the count. 0 when
+        /// either set is empty. With `cutoff` (m), stops once the bound is proven above it.
+        /// Returns the bound (partial when stopped, still a lower bound) and whether it is not
+        /// above the cut-off.
         pub fn lower_bound(&mut ShapeDistance, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool)
             => lower_bound_kernel
     }
@@ -128,23 +204,34 @@ impl ShapeDistance {
             return (0.0, true);
         }
         let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
+        self.claims.clear();
+        self.claims.resize(cols.len(), Claim::default());
         let mut sum = 0.0;
-        // From the last row down, as the assignment sums (so the bound never exceeds it), and
-        // patches list their points nearest first: the large terms of the rim come first. The
-        // nearest distances come [`LANES`] rows at a time, one row per lane.
+        // From the last row down, as the assignment sums (so the nearest distances alone never
+        // exceed it), and patches list their points nearest first: the large terms of the rim
+        // come first. The distances come [`LANES`] rows at a time, one row per lane.
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
-            for (nearest, _) in nearest_squared_block(rows, start..end, cols).rev() {
-                sum += nearest.sqrt();
+            for (nearest, column, second) in two_nearest_squared_block(rows, start..end, cols).rev()
+            {
+                let nearest = nearest.sqrt();
+                sum += nearest;
                 // The terms still to come are non-negative.
                 if sum > limit {
                     return (sum / n as f64, false);
                 }
+                self.claims[column].add(second.sqrt() - nearest);
             }
             end = start;
         }
-        (sum / n as f64, true)
+        // A dual solution of the assignment: each row's second nearest distance, and minus the
+        // largest claimant's gap for each column. Its value bounds the optimum; rounding can
+        // order the sums of different terms either way, and a relative 1e-12 (far beyond the
+        // rounding of a few hundred terms) keeps it below.
+        let extra: f64 = self.claims.iter().map(Claim::extra).sum();
+        let bound = ((sum + extra) * (1.0 - 1e-12)).max(sum);
+        (bound / n as f64, bound <= limit)
     }
 
     widest_method! {
@@ -255,6 +342,45 @@ mod tests {
             assert!(shapes.lower_bound(&pa, &pb, None).0 <= found);
             assert_eq!(shapes.distance(&pa, &pb, Some(found)), Some(found));
             assert_eq!(shapes.distance(&pa, &pb, Some(found * 0.5)).is_none(), found > 0.0);
+        }
+    }
+
+    #[test]
+    fn points_sharing_a_nearest_point_raise_the_bound_to_the_optimum_where_one_must_move() {
+        // Both rows have their nearest column at x = 0 (0.1 away); one of them must take the
+        // column at x = 1 (0.9 or 1.1 away): the optimum is (0.1 + 0.9) / 2 = 0.5, the nearest
+        // distances alone give only 0.1.
+        let rows = Patch::from_points(&[Point3::new(0.1, 0.0, 0.0), Point3::new(-0.1, 0.0, 0.0)]);
+        let cols = Patch::from_points(&[Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)]);
+        let mut shapes = ShapeDistance::new();
+        assert!((shapes.distance(&rows, &cols, None).unwrap() - 0.5).abs() < 1e-15);
+        let (bound, complete) = shapes.lower_bound(&rows, &cols, None);
+        assert!(complete && bound <= 0.5 && bound > 0.5 - 1e-12, "bound {bound}");
+        // Proven above a cut-off between the nearest distances and the optimum.
+        assert!(!shapes.lower_bound(&rows, &cols, Some(0.3)).1);
+    }
+
+    #[test]
+    fn a_rotated_patch_equals_nalgebras_rotation_of_each_point_bit_for_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        let mut rotated = Patch::new();
+        for _ in 0..50 {
+            let points: Vec<Point3<f64>> = (0..rng.random_range(0..40))
+                .map(|_| Point3::new(rng.random(), rng.random(), rng.random()) * 0.02)
+                .collect();
+            let axis = nalgebra::UnitVector3::new_normalize(Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(0.1..1.0),
+            ));
+            let rotation = nalgebra::Rotation3::from_axis_angle(&axis, rng.random_range(-3.0..3.0));
+            rotated.rotate_from(&Patch::from_points(&points), rotation.matrix());
+            let expected =
+                Patch::from_points(&points.iter().map(|p| rotation * p).collect::<Vec<_>>());
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&rotated.xs), bits(&expected.xs));
+            assert_eq!(bits(&rotated.ys), bits(&expected.ys));
+            assert_eq!(bits(&rotated.zs), bits(&expected.zs));
         }
     }
 
