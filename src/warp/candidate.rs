@@ -27,8 +27,8 @@ pub(super) struct Shapes<'a> {
     pub(super) exact: Vec<Option<f64>>,
     /// The best proven lower bound of Delta (nearest-neighbour, or a stopped assignment's).
     pub(super) lower: Vec<Option<f64>>,
-    /// A nearest-neighbour bound stopped part way, at a cut-off since lowered: still a lower
-    /// bound, and worth completing when that cut-off rises above it again.
+    /// A nearest-neighbour bound stopped part way at its cut-off: still a lower bound, and
+    /// completed (not handed to the assignment) should a later alpha's search reach it.
     pub(super) partial: Vec<Option<f64>>,
     moved: Patch,
     distance: ShapeDistance,
