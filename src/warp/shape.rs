@@ -408,6 +408,9 @@ mod tests {
             };
             let (a, b) = (disc(&mut rng), disc(&mut rng));
             let exact = wide.distance(&a, &b, None);
+            // Patch-sized sets of different densities: many points share a nearest point.
+            let (bound, complete) = wide.lower_bound(&a, &b, None);
+            assert!(complete && bound <= exact.unwrap(), "bound {bound} above {exact:?}");
             assert_eq!(bits(exact), bits(base.distance_kernel(&a, &b, None)));
             let cutoff = exact.map(|e| e * rng.random_range(0.9..1.1));
             assert_eq!(
