@@ -1,5 +1,5 @@
-//! Legal but nasty geometry through every stage: target meshes made from a real bottle with
-//! duplicated vertices, slivers, non-manifold fins, holes, inverted winding, a second closed
+//! Legal but nasty geometry through every stage: target and source meshes made from a real bottle
+//! with duplicated vertices, slivers, non-manifold fins, holes, inverted winding, a second closed
 //! body, scaled to 1 mm or 10 m, and moved far from the origin. `warpgrasp inspect` must
 //! describe each with finite numbers; `warpgrasp generate` (load, surflets, alignment, warp,
 //! replanning, quality, simulation) must either handle each or fail its unit with a message; it
@@ -55,10 +55,10 @@ fn nasty() -> impl Strategy<Value = Nasty> {
         })
 }
 
-/// The bottle made nasty, as OBJ text.
-fn nasty_obj(how: &Nasty) -> String {
-    let mesh =
-        load_mesh(repo_str("datasets/default/bottle_01.ply"), &LoadOptions::default()).unwrap();
+/// The default dataset's bottle `name` made nasty, as OBJ text.
+fn nasty_obj(name: &str, how: &Nasty) -> String {
+    let path = repo_str(&format!("datasets/default/{name}.ply"));
+    let mesh = load_mesh(path, &LoadOptions::default()).unwrap();
     let mut vertices: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
     let mut faces: Vec<[usize; 3]> =
         mesh.triangles().iter().map(|t| t.map(|i| i as usize)).collect();
@@ -109,12 +109,13 @@ fn nasty_obj(how: &Nasty) -> String {
     obj
 }
 
-fn manifest(dir: &Path, targets: &[PathBuf]) -> PathBuf {
+/// A small run of the bottle's body grasp from `source` (bottle_00 or a copy of it).
+fn manifest(dir: &Path, source: &str, targets: &[PathBuf]) -> PathBuf {
     TestManifest {
         seed: Some(3),
         parameters: "variants = 1\npose_samples = 4\nrealignments = 1",
         category: "bottle",
-        source: ("bottle_00", repo_str("datasets/default/bottle_00.ply")),
+        source: ("bottle_00", source.to_string()),
         grasps: vec![("body", repo_str("datasets/grasps/bottle_00_body.toml"))],
         targets: targets.iter().map(|t| t.display().to_string()).collect(),
     }
@@ -132,7 +133,7 @@ proptest! {
             .enumerate()
             .map(|(i, how)| {
                 let path = dir.path().join(format!("nasty_{i}.obj"));
-                std::fs::write(&path, nasty_obj(how)).unwrap();
+                std::fs::write(&path, nasty_obj("bottle_01", how)).unwrap();
                 path
             })
             .collect();
@@ -147,34 +148,23 @@ proptest! {
         prop_assert!(inspect.status.success(), "{a:?} {b:?}: {text}");
         prop_assert!(!text.contains("null") && text.matches("\"area\"").count() == 2, "{text}");
 
-        let out = dir.path().join("db");
-        let mut child = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
-            .args(["generate", manifest(dir.path(), &targets).to_str().unwrap()])
-            .args(["--out", out.to_str().unwrap(), "-q", "--threads", "2"])
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        // A run on two small targets takes about a second; a minute means it is stuck.
-        let clock = Instant::now();
-        while child.try_wait().unwrap().is_none() && clock.elapsed() < Duration::from_secs(60) {
-            std::thread::sleep(Duration::from_millis(50));
-        }
-        let stuck = child.try_wait().unwrap().is_none();
-        if stuck {
-            child.kill().unwrap();
-        }
-        let run = child.wait_with_output().unwrap();
-        prop_assert!(!stuck, "{a:?} {b:?}: still running after a minute");
-        let stderr = String::from_utf8_lossy(&run.stderr);
-        // 0: every unit ran; 3: some units failed, as rows. Anything else (a panic is 101) fails.
-        prop_assert!(matches!(run.status.code(), Some(0 | 3)), "{a:?} {b:?}: {stderr}");
-        let rows = warpgrasp::output::read_rows(&out).unwrap();
-        prop_assert!(!rows.is_empty());
-        for row in rows.iter().filter(|r| r.status == "failed") {
-            prop_assert!(row.message.as_ref().is_some_and(|m| m.len() > 10), "{row:?}");
-        }
-        for (column, v) in file_floats(&out.join("part-0-of-1.parquet")) {
-            prop_assert!(v.is_finite(), "{a:?} {b:?}: {v} in {column}");
+        let manifest = manifest(dir.path(), &repo_str("datasets/default/bottle_00.ply"), &targets);
+        generate_fails_cleanly_or_gives_finite_rows(dir.path(), &manifest, &format!("{a:?} {b:?}"))?;
+    }
+
+    #[test]
+    fn nasty_sources_fail_cleanly_or_give_finite_rows(how in nasty()) {
+        // The source grasp's contacts lie on the plain bottle: a copy scaled or moved leaves
+        // them off its surface, and the unit fails saying so; a copy in place keeps them.
+        let dir = tempfile::tempdir().unwrap();
+        let source = dir.path().join("nasty_source.obj");
+        std::fs::write(&source, nasty_obj("bottle_00", &how)).unwrap();
+        let targets = [PathBuf::from(repo_str("datasets/default/bottle_01.ply"))];
+        let manifest = manifest(dir.path(), source.to_str().unwrap(), &targets);
+        generate_fails_cleanly_or_gives_finite_rows(dir.path(), &manifest, &format!("{how:?}"))?;
+        if how.scale != 1.0 || how.offset != 0.0 {
+            let rows = warpgrasp::output::read_rows(&dir.path().join("db")).unwrap();
+            prop_assert!(rows.iter().all(|r| r.status == "failed"), "{how:?}: {rows:?}");
         }
     }
 }
@@ -196,11 +186,20 @@ fn objects_of_the_wrong_size_fail_their_units_saying_so() {
         .iter()
         .map(|(name, scale)| {
             let path = dir.path().join(format!("{name}.obj"));
-            std::fs::write(&path, nasty_obj(&Nasty { scale: *scale, ..plain.clone() })).unwrap();
+            std::fs::write(
+                &path,
+                nasty_obj("bottle_01", &Nasty { scale: *scale, ..plain.clone() }),
+            )
+            .unwrap();
             path
         })
         .collect();
-    let manifest = warpgrasp::pipeline::load_manifest(manifest(dir.path(), &targets)).unwrap();
+    let manifest = warpgrasp::pipeline::load_manifest(manifest(
+        dir.path(),
+        &repo_str("datasets/default/bottle_00.ply"),
+        &targets,
+    ))
+    .unwrap();
     let options = warpgrasp::pipeline::GenerateOptions {
         out: dir.path().join("db"),
         shard: warpgrasp::pipeline::Shard::ALL,
@@ -218,4 +217,44 @@ fn objects_of_the_wrong_size_fail_their_units_saying_so() {
         };
         assert!(expected.iter().all(|e| message.contains(e)), "{message}");
     }
+}
+
+/// Runs `warpgrasp generate` on `manifest` into `dir/db`: it must finish within a minute with
+/// every unit done (exit 0) or some failed as rows with a message (exit 3), and every float in
+/// the database must be finite. `case` names the case in failures.
+fn generate_fails_cleanly_or_gives_finite_rows(
+    dir: &Path,
+    manifest: &Path,
+    case: &str,
+) -> Result<(), TestCaseError> {
+    let out = dir.join("db");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
+        .args(["generate", manifest.to_str().unwrap()])
+        .args(["--out", out.to_str().unwrap(), "-q", "--threads", "2"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // A run on two small targets takes about a second; a minute means it is stuck.
+    let clock = Instant::now();
+    while child.try_wait().unwrap().is_none() && clock.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let stuck = child.try_wait().unwrap().is_none();
+    if stuck {
+        child.kill().unwrap();
+    }
+    let run = child.wait_with_output().unwrap();
+    prop_assert!(!stuck, "{case}: still running after a minute");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    // 0: every unit ran; 3: some units failed, as rows. Anything else (a panic is 101) fails.
+    prop_assert!(matches!(run.status.code(), Some(0 | 3)), "{case}: {stderr}");
+    let rows = warpgrasp::output::read_rows(&out).unwrap();
+    prop_assert!(!rows.is_empty());
+    for row in rows.iter().filter(|r| r.status == "failed") {
+        prop_assert!(row.message.as_ref().is_some_and(|m| m.len() > 10), "{row:?}");
+    }
+    for (column, v) in file_floats(&out.join("part-0-of-1.parquet")) {
+        prop_assert!(v.is_finite(), "{case}: {v} in {column}");
+    }
+    Ok(())
 }
