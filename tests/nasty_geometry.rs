@@ -163,7 +163,7 @@ proptest! {
         let manifest = manifest(dir.path(), source.to_str().unwrap(), &targets);
         generate_fails_cleanly_or_gives_finite_rows(dir.path(), &manifest, &format!("{how:?}"))?;
         if how.scale != 1.0 || how.offset != 0.0 {
-            let rows = warpgrasp::output::read_rows(&dir.path().join("db")).unwrap();
+            let rows = warpgrasp::output::read_rows(dir.path().join("db")).unwrap();
             prop_assert!(rows.iter().all(|r| r.status == "failed"), "{how:?}: {rows:?}");
         }
     }
