@@ -3,7 +3,9 @@
 //! [`Assignment`]), and its cheap lower bound, the mean nearest-neighbour distance.
 //!
 //! Both read the same pairwise distances, computed by one expression and summed in row order, so
-//! the bound never exceeds the distance even in floating point: pruning by it is exact.
+//! the nearest-neighbour part of the bound never exceeds the distance even in floating point; the
+//! part from points sharing a nearest point carries a relative margin against rounding. Pruning
+//! by the bound is exact.
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
