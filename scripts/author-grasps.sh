@@ -2,7 +2,7 @@
 # Authors the committed source grasps (datasets/grasps/) from the recipes (datasets/recipes/):
 # each recipe on its source objects, replanned to force closure and checked by the judge.
 # The evaluation manifest (datasets/eval.toml) transfers them. Rerun after changing a recipe,
-# the hand or the replanner; tests/source_grasps.rs checks the committed files still hold.
+# the hand or the replanner; tests/suite/source_grasps.rs checks the committed files still hold.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --locked --quiet

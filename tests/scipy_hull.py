@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference wrench-hull quality through SciPy's ConvexHull (qhull via SciPy): a code path
 independent of warpgrasp's. Reads {"sets": [[[w1..w6], ...], ...]} from argv[1], writes
-[{"epsilon", "volume", "inside"}, ...] to argv[2]. Used by tests/quality_scipy.rs."""
+[{"epsilon", "volume", "inside"}, ...] to argv[2]. Used by tests/suite/quality_scipy.rs."""
 import json
 import sys
 

@@ -10,8 +10,7 @@ use rand::{RngExt, SeedableRng};
 use warpgrasp::geometry::{Mesh, primitives};
 use warpgrasp::hand::*;
 
-mod common;
-use common::repo;
+use crate::common::repo;
 
 fn dlr() -> Hand {
     load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()

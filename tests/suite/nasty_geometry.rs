@@ -13,8 +13,7 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use warpgrasp::io::{LoadOptions, load_mesh};
 
-mod common;
-use common::{TestManifest, file_floats, repo_str};
+use crate::common::{TestManifest, file_floats, repo_str};
 
 /// What is done to the bottle.
 #[derive(Debug, Clone)]

@@ -11,8 +11,7 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::quality::{Contact, QualityConfig, QualityEvaluator, WrenchFrame};
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
 
-mod common;
-use common::repo;
+use crate::common::repo;
 
 #[test]
 fn every_committed_source_grasp_is_fc_and_functional_against_its_recipe() {

@@ -11,8 +11,7 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::replan::load_source_grasp;
 use warpgrasp::validate::{SimObject, ValidateConfig, validate_grasp};
 
-mod common;
-use common::repo;
+use crate::common::repo;
 
 /// A parallel gripper: a palm box and two flat pads (1 x 2 x 2 cm) on prismatic joints that
 /// close along x towards the palm's axis, their inner faces 6 cm from it when open.

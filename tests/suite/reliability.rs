@@ -12,8 +12,7 @@ use std::time::Duration;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::output::{StoredRow, read_rows};
 
-mod common;
-use common::{TestManifest, file_floats, repo_str};
+use crate::common::{TestManifest, file_floats, repo_str};
 
 fn manifest(dir: &Path) -> PathBuf {
     manifest_onto(

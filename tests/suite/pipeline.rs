@@ -10,8 +10,7 @@ use arrow_array::{Array, RecordBatch};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
-mod common;
-use common::{TestManifest, repo_str};
+use crate::common::{TestManifest, repo_str};
 
 /// A small manifest: the demo bottle's grasp onto two default bottles and one broken mesh.
 fn manifest(dir: &Path, broken_target: bool) -> PathBuf {

@@ -11,8 +11,7 @@ use warpgrasp::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider, load_hand
 use warpgrasp::io::load_mesh;
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
 
-mod common;
-use common::repo;
+use crate::common::repo;
 
 /// The committed drill trigger grasp's contacts on drill_00, as candidate contacts.
 fn drill_contacts(hand: &Hand) -> (warpgrasp::geometry::Mesh, Vec<CandidateContact>) {

@@ -6,8 +6,7 @@ use warpgrasp::hand::*;
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::*;
 
-mod common;
-use common::repo;
+use crate::common::repo;
 
 fn dlr() -> Hand {
     load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()

@@ -11,8 +11,7 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 use warpgrasp::render::{Camera, grasp_scene};
 
-mod common;
-use common::{TestManifest, repo_str};
+use crate::common::{TestManifest, repo_str};
 
 /// A one-transfer database (the drill trigger grasp onto drill_03) in `dir`/db.
 fn database(dir: &Path) -> PathBuf {

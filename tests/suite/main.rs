@@ -1,0 +1,31 @@
+//! The integration tests: one test crate, so that it builds and links once and its tests run in
+//! parallel across the cores (`cargo test --release --test suite`; a module's tests alone with,
+//! e.g., `cargo test --release --test suite warp::`). Each module tests one part of warpgrasp
+//! through its public API or its command line, against independent truth.
+
+mod common;
+
+mod align;
+mod analyze;
+mod category_transfer;
+mod cli;
+mod collision;
+mod datasets;
+mod eval;
+mod hand;
+mod mesh_loading;
+mod nasty_geometry;
+mod output;
+mod pipeline;
+mod quality;
+mod quality_scipy;
+mod reliability;
+mod replan;
+mod sampling;
+mod show;
+mod slurm;
+mod source_grasps;
+mod surflet_nearest;
+mod validate;
+mod warp;
+mod ycb_meshes;
