@@ -3,6 +3,7 @@
 
 use nalgebra::UnitQuaternion;
 
+use super::assignment::Nearest;
 use super::shape::{Patch, ShapeDistance};
 use crate::geometry::{Surflet, SurfletCloud};
 
@@ -30,6 +31,9 @@ pub(super) struct Shapes<'a> {
     /// A nearest-neighbour bound stopped part way at its cut-off: still a lower bound, and
     /// completed (not handed to the assignment) should a later alpha's search reach it.
     pub(super) partial: Vec<Option<f64>>,
+    /// Each point's nearest point from a complete bound (empty until there is one), so that
+    /// the assignment need not find them again.
+    nearest: Vec<Vec<Nearest>>,
     moved: Patch,
     distance: ShapeDistance,
     pub(super) assignments: usize,
@@ -55,6 +59,7 @@ impl<'a> Shapes<'a> {
             exact: vec![None; count],
             lower: vec![None; count],
             partial: vec![None; count],
+            nearest: vec![Vec::new(); count],
             moved: Patch::new(),
             distance: ShapeDistance::new(),
             assignments: 0,
@@ -97,7 +102,10 @@ impl<'a> Shapes<'a> {
         self.prepare(c);
         self.assignments += 1;
         let target = self.target_patches[c.k].as_ref().expect("prepared");
-        let value = self.distance.distance(&self.moved, target, cutoff);
+        let value = match self.nearest[i].as_slice() {
+            [] => self.distance.distance(&self.moved, target, cutoff),
+            nearest => self.distance.distance_from_nearest(&self.moved, target, nearest, cutoff),
+        };
         match value {
             Some(value) => self.exact[i] = Some(value),
             None => self.lower[i] = cutoff,
@@ -120,6 +128,7 @@ impl<'a> Shapes<'a> {
         let target = self.target_patches[c.k].as_ref().expect("prepared");
         let (value, complete) = self.distance.lower_bound(&self.moved, target, cutoff);
         if complete {
+            self.nearest[i] = self.distance.nearest().to_vec();
             self.lower[i] = Some(value);
             Some(value)
         } else {

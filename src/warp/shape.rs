@@ -83,40 +83,10 @@ impl Patch {
 }
 
 /// The smallest squared distance from each point `rows[block]` (at most [`LANES`] of them) to
-/// `to`, and the index of the first point at it, one row per lane so that it vectorises.
+/// `to`, the index of the first point at it, and the second smallest (over every point but that
+/// one; equal to the smallest on a tie), one row per lane so that it vectorises.
 /// `dx * dx + dy * dy + dz * dz` here and in the cost matrix of [`ShapeDistance::distance`]: the
 /// same expression, so the same values.
-#[inline(always)]
-fn nearest_squared_block(
-    rows: &Patch,
-    block: std::ops::Range<usize>,
-    to: &Patch,
-) -> impl DoubleEndedIterator<Item = (f64, usize)> + ExactSizeIterator {
-    let width = block.len();
-    // Unused lanes repeat the block's first row.
-    let lane = |k: usize| block.start + k.min(width - 1);
-    let px: [f64; LANES] = std::array::from_fn(|k| rows.xs[lane(k)]);
-    let py: [f64; LANES] = std::array::from_fn(|k| rows.ys[lane(k)]);
-    let pz: [f64; LANES] = std::array::from_fn(|k| rows.zs[lane(k)]);
-    let mut nearest = [f64::INFINITY; LANES];
-    // Indices as doubles (exact), so that every lane operation is on doubles.
-    let mut at = [0.0; LANES];
-    let mut column = 0.0;
-    for ((&x, &y), &z) in to.xs.iter().zip(&to.ys).zip(&to.zs) {
-        for k in 0..LANES {
-            let (dx, dy, dz) = (px[k] - x, py[k] - y, pz[k] - z);
-            let d = dx * dx + dy * dy + dz * dz;
-            let nearer = d < nearest[k];
-            nearest[k] = if nearer { d } else { nearest[k] };
-            at[k] = if nearer { column } else { at[k] };
-        }
-        column += 1.0;
-    }
-    nearest.into_iter().zip(at).take(width).map(|(d, j)| (d, j as usize))
-}
-
-/// [`nearest_squared_block`] with, per row, the second smallest squared distance too (over
-/// every point but the first nearest; equal to the smallest on a tie).
 #[inline(always)]
 fn two_nearest_squared_block(
     rows: &Patch,
@@ -193,7 +163,8 @@ impl ShapeDistance {
         /// distance, and the one with the largest such gap is left out of the count. 0 when
         /// either set is empty. With `cutoff` (m), stops once the bound is proven above it.
         /// Returns the bound (partial when stopped, still a lower bound) and whether it is not
-        /// above the cut-off.
+        /// above the cut-off; when it is not, [`ShapeDistance::nearest`] holds each point's
+        /// nearest, for [`ShapeDistance::distance_from_nearest`].
         pub fn lower_bound(&mut ShapeDistance, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool)
             => lower_bound_kernel
     }
@@ -208,6 +179,8 @@ impl ShapeDistance {
         let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
         self.claims.clear();
         self.claims.resize(cols.len(), Claim::default());
+        self.nearest.clear();
+        self.nearest.resize(n, Nearest { cost: 0.0, column: 0 });
         let mut sum = 0.0;
         // From the last row down, as the assignment sums (so the nearest distances alone never
         // exceed it), and patches list their points nearest first: the large terms of the rim
@@ -215,14 +188,15 @@ impl ShapeDistance {
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
-            for (nearest, column, second) in two_nearest_squared_block(rows, start..end, cols).rev()
-            {
+            let block = two_nearest_squared_block(rows, start..end, cols);
+            for (k, (nearest, column, second)) in block.enumerate().rev() {
                 let nearest = nearest.sqrt();
                 sum += nearest;
                 // The terms still to come are non-negative.
                 if sum > limit {
                     return (sum / n as f64, false);
                 }
+                self.nearest[start + k] = Nearest { cost: nearest, column };
                 self.claims[column].add(second.sqrt() - nearest);
             }
             end = start;
@@ -236,6 +210,13 @@ impl ShapeDistance {
         (bound / n as f64, bound <= limit)
     }
 
+    /// Each point of the smaller set's nearest point of the larger and its distance (m): valid
+    /// after a [`ShapeDistance::lower_bound`] that was not stopped by its cut-off, until the
+    /// next call.
+    pub(super) fn nearest(&self) -> &[Nearest] {
+        &self.nearest
+    }
+
     widest_method! {
         /// Delta of eq. 5 between two point sets (m): the mean distance of the optimal assignment of
         /// the smaller set into the larger. With `cutoff` (m), returns `None` as soon as Delta is
@@ -244,25 +225,58 @@ impl ShapeDistance {
             => distance_kernel
     }
 
+    widest_method! {
+        /// [`ShapeDistance::distance`] given `nearest`, what [`ShapeDistance::nearest`] held
+        /// after a complete [`ShapeDistance::lower_bound`] of the same sets: the same value,
+        /// without computing the nearest points again.
+        ///
+        /// # Panics
+        /// If `nearest` does not have one entry per point of the smaller set.
+        pub(super) fn distance_from_nearest(
+            &mut ShapeDistance,
+            a: &Patch,
+            b: &Patch,
+            nearest: &[Nearest],
+            cutoff: Option<f64>,
+        ) -> Option<f64>
+            => distance_from_nearest_kernel
+    }
+
     #[inline(always)]
     fn distance_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+        // The nearest distances first, for the assignment's cut-off.
+        let mut nearest = std::mem::take(&mut self.nearest);
+        nearest.clear();
+        let mut end = rows.len();
+        while end > 0 {
+            let start = end.saturating_sub(LANES);
+            let block = two_nearest_squared_block(rows, start..end, cols).rev();
+            nearest.extend(block.map(|(d, column, _)| Nearest { cost: d.sqrt(), column }));
+            end = start;
+        }
+        nearest.reverse();
+        let distance = self.distance_from_nearest_kernel(a, b, &nearest, cutoff);
+        self.nearest = nearest;
+        distance
+    }
+
+    #[inline(always)]
+    fn distance_from_nearest_kernel(
+        &mut self,
+        a: &Patch,
+        b: &Patch,
+        nearest: &[Nearest],
+        cutoff: Option<f64>,
+    ) -> Option<f64> {
+        let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
         let (n, m) = (rows.len(), cols.len());
+        assert_eq!(nearest.len(), n, "one nearest point per point of the smaller set");
         if n == 0 {
             return Some(0.0);
         }
-        // The nearest distances first, for the assignment's cut-off; the rows of costs are
-        // computed as the assignment reads them (a solve stopped by its cut-off leaves many
-        // unread), into a buffer that is only ever grown.
-        self.nearest.clear();
-        let mut end = n;
-        while end > 0 {
-            let start = end.saturating_sub(LANES);
-            let block = nearest_squared_block(rows, start..end, cols).rev();
-            self.nearest.extend(block.map(|(d, column)| Nearest { cost: d.sqrt(), column }));
-            end = start;
-        }
-        self.nearest.reverse();
+        // The rows of costs are computed as the assignment reads them (a solve stopped by its
+        // cut-off leaves many unread), into a buffer that is only ever grown.
         if self.costs.len() < n * m {
             self.costs.resize(n * m, 0.0);
         }
@@ -271,7 +285,7 @@ impl ShapeDistance {
         let mut costs =
             ComputedOnRead { rows, cols, costs: &mut self.costs, computed: &mut self.computed };
         let cutoff = cutoff.map(|c| c * n as f64);
-        let sum = self.solver.solve_kernel(&mut costs, n, m, &self.nearest, cutoff)?;
+        let sum = self.solver.solve_kernel(&mut costs, n, m, nearest, cutoff)?;
         Some(sum / n as f64)
     }
 }
@@ -413,6 +427,9 @@ mod tests {
             // Patch-sized sets of different densities: many points share a nearest point.
             let (bound, complete) = wide.lower_bound(&a, &b, None);
             assert!(complete && bound <= exact.unwrap(), "bound {bound} above {exact:?}");
+            // The bound's nearest points serve the assignment: the same Delta, bit for bit.
+            let nearest = wide.nearest().to_vec();
+            assert_eq!(bits(wide.distance_from_nearest(&a, &b, &nearest, None)), bits(exact));
             assert_eq!(bits(exact), bits(base.distance_kernel(&a, &b, None)));
             let cutoff = exact.map(|e| e * rng.random_range(0.9..1.1));
             assert_eq!(
