@@ -163,8 +163,8 @@ impl ShapeDistance {
         /// distance, and the one with the largest such gap is left out of the count. 0 when
         /// either set is empty. With `cutoff` (m), stops once the bound is proven above it.
         /// Returns the bound (partial when stopped, still a lower bound) and whether it is not
-        /// above the cut-off; when it is not, [`ShapeDistance::nearest`] holds each point's
-        /// nearest, for [`ShapeDistance::distance_from_nearest`].
+        /// above the cut-off; when it is not, the workspace keeps each point's nearest point,
+        /// from which the warp's search starts the assignment.
         pub fn lower_bound(&mut ShapeDistance, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool)
             => lower_bound_kernel
     }
