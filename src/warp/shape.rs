@@ -173,14 +173,14 @@ impl ShapeDistance {
     fn lower_bound_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool) {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
         let n = rows.len();
+        self.nearest.clear();
         if n == 0 {
             return (0.0, true);
         }
+        self.nearest.resize(n, Nearest { cost: 0.0, column: 0 });
         let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
         self.claims.clear();
         self.claims.resize(cols.len(), Claim::default());
-        self.nearest.clear();
-        self.nearest.resize(n, Nearest { cost: 0.0, column: 0 });
         let mut sum = 0.0;
         // From the last row down, as the assignment sums (so the nearest distances alone never
         // exceed it), and patches list their points nearest first: the large terms of the rim
@@ -244,18 +244,10 @@ impl ShapeDistance {
 
     #[inline(always)]
     fn distance_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
-        let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-        // The nearest distances first, for the assignment's cut-off.
-        let mut nearest = std::mem::take(&mut self.nearest);
-        nearest.clear();
-        let mut end = rows.len();
-        while end > 0 {
-            let start = end.saturating_sub(LANES);
-            let block = two_nearest_squared_block(rows, start..end, cols).rev();
-            nearest.extend(block.map(|(d, column, _)| Nearest { cost: d.sqrt(), column }));
-            end = start;
-        }
-        nearest.reverse();
+        // The nearest points first, for the assignment's cut-off: a bound without a cut-off
+        // always completes and keeps them.
+        self.lower_bound_kernel(a, b, None);
+        let nearest = std::mem::take(&mut self.nearest);
         let distance = self.distance_from_nearest_kernel(a, b, &nearest, cutoff);
         self.nearest = nearest;
         distance
@@ -374,6 +366,20 @@ mod tests {
         assert!(complete && bound <= 0.5 && bound > 0.5 - 1e-12, "bound {bound}");
         // Proven above a cut-off between the nearest distances and the optimum.
         assert!(!shapes.lower_bound(&rows, &cols, Some(0.3)).1);
+    }
+
+    #[test]
+    fn an_empty_patch_keeps_no_nearest_points_from_an_earlier_bound() {
+        let points = [Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)];
+        let (full, empty) = (Patch::from_points(&points), Patch::new());
+        let mut shapes = ShapeDistance::new();
+        assert_eq!(shapes.lower_bound(&full, &full, None), (0.0, true));
+        assert_eq!(shapes.nearest().len(), 2);
+        assert_eq!(shapes.lower_bound(&empty, &full, None), (0.0, true));
+        let nearest = shapes.nearest().to_vec();
+        assert!(nearest.is_empty());
+        assert_eq!(shapes.distance_from_nearest(&empty, &full, &nearest, None), Some(0.0));
+        assert_eq!(shapes.distance(&empty, &full, None), Some(0.0));
     }
 
     #[test]
