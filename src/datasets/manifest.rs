@@ -31,7 +31,12 @@ pub struct DatasetManifest {
 impl DatasetManifest {
     /// Reads a manifest, checking every category name.
     pub fn load(path: impl AsRef<Path>) -> Result<Self> {
-        let path = path.as_ref();
+        Self::load_at(path.as_ref())
+    }
+
+    // The body, not generic over the path type: compiled once, here, not again in every
+    // crate that calls it.
+    fn load_at(path: &Path) -> Result<Self> {
         let manifest: Self = crate::io::load_toml(path, "dataset manifest")?;
         for set in &manifest.set {
             super::category(&set.category).map_err(|e| Error::InvalidFile {

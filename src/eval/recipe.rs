@@ -78,7 +78,12 @@ pub struct Recipe {
 
 /// Reads a recipe. Errors name the file and the contact at fault.
 pub fn load_recipe(path: impl AsRef<Path>) -> Result<Recipe> {
-    let path = path.as_ref();
+    load_recipe_at(path.as_ref())
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every
+// crate that calls it.
+fn load_recipe_at(path: &Path) -> Result<Recipe> {
     let file: RecipeFile = crate::io::load_toml(path, "recipe")?;
     let bad = |detail: String| Error::InvalidFile { path: path.into(), kind: "recipe", detail };
     if file.contact.is_empty() {

@@ -97,7 +97,12 @@ pub struct Hand {
 /// Errors name the file and the key: unknown links or joints, closing lists of the wrong
 /// length, open values outside the joint limits, zero normals, negative weights.
 pub fn load_hand_description(path: impl AsRef<Path>) -> Result<Hand> {
-    let path = path.as_ref();
+    load_hand_description_at(path.as_ref())
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every
+// crate that calls it.
+fn load_hand_description_at(path: &Path) -> Result<Hand> {
     let bad =
         |detail: String| Error::InvalidFile { path: path.into(), kind: "hand description", detail };
     let file: DescriptionFile = crate::io::load_toml(path, "hand description")?;

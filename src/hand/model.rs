@@ -154,7 +154,12 @@ impl HandModel {
 /// or malformed XML, a joint whose parent or child link does not exist, a link with two parents
 /// or a cycle, more than one root, lower limit above upper, a mimic of an unknown joint.
 pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
-    let path = path.as_ref();
+    load_hand_at(path.as_ref())
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every
+// crate that calls it.
+fn load_hand_at(path: &Path) -> Result<HandModel> {
     let bad = |detail: String| Error::InvalidFile { path: path.into(), kind: "URDF", detail };
     if !path.exists() {
         return Err(Error::Io {

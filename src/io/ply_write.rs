@@ -13,7 +13,12 @@ use crate::geometry::Mesh;
 /// The file appears atomically: the data goes to a temporary file beside it, which is renamed
 /// over `path` once complete.
 pub fn write_ply(path: impl AsRef<Path>, mesh: &Mesh, comments: &[String]) -> Result<()> {
-    let path = path.as_ref();
+    write_ply_at(path.as_ref(), mesh, comments)
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every
+// crate that calls it.
+fn write_ply_at(path: &Path, mesh: &Mesh, comments: &[String]) -> Result<()> {
     let attributes: Vec<(&String, &Vec<f64>, bool)> = mesh
         .attributes()
         .iter()

@@ -104,7 +104,13 @@ impl CandidateWriter {
     /// Starts a file at `path` (written as `path` + `.partial` until finished) with key-value
     /// `metadata` (warpgrasp version, manifest hash, seed, parameters).
     pub fn create(path: impl AsRef<Path>, metadata: &[(String, String)]) -> Result<Self> {
-        let path = path.as_ref().to_path_buf();
+        Self::create_at(path.as_ref(), metadata)
+    }
+
+    // The body, not generic over the path type: compiled once, here, not again in every crate
+    // that calls it.
+    fn create_at(path: &Path, metadata: &[(String, String)]) -> Result<Self> {
+        let path = path.to_path_buf();
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
@@ -178,6 +184,16 @@ pub fn write_candidates(
 pub fn merge_candidate_files(
     inputs: &[PathBuf],
     path: impl AsRef<Path>,
+    metadata: &[(String, String)],
+) -> Result<usize> {
+    merge_candidate_files_at(inputs, path.as_ref(), metadata)
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every crate that
+// calls it.
+fn merge_candidate_files_at(
+    inputs: &[PathBuf],
+    path: &Path,
     metadata: &[(String, String)],
 ) -> Result<usize> {
     let mut writer = CandidateWriter::create(path, metadata)?;

@@ -117,8 +117,14 @@ pub fn read_metadata(path: &Path) -> Result<Vec<(String, String)>> {
 
 /// Reads every row of a database (a part file or an output folder).
 pub fn read_rows(path: impl AsRef<Path>) -> Result<Vec<StoredRow>> {
+    read_rows_at(path.as_ref())
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every crate that
+// calls it.
+fn read_rows_at(path: &Path) -> Result<Vec<StoredRow>> {
     let mut rows = Vec::new();
-    for file in part_files(path.as_ref())? {
+    for file in part_files(path)? {
         let bad =
             |detail: String| Error::InvalidFile { path: file.clone(), kind: "database", detail };
         let handle =

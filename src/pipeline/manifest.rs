@@ -198,7 +198,12 @@ pub struct GenerateManifest {
 /// Reads and validates a manifest. Every missing file, duplicate name, empty glob, category
 /// without targets and bad parameter is reported in one error, each with its key.
 pub fn load_manifest(path: impl AsRef<Path>) -> Result<GenerateManifest> {
-    let path = path.as_ref();
+    load_manifest_at(path.as_ref())
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every
+// crate that calls it.
+fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
     let file: ManifestFile = crate::io::load_toml(path, "manifest")?;
     let text = std::fs::read(path).map_err(|source| Error::Io { path: path.into(), source })?;
     let folder = path.parent().unwrap_or(Path::new("."));

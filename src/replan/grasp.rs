@@ -67,7 +67,12 @@ pub struct SourceGrasp {
 /// index_distal = "trigger"
 /// ```
 pub fn load_source_grasp(path: impl AsRef<Path>) -> Result<SourceGrasp> {
-    let path = path.as_ref();
+    load_source_grasp_at(path.as_ref())
+}
+
+// The body, not generic over the path type: compiled once, here, not again in every
+// crate that calls it.
+fn load_source_grasp_at(path: &Path) -> Result<SourceGrasp> {
     let bad = |detail: String| Error::InvalidFile { path: path.into(), kind: "grasp", detail };
     let file: GraspFile = crate::io::load_toml(path, "grasp")?;
     let rotation = match (file.pose.quaternion, file.pose.rpy) {

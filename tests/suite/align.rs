@@ -13,6 +13,8 @@ use warpgrasp::geometry::{
 };
 use warpgrasp::io::{LoadOptions, load_mesh};
 
+use crate::common::trials;
+
 fn cloud(mesh: &Mesh, seed: u64) -> SurfletCloud {
     SurfletCloud::new(
         sample_surface(mesh, &SamplingConfig { seed, ..Default::default() }).unwrap().surflets,
@@ -78,11 +80,13 @@ fn meshes_for_rigid_tests() -> Vec<(String, Mesh)> {
 }
 
 #[test]
-fn rigid_copies_under_100_random_motions_are_recovered() {
+fn rigid_copies_under_random_motions_are_recovered() {
     let meshes = meshes_for_rigid_tests();
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let (mut within_degree, mut runs) = (0, 0);
-    for k in 0..100 {
+    // By default one motion per mesh; 100 motions (about a minute here) with
+    // WARPGRASP_FULL_TESTS.
+    for k in 0..trials(meshes.len(), 100.max(meshes.len())) {
         let (name, mesh) = &meshes[k % meshes.len()];
         let truth = random_motion(&mut rng);
         let (source, target) =

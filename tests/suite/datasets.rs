@@ -8,16 +8,20 @@ use nalgebra::{Matrix3, Point3, Vector3};
 use warpgrasp::datasets::{CATEGORIES, DatasetManifest, GroundTruth, generate_instance, template};
 use warpgrasp::geometry::{Mesh, SampleSize, SamplingConfig, sample_surface};
 
+use crate::common::trials;
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
 #[test]
-fn instances_are_closed_outward_unfolded_and_of_documented_size_over_100_seeds() {
+fn instances_are_closed_outward_unfolded_and_of_documented_size_over_many_seeds() {
+    // 100 seeds per category with WARPGRASP_FULL_TESTS, 30 by default.
+    let seeds = trials(30, 100) as u64;
     for category in &CATEGORIES {
         let template = template(category);
         assert!(template.mesh.topology().is_watertight(), "{} template", category.name);
-        for seed in 0..100 {
+        for seed in 0..seeds {
             let instance = generate_instance(category, seed, 0);
             let mesh = &instance.mesh;
             let topology = mesh.topology();

@@ -9,6 +9,13 @@ use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
+/// `default` trials, or `full` when `WARPGRASP_FULL_TESTS` is set (to anything but `0`): the
+/// statistical tests whose full counts take the longest run reduced in the default suite.
+pub fn trials(default: usize, full: usize) -> usize {
+    let full_run = std::env::var_os("WARPGRASP_FULL_TESTS").is_some_and(|v| v != "0");
+    if full_run { full } else { default }
+}
+
 /// `path` inside the repository.
 pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
