@@ -2,11 +2,14 @@
 //! (Crouse 2016, the algorithm of SciPy's `linear_sum_assignment`), with a reusable workspace and
 //! an optional cut-off.
 //!
-//! Rows are added one at a time, from the last to the first; after adding row `i` the current
-//! matching is an optimal assignment of rows `i..`. Its cost plus the smallest cost of every row
-//! still to come is therefore a lower bound of the final optimum that rises with each row, and a
-//! solve given a cut-off stops as soon as that bound exceeds it. (Patches list their points
-//! nearest the centre first, so the costly rows of the rim come first and the bound rises early.)
+//! The solve starts from a dual solution of the whole problem built from each row's two
+//! smallest costs (the bound of `shape.rs`): every column goes to the row that would lose the
+//! most by going elsewhere. The other rows are then added one at a time, from the last to the
+//! first, by shortest augmenting paths that keep the duals feasible. The dual objective is a
+//! lower bound of the optimum at every step, equal to the cost of the current matching plus the
+//! second smallest cost of every row still to come, and it rises by each path's length; a solve
+//! given a cut-off stops as soon as it exceeds the cut-off. (Patches list their points nearest
+//! the centre first, so the costly rows of the rim come first and the bound rises early.)
 
 use super::simd::{LANES, widest_method};
 
@@ -16,13 +19,25 @@ pub trait CostRows {
     fn row(&mut self, i: usize) -> &[f64];
 }
 
-/// A row's smallest cost and its column.
+/// A row's smallest cost, its column, and the row's second smallest cost.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Nearest {
     /// The smallest cost of the row.
     pub cost: f64,
     /// A column where the row has it.
     pub column: usize,
+    /// The smallest cost of the row over every other column (equal to `cost` on a tie);
+    /// infinite or `cost` itself when the row has one column. Any value from `cost` up to it
+    /// gives the same optimum; the larger, the earlier a cut-off can stop the solve.
+    pub second: f64,
+}
+
+impl Nearest {
+    /// The row's dual to start from: its second smallest cost where that is finite.
+    #[inline(always)]
+    fn start_dual(&self) -> f64 {
+        if self.second.is_finite() { self.second } else { self.cost }
+    }
 }
 
 /// A dense row-major matrix as [`CostRows`].
@@ -74,7 +89,8 @@ pub struct Assignment {
     scanned_cols: Vec<usize>,
     /// Rows not matched to their nearest column at the start, in the order they are added.
     pending: Vec<usize>,
-    pending_minima: Vec<f64>,
+    /// pending_duals[k]: the starting duals of the rows pending after the k-th, summed.
+    pending_duals: Vec<f64>,
     /// The cost of the current matching, kept up to date along each augmenting path.
     matched_cost: f64,
 }
@@ -121,20 +137,29 @@ impl Assignment {
                     .enumerate()
                     .min_by(|a, b| a.1.total_cmp(b.1))
                     .expect("rows <= cols, so a row has a column");
-                Nearest { cost, column }
+                let second = row
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != column)
+                    .fold(f64::INFINITY, |a, (_, &b)| a.min(b));
+                Nearest { cost, column, second }
             })
             .collect();
         self.solve_kernel(&mut Dense { costs, cols }, rows, cols, &nearest, cutoff)
     }
 
-    /// [`Assignment::solve`] on costs read row by row, given each row's smallest cost and its
-    /// column (`nearest`; the cost must equal the row's entry there, bit for bit), as compiled
-    /// for the caller, which inlines it into its own vectorised kernel.
+    /// [`Assignment::solve`] on costs read row by row, given each row's smallest cost, its
+    /// column and its second smallest cost (`nearest`; the cost must equal the row's entry
+    /// there, bit for bit, and `second` must not exceed any other entry of the row), as
+    /// compiled for the caller, which inlines it into its own vectorised kernel.
     ///
-    /// Every row whose nearest column no later row has taken starts matched to it, with its
-    /// cost as its dual: a matching optimal for those rows (JV's column reduction). The other
-    /// rows are added by shortest augmenting paths, the rim first. Reads only the rows its
-    /// paths scan; every row when it completes.
+    /// Each row's dual starts at its second smallest cost. Each column that is some rows'
+    /// nearest starts matched to the one of them with the largest gap between second smallest
+    /// and smallest cost (the last such row on a tie), with minus that gap as its dual: then
+    /// every reduced cost is non-negative and the matched ones are zero, a dual solution of the
+    /// whole problem whose value is the nearest-neighbour bound with its shared-nearest-point
+    /// part. The other rows are added by shortest augmenting paths, the rim first. Reads only
+    /// the rows its paths scan; every row when it completes.
     #[inline(always)]
     pub(super) fn solve_kernel<C: CostRows>(
         &mut self,
@@ -147,26 +172,35 @@ impl Assignment {
         assert!(rows <= cols, "{rows} rows cannot be assigned to {cols} columns");
         assert_eq!(nearest.len(), rows);
         self.reset(rows, cols);
+        let gap = |row: usize| nearest[row].start_dual() - nearest[row].cost;
+        // Each claimed column's row with the largest gap, the last on a tie (row_of_col).
         for row in (0..rows).rev() {
-            let Nearest { cost, column } = nearest[row];
-            if self.row_of_col[column] == NONE {
+            let column = nearest[row].column;
+            let claimant = self.row_of_col[column];
+            if claimant == NONE || gap(row) > gap(claimant) {
                 self.row_of_col[column] = row;
+            }
+        }
+        for row in (0..rows).rev() {
+            let Nearest { cost, column, .. } = nearest[row];
+            self.u[row] = nearest[row].start_dual();
+            if self.row_of_col[column] == row {
                 self.col_of_row[row] = column;
-                self.u[row] = cost;
+                self.v[column] = cost - self.u[row];
                 self.matched_cost += cost;
             } else {
                 self.pending.push(row);
             }
         }
-        // pending_minima[k]: the smallest costs of the rows pending after the k-th, summed.
-        self.pending_minima.resize(self.pending.len() + 1, 0.0);
+        self.pending_duals.resize(self.pending.len() + 1, 0.0);
         for k in (0..self.pending.len()).rev() {
-            self.pending_minima[k] = self.pending_minima[k + 1] + nearest[self.pending[k]].cost;
+            self.pending_duals[k] = self.pending_duals[k + 1] + self.u[self.pending[k]];
         }
-        // The running cost differs from the ordered sum by rounding only, far inside the
-        // relative margin that keeps rounding from cutting an optimum equal to the cut-off.
+        // The dual objective: matched pairs have zero reduced cost and free columns a zero
+        // dual. It differs from the sum of the duals by rounding only, far inside the relative
+        // margin that keeps rounding from cutting an optimum equal to the cut-off.
         let beyond = |bound: f64| cutoff.is_some_and(|c| bound > c + c.abs() * 1e-9);
-        if beyond(self.matched_cost + self.pending_minima[0]) {
+        if beyond(self.matched_cost + self.pending_duals[0]) {
             return None;
         }
         for k in 0..self.pending.len() {
@@ -174,7 +208,7 @@ impl Assignment {
             let (sink, min_value) = self.augmenting_path(costs, row);
             self.update_duals(row, min_value);
             self.augment(costs, sink, row);
-            if beyond(self.matched_cost + self.pending_minima[k + 1]) {
+            if beyond(self.matched_cost + self.pending_duals[k + 1]) {
                 return None;
             }
         }
@@ -206,7 +240,7 @@ impl Assignment {
         self.scanned_cols.clear();
         self.matched_cost = 0.0;
         self.pending.clear();
-        self.pending_minima.clear();
+        self.pending_duals.clear();
     }
 
     /// Dijkstra over reduced costs from the free row `row` to the nearest free column. Returns
@@ -393,6 +427,90 @@ mod tests {
             let reference: f64 = r.iter().zip(&c).map(|(&i, &j)| costs[i * cols + j]).sum();
             assert!((found - reference).abs() < 1e-9 * reference, "{found} vs {reference}");
         }
+    }
+
+    /// Dense costs that count the rows read.
+    struct Counted<'a> {
+        costs: &'a [f64],
+        cols: usize,
+        read: usize,
+    }
+
+    impl CostRows for Counted<'_> {
+        fn row(&mut self, i: usize) -> &[f64] {
+            self.read += 1;
+            &self.costs[i * self.cols..(i + 1) * self.cols]
+        }
+    }
+
+    /// Each row's smallest cost, its first column, and the smallest over the other columns.
+    fn nearest_of(costs: &[f64], rows: usize, cols: usize) -> Vec<Nearest> {
+        (0..rows)
+            .map(|i| {
+                let row = &costs[i * cols..(i + 1) * cols];
+                let column = (0..cols).fold(0, |b, j| if row[j] < row[b] { j } else { b });
+                let second = (0..cols)
+                    .filter(|&j| j != column)
+                    .map(|j| row[j])
+                    .fold(f64::INFINITY, f64::min);
+                Nearest { cost: row[column], column, second }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_start_from_second_smallest_costs_changes_no_optimum_and_bounds_like_shared_nearest_points()
+     {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let mut solver = Assignment::new();
+        for trial in 0..300 {
+            let rows = rng.random_range(1..40);
+            let cols = rng.random_range(rows..50);
+            let costs = random(&mut rng, rows, cols, (trial % 3 == 0).then_some(4));
+            let nearest = nearest_of(&costs, rows, cols);
+            // Without second smallest costs (each equal to the smallest) the duals start at the
+            // row minima: the same optimum.
+            let plain: Vec<Nearest> =
+                nearest.iter().map(|n| Nearest { second: n.cost, ..*n }).collect();
+            let dense = |n: &[Nearest], solver: &mut Assignment, cutoff| {
+                let mut counted = Counted { costs: &costs, cols, read: 0 };
+                let value = solver.solve_kernel(&mut counted, rows, cols, n, cutoff);
+                (value, counted.read)
+            };
+            let (warm, _) = dense(&nearest, &mut solver, None);
+            let (cold, _) = dense(&plain, &mut solver, None);
+            let exact = exhaustive_or_lsap(&costs, rows, cols);
+            for value in [warm.unwrap(), cold.unwrap()] {
+                assert!((value - exact).abs() <= 1e-12 * exact.max(1.0), "{value} vs {exact}");
+            }
+            // The starting dual is the nearest-neighbour bound plus, for each column nearest to
+            // several rows, the gaps (second smallest less smallest) of all but the largest:
+            // a cut-off below it stops the solve before it reads a row.
+            let mut gaps = vec![Vec::new(); cols];
+            for n in &nearest {
+                gaps[n.column].push(if n.second.is_finite() { n.second - n.cost } else { 0.0 });
+            }
+            let extra: f64 = gaps
+                .iter()
+                .filter(|g| g.len() > 1)
+                .map(|g| g.iter().sum::<f64>() - g.iter().cloned().fold(0.0, f64::max))
+                .sum();
+            let bound = nearest.iter().map(|n| n.cost).sum::<f64>() + extra;
+            assert!(bound <= exact * (1.0 + 1e-12) + 1e-12, "bound {bound} above {exact}");
+            if bound > 1e-9 {
+                let (stopped, read) = dense(&nearest, &mut solver, Some(bound * (1.0 - 1e-6)));
+                assert_eq!((stopped, read), (None, 0), "cut-off below the starting bound {bound}");
+            }
+        }
+    }
+
+    /// The optimum by exhaustive search where that is cheap, else by the `lsap` crate.
+    fn exhaustive_or_lsap(costs: &[f64], rows: usize, cols: usize) -> f64 {
+        if cols <= 7 {
+            return exhaustive(costs, rows, cols);
+        }
+        let (r, c) = lsap::solve(rows, cols, &costs.to_vec(), false).unwrap();
+        r.iter().zip(&c).map(|(&i, &j)| costs[i * cols + j]).sum()
     }
 
     #[test]

@@ -177,7 +177,7 @@ impl ShapeDistance {
         if n == 0 {
             return (0.0, true);
         }
-        self.nearest.resize(n, Nearest { cost: 0.0, column: 0 });
+        self.nearest.resize(n, Nearest { cost: 0.0, column: 0, second: 0.0 });
         let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
         self.claims.clear();
         self.claims.resize(cols.len(), Claim::default());
@@ -196,8 +196,9 @@ impl ShapeDistance {
                 if sum > limit {
                     return (sum / n as f64, false);
                 }
-                self.nearest[start + k] = Nearest { cost: nearest, column };
-                self.claims[column].add(second.sqrt() - nearest);
+                let second = second.sqrt();
+                self.nearest[start + k] = Nearest { cost: nearest, column, second };
+                self.claims[column].add(second - nearest);
             }
             end = start;
         }
