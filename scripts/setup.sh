@@ -4,6 +4,7 @@
 # nlopt) come from Debian's packages; NumPy, SciPy, pandas, pyarrow and matplotlib from PyPI into
 # the virtual environment target/pyenv.
 # Sourced by scripts/run.sh and scripts/test.sh (from the repository root); safe to run repeatedly.
+# Also settles the build of qhull-sys (see the end).
 set -euo pipefail
 
 if ! command -v cargo >/dev/null 2>&1; then
@@ -39,3 +40,10 @@ if ! "$pyenv/bin/python" -c "import numpy, scipy, pandas, pyarrow, matplotlib" >
     "$pyenv/bin/python" -m pip install --quiet numpy scipy pandas pyarrow matplotlib
 fi
 export WARPGRASP_PYTHON="$pyenv/bin/python"
+
+# qhull-sys's build script writes a header into its own output folder and then watches it
+# (rerun-if-changed), so the first cargo command after a clean build ran it again and rebuilt
+# qhull and warpgrasp (about 2 minutes here). Building it twice, first, settles it for the price
+# of one more compile of its C sources (about 25 s); later builds find it fresh.
+cargo build --release --locked --quiet -p qhull-sys
+cargo build --release --locked --quiet -p qhull-sys

@@ -2,7 +2,7 @@
 //! other member of its category: an automatic judge for warping and functional grasps.
 //!
 //! A category ([`Category`]) is a template (a smooth union of named parts, meshed once by
-//! [`surface_nets`]) and a family of smooth deformations with bounded parameters (part
+//! [`surface_nets()`]) and a family of smooth deformations with bounded parameters (part
 //! proportions, cross-section shape, bend, taper, twist). An [`Instance`] is the template
 //! deformed by sampled parameters and placed in a random rigid pose; each of its vertices carries
 //! its part label and its canonical (template) position as the vertex attributes `part`, `cx`,

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum QualityMeasures {
-    /// Epsilon only, by the subset search of [`crate::quality::epsilon`]: a few milliseconds
+    /// Epsilon only, by the subset search of [`crate::quality::epsilon()`]: a few milliseconds
     /// for 120 wrenches. For pipelines.
     Epsilon,
     /// Epsilon and volume from the whole hull ([`crate::quality::hull_quality`]): tens of

@@ -5,7 +5,7 @@ use qhull::Qh;
 
 use super::wrench::Wrench;
 
-/// Relative gap between the upper and lower bound at which [`epsilon`] stops.
+/// Relative gap between the upper and lower bound at which [`epsilon()`] stops.
 const EPSILON_RELATIVE_GAP: f64 = 1e-10;
 
 /// qhull options for the subset hulls.

@@ -89,7 +89,7 @@ pub struct Assignment {
     scanned_cols: Vec<usize>,
     /// Rows not matched to their nearest column at the start, in the order they are added.
     pending: Vec<usize>,
-    /// pending_duals[k]: the starting duals of the rows pending after the k-th, summed.
+    /// Entry `k`: the starting duals of the rows pending after the k-th, summed.
     pending_duals: Vec<f64>,
     /// The cost of the current matching, kept up to date along each augmenting path.
     matched_cost: f64,

@@ -8,9 +8,7 @@ use std::process::Command;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
 fn python() -> PathBuf {
-    let from_env = std::env::var_os("WARPGRASP_PYTHON").map(PathBuf::from);
-    let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/pyenv/bin/python");
-    from_env.filter(|p| p.exists()).or_else(|| local.exists().then_some(local)).expect(
+    crate::common::python().expect(
         "no Python with pandas: run the tests through scripts/test.sh, which installs it into \
          target/pyenv, or set WARPGRASP_PYTHON",
     )

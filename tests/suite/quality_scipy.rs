@@ -28,7 +28,7 @@ fn scipy(sets: &[Vec<Wrench>]) -> Vec<Reference> {
         sets.iter().map(|s| s.iter().map(|w| (*w).into()).collect()).collect();
     std::fs::write(&input, serde_json::to_string(&serde_json::json!({ "sets": sets })).unwrap())
         .unwrap();
-    let python = std::env::var("WARPGRASP_PYTHON").unwrap_or_else(|_| "python3".into());
+    let python = crate::common::python().map_or("python3".into(), |p| p.display().to_string());
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scipy_hull.py");
     let run = Command::new(&python).arg(&script).arg(&input).arg(&output).output();
     let run = run.unwrap_or_else(|e| panic!("cannot run {python}: {e}; run scripts/setup.sh"));

@@ -3,7 +3,7 @@
 //! installs Slurm and munge where missing and stops every daemon it started). Needs root and a
 //! Python with pandas (`WARPGRASP_PYTHON`, set by scripts/setup.sh); skips otherwise.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 #[test]
@@ -11,10 +11,7 @@ fn a_four_task_slurm_array_gives_the_rows_of_one_process() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let is_root =
         Command::new("id").arg("-u").output().is_ok_and(|o| o.stdout.trim_ascii() == b"0");
-    let python = std::env::var_os("WARPGRASP_PYTHON")
-        .map(PathBuf::from)
-        .or_else(|| Some(root.join("target/pyenv/bin/python")))
-        .filter(|p| p.exists());
+    let python = crate::common::python();
     let (true, Some(python)) = (is_root, python) else {
         eprintln!("skipped: needs root and WARPGRASP_PYTHON (run through scripts/test.sh)");
         return;

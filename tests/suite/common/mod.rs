@@ -16,6 +16,15 @@ pub fn trials(default: usize, full: usize) -> usize {
     if full_run { full } else { default }
 }
 
+/// The Python with NumPy, SciPy, pandas, pyarrow and matplotlib that `scripts/setup.sh`
+/// installs: `WARPGRASP_PYTHON` where that exists, else `target/pyenv/bin/python` where that
+/// exists. Each test that needs it decides what its absence means.
+pub fn python() -> Option<PathBuf> {
+    let from_env = std::env::var_os("WARPGRASP_PYTHON").map(PathBuf::from);
+    let local = repo("target/pyenv/bin/python");
+    from_env.filter(|p| p.exists()).or_else(|| local.exists().then_some(local))
+}
+
 /// `path` inside the repository.
 pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
