@@ -37,13 +37,15 @@ if ! "$pyenv/bin/python" -c "import numpy, scipy, pandas, pyarrow, matplotlib" >
         as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null
         python3 -m venv "$pyenv"
     fi
-    "$pyenv/bin/python" -m pip install --quiet numpy scipy pandas pyarrow matplotlib
+    # Byte-compiled by compileall on every core rather than by pip on one (41 s against 52 s).
+    "$pyenv/bin/python" -m pip install --quiet --no-compile numpy scipy pandas pyarrow matplotlib
+    "$pyenv/bin/python" -m compileall -q -j 0 "$pyenv/lib" >/dev/null
 fi
 export WARPGRASP_PYTHON="$pyenv/bin/python"
 
 # qhull-sys's build script writes a header into its own output folder and then watches it
-# (rerun-if-changed), so the first cargo command after a clean build ran it again and rebuilt
-# qhull and warpgrasp (about 2 minutes here). Building it twice, first, settles it for the price
-# of one more compile of its C sources (about 25 s); later builds find it fresh.
-cargo build --release --locked --quiet -p qhull-sys
+# (rerun-if-changed), so the second cargo command after a clean build runs it again and rebuilds
+# qhull and warpgrasp above it (about 2 minutes here). Built once here, first, it is the next
+# command (the main build) that runs it again, before it builds the crates above it once; every
+# later command finds it fresh.
 cargo build --release --locked --quiet -p qhull-sys

@@ -15,6 +15,8 @@ use warpgrasp::quality::{Contact, QualityConfig, QualityEvaluator, WrenchFrame};
 use warpgrasp::replan::*;
 use warpgrasp::warp::{SourceContact, WarpConfig, warp_contacts};
 
+use crate::common::trials;
+
 /// The hand-frame point a grasped object's centre sits at in a DLR power grasp (between the
 /// palm's front and the curled fingers, as in the cylinder tests).
 const GRASP_CENTRE: [f64; 3] = [0.05, 0.0, 0.15];
@@ -109,7 +111,8 @@ fn most_category_pairs_transfer_to_a_force_closure_grasp() {
             )
         };
         let source = cloud(&source_mesh, 0);
-        for i in 1..3 {
+        // Onto one target per category by default, two with WARPGRASP_FULL_TESTS.
+        for i in 1..=trials(1, 2) {
             let target_mesh = load_mesh(path(i), &Default::default()).unwrap();
             let target = cloud(&target_mesh, 1);
             let alignment = align(&source, &target, &AlignConfig::default()).unwrap();

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use warpgrasp::io::{LoadOptions, load_mesh};
 
-use crate::common::{TestManifest, file_floats, repo_str};
+use crate::common::{TestManifest, file_floats, repo_str, trials};
 
 /// What is done to the bottle.
 #[derive(Debug, Clone)]
@@ -122,7 +122,12 @@ fn manifest(dir: &Path, source: &str, targets: &[PathBuf]) -> PathBuf {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, max_shrink_iters: 8, ..ProptestConfig::default() })]
+    // 6 cases each by default, 12 with WARPGRASP_FULL_TESTS.
+    #![proptest_config(ProptestConfig {
+        cases: trials(6, 12) as u32,
+        max_shrink_iters: 8,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn nasty_targets_fail_cleanly_or_give_finite_rows(a in nasty(), b in nasty()) {
