@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: doc tests, then unit, integration (tests/suite/), property and CLI tests,
 # and every benchmark run once as a test. Everything builds in the release profile, which the
-# main job shares (scripts/setup.sh settles qhull-sys's build first, so that no later command
-# rebuilds it and the crates above it).
+# main job shares (scripts/setup.sh builds qhull-sys first, so that the crates above it are
+# built once).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
