@@ -33,6 +33,24 @@ pub struct Nearest {
 }
 
 impl Nearest {
+    /// The smallest cost of `row` (the first column at it) and the smallest of the others.
+    ///
+    /// # Panics
+    /// If `row` is empty.
+    fn of_row(row: &[f64]) -> Self {
+        let (column, &cost) = row
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .expect("rows <= cols, so a row has a column");
+        let second = row
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != column)
+            .fold(f64::INFINITY, |a, (_, &b)| a.min(b));
+        Nearest { cost, column, second }
+    }
+
     /// The row's dual to start from: its second smallest cost where that is finite.
     #[inline(always)]
     fn start_dual(&self) -> f64 {
@@ -128,23 +146,8 @@ impl Assignment {
         cutoff: Option<f64>,
     ) -> Option<f64> {
         assert_eq!(costs.len(), rows * cols);
-        let nearest: Vec<Nearest> = costs
-            .chunks_exact(cols.max(1))
-            .take(rows)
-            .map(|row| {
-                let (column, &cost) = row
-                    .iter()
-                    .enumerate()
-                    .min_by(|a, b| a.1.total_cmp(b.1))
-                    .expect("rows <= cols, so a row has a column");
-                let second = row
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != column)
-                    .fold(f64::INFINITY, |a, (_, &b)| a.min(b));
-                Nearest { cost, column, second }
-            })
-            .collect();
+        let nearest: Vec<Nearest> =
+            costs.chunks_exact(cols.max(1)).take(rows).map(Nearest::of_row).collect();
         self.solve_kernel(&mut Dense { costs, cols }, rows, cols, &nearest, cutoff)
     }
 
@@ -443,21 +446,6 @@ mod tests {
         }
     }
 
-    /// Each row's smallest cost, its first column, and the smallest over the other columns.
-    fn nearest_of(costs: &[f64], rows: usize, cols: usize) -> Vec<Nearest> {
-        (0..rows)
-            .map(|i| {
-                let row = &costs[i * cols..(i + 1) * cols];
-                let column = (0..cols).fold(0, |b, j| if row[j] < row[b] { j } else { b });
-                let second = (0..cols)
-                    .filter(|&j| j != column)
-                    .map(|j| row[j])
-                    .fold(f64::INFINITY, f64::min);
-                Nearest { cost: row[column], column, second }
-            })
-            .collect()
-    }
-
     #[test]
     fn the_start_from_second_smallest_costs_changes_no_optimum_and_bounds_like_shared_nearest_points()
      {
@@ -467,7 +455,7 @@ mod tests {
             let rows = rng.random_range(1..40);
             let cols = rng.random_range(rows..50);
             let costs = random(&mut rng, rows, cols, (trial % 3 == 0).then_some(4));
-            let nearest = nearest_of(&costs, rows, cols);
+            let nearest: Vec<Nearest> = costs.chunks_exact(cols).map(Nearest::of_row).collect();
             // Without second smallest costs (each equal to the smallest) the duals start at the
             // row minima: the same optimum.
             let plain: Vec<Nearest> =
