@@ -4,8 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
-cargo bench --locked --bench quality -- --noplot 2>&1 | grep -E "^quality|time:" | grep -v "change"
-python3 - <<'PY'
+cargo bench --locked --bench stages -- --noplot quality/ 2>&1 | grep -E "^quality|time:" | grep -v "change"
+wait_for_python
+"$WARPGRASP_PYTHON" - <<'PY'
 import json, time
 import numpy as np
 from scipy.spatial import ConvexHull

@@ -8,3 +8,5 @@ cd "$(dirname "$0")/.."
 source scripts/setup.sh
 cargo build --release --locked
 ./target/release/warpgrasp generate datasets/generate.toml --out db "$@"
+# The Python packages (for scripts/analyze.py on the database) installed meanwhile.
+wait_for_python

@@ -7,4 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 cargo test --release --locked --doc
+# Built first, so that the Python packages install while it builds; the tests need them.
+cargo test --release --locked --all-targets --no-run
+wait_for_python
 cargo test --release --locked --all-targets

@@ -1,12 +1,12 @@
 //! Hand kinematics and collision: forward kinematics of a whole hand (the Allegro, 22 joints,
 //! 16 DOF) and one point Jacobian; finger closing and collision removal of the DLR/HIT hand
-//! around a 16k-face YCB mesh (the mustard bottle). Run: `cargo bench --bench hand`. Parts skip
+//! around a 16k-face YCB mesh (the mustard bottle). Run: `cargo bench --bench stages -- hand/`. Parts skip
 //! where ../shared/ is absent.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::hand::{
     ClosingConfig, HandShapes, Kinematics, ObjectCollider, Push, RemovalConfig, close_fingers,
@@ -125,4 +125,3 @@ fn collision(c: &mut Criterion) {
 }
 
 criterion_group!(benches, kinematics, collision);
-criterion_main!(benches);

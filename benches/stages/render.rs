@@ -1,10 +1,10 @@
 //! Rendering: one 800x600 picture of a grasp (a 20k-face default-set drill with the DLR/HIT II
-//! hand and contact markers), and its .glb bytes. Run: `cargo bench --bench render`.
+//! hand and contact markers), and its .glb bytes. Run: `cargo bench --bench stages -- render/`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use warpgrasp::hand::{ClosingConfig, HandShapes, ObjectCollider, load_hand_description};
 use warpgrasp::io::load_mesh;
 use warpgrasp::render::{Marker, glb, grasp_scene};
@@ -43,4 +43,3 @@ fn render(c: &mut Criterion) {
 }
 
 criterion_group!(benches, render);
-criterion_main!(benches);

@@ -1,10 +1,10 @@
 //! Warping one contact at the paper's density, all three alphas together, pruned and brute force.
-//! Run: `cargo bench --bench warp`.
+//! Run: `cargo bench --bench stages -- warp/`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use nalgebra::Isometry3;
 use warpgrasp::geometry::{Mesh, SampleSize, SamplingConfig, SurfletCloud, sample_surface};
 use warpgrasp::io::{LoadOptions, load_mesh};
@@ -72,4 +72,3 @@ fn bench(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);

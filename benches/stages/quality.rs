@@ -7,7 +7,7 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group};
 use warpgrasp::geometry::{SampleSize, SamplingConfig, sample_surface};
 use warpgrasp::io::{LoadOptions, load_mesh};
 use warpgrasp::quality::{
@@ -61,4 +61,3 @@ fn quality(c: &mut Criterion) {
 }
 
 criterion_group!(benches, quality);
-criterion_main!(benches);

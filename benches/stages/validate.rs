@@ -1,11 +1,11 @@
 //! Physics validation: the six-direction test of the committed bottle body grasp on its 20k-face
 //! source object (DLR/HIT II), and the object's convex decomposition, built once per object.
-//! Run: `cargo bench --bench validate`.
+//! Run: `cargo bench --bench stages -- validate/`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use warpgrasp::hand::{
     ClosingConfig, HandShapes, Kinematics, ObjectCollider, close_fingers, load_hand_description,
 };
@@ -54,4 +54,3 @@ fn validation(c: &mut Criterion) {
 }
 
 criterion_group!(benches, validation);
-criterion_main!(benches);

@@ -1,11 +1,11 @@
 //! Replanning one contact variant of the DLR/HIT hand (Algorithm 1, all 110 candidates at the
 //! paper's h_p = 100, h_r = 9) on the demo bottle, and the stage times.
-//! Run: `cargo bench --bench replan`.
+//! Run: `cargo bench --bench stages -- replan/`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use warpgrasp::hand::{HandShapes, ObjectCollider, load_hand_description};
 use warpgrasp::io::load_mesh;
 use warpgrasp::quality::WrenchFrame;
@@ -58,4 +58,3 @@ fn bench(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);

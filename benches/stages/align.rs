@@ -2,12 +2,12 @@
 //! overlap score alone; mean-shift time is reported from `AlignStats`.
 //!
 //! Uses the YCB power drill against a rigidly moved copy where ../shared/ exists, else two drills
-//! of the default dataset. Run: `cargo bench --bench align`.
+//! of the default dataset. Run: `cargo bench --bench stages -- align/`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use warpgrasp::align::{AlignConfig, align, overlap};
 use warpgrasp::geometry::{Mesh, SamplingConfig, SurfletCloud, sample_surface};
@@ -70,4 +70,3 @@ fn bench(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);

@@ -1,12 +1,12 @@
 //! Geometry hot paths: surflet sampling, k-d tree build, exact surflet-distance nearest neighbour.
 //!
 //! Uses the YCB power drill (16k faces) from ../shared/objects/ycb/ where present, else a
-//! 20k-face icosphere of the same size. Run: `cargo bench --bench geometry`.
+//! 20k-face icosphere of the same size. Run: `cargo bench --bench stages -- geometry/`.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group};
 use warpgrasp::geometry::{
     Mesh, SampleSize, SamplingConfig, Surflet, SurfletCloud, primitives, sample_surface,
 };
@@ -76,4 +76,3 @@ fn geometry(c: &mut Criterion) {
 }
 
 criterion_group!(benches, geometry);
-criterion_main!(benches);
