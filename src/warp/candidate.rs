@@ -3,7 +3,7 @@
 
 use nalgebra::UnitQuaternion;
 
-use super::assignment::Nearest;
+use super::bound::{NearestBound, Patch32};
 use super::shape::{Patch, ShapeDistance};
 use crate::geometry::{Surflet, SurfletCloud};
 
@@ -23,18 +23,21 @@ pub(super) struct Shapes<'a> {
     /// The aligned source patch, relative to A(c).
     patch: &'a Patch,
     targets: &'a [&'a Surflet],
-    /// Each target surflet's patch relative to it, gathered when first needed.
-    target_patches: Vec<Option<Patch>>,
+    /// Each target surflet's patch relative to it, and its single-precision copy for the
+    /// bound, gathered when first needed.
+    target_patches: Vec<Option<(Patch, Patch32)>>,
     pub(super) exact: Vec<Option<f64>>,
     /// The best proven lower bound of Delta (nearest-neighbour, or a stopped assignment's).
     pub(super) lower: Vec<Option<f64>>,
     /// A nearest-neighbour bound stopped part way at its cut-off: still a lower bound, and
     /// completed (not handed to the assignment) should a later alpha's search reach it.
     pub(super) partial: Vec<Option<f64>>,
-    /// Each point's nearest point from a complete bound (empty until there is one), so that
-    /// the assignment need not find them again.
-    nearest: Vec<Vec<Nearest>>,
+    /// The source patch under the last candidate's M_phi, and its single-precision copy.
     moved: Patch,
+    moved32: Patch32,
+    /// The source patch's largest distance from A(c) (m), rounded up.
+    patch_reach: f64,
+    bound: NearestBound,
     distance: ShapeDistance,
     pub(super) assignments: usize,
 }
@@ -59,8 +62,10 @@ impl<'a> Shapes<'a> {
             exact: vec![None; count],
             lower: vec![None; count],
             partial: vec![None; count],
-            nearest: vec![Vec::new(); count],
             moved: Patch::new(),
+            moved32: Patch32::new(),
+            patch_reach: Patch32::from_patch(patch).reach(),
+            bound: NearestBound::new(),
             distance: ShapeDistance::new(),
             assignments: 0,
         }
@@ -71,6 +76,19 @@ impl<'a> Shapes<'a> {
     fn prepare(&mut self, c: &Candidate) {
         let rotation = c.rotation.to_rotation_matrix();
         self.moved.rotate_from(self.patch, rotation.matrix());
+        self.gather(c);
+    }
+
+    /// The source patch under M_phi in single precision, for the bound; gathers the target
+    /// surflet's patch on first use.
+    fn prepare_bound(&mut self, c: &Candidate) {
+        let rotation = c.rotation.to_rotation_matrix();
+        self.moved32.rotate_from(self.patch, rotation.matrix(), self.patch_reach);
+        self.gather(c);
+    }
+
+    /// Gathers the target surflet's patch, if not yet done.
+    fn gather(&mut self, c: &Candidate) {
         if self.target_patches[c.k].is_none() {
             let centre = self.targets[c.k].point;
             let surflets = self.target.surflets();
@@ -81,7 +99,8 @@ impl<'a> Shapes<'a> {
                     .iter()
                     .map(|n| surflets[n.index].point - centre),
             );
-            self.target_patches[c.k] = Some(patch);
+            let copy = Patch32::from_patch(&patch);
+            self.target_patches[c.k] = Some((patch, copy));
         }
     }
 
@@ -101,11 +120,8 @@ impl<'a> Shapes<'a> {
         }
         self.prepare(c);
         self.assignments += 1;
-        let target = self.target_patches[c.k].as_ref().expect("prepared");
-        let value = match self.nearest[i].as_slice() {
-            [] => self.distance.distance(&self.moved, target, cutoff),
-            nearest => self.distance.distance_from_nearest(&self.moved, target, nearest, cutoff),
-        };
+        let (target, _) = self.target_patches[c.k].as_ref().expect("prepared");
+        let value = self.distance.distance(&self.moved, target, cutoff);
         match value {
             Some(value) => self.exact[i] = Some(value),
             None => self.lower[i] = cutoff,
@@ -124,11 +140,10 @@ impl<'a> Shapes<'a> {
         if let Some(value) = self.exact[i].or(self.lower[i]) {
             return cutoff.is_none_or(|cutoff| value <= cutoff).then_some(value);
         }
-        self.prepare(c);
-        let target = self.target_patches[c.k].as_ref().expect("prepared");
-        let (value, complete) = self.distance.lower_bound(&self.moved, target, cutoff);
+        self.prepare_bound(c);
+        let (_, target) = self.target_patches[c.k].as_ref().expect("prepared");
+        let (value, complete) = self.bound.lower_bound(&self.moved32, target, cutoff);
         if complete {
-            self.nearest[i] = self.distance.nearest().to_vec();
             self.lower[i] = Some(value);
             Some(value)
         } else {

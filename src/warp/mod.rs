@@ -5,6 +5,7 @@
 //! alternatives, and their combinations are the grasp's contact variants.
 
 mod assignment;
+mod bound;
 mod candidate;
 mod config;
 mod contact;
@@ -14,6 +15,7 @@ mod simd;
 mod variants;
 
 pub use assignment::Assignment;
+pub use bound::{NearestBound, Patch32};
 pub use config::{WarpConfig, WarpSearch};
 pub use contact::{SourceContact, load_source_contacts};
 pub use search::{Alternative, WarpResult, WarpStats, WarpedContact, warp_contacts};

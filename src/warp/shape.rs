@@ -1,11 +1,7 @@
 //! The patch-shape distance of eq. 5: the mean displacement of the optimal injective assignment
 //! of the smaller point set into the larger (a rectangular linear assignment problem, solved by
-//! [`Assignment`]), and its cheap lower bound, the mean nearest-neighbour distance.
-//!
-//! Both read the same pairwise distances, computed by one expression and summed in row order, so
-//! the nearest-neighbour part of the bound never exceeds the distance even in floating point; the
-//! part from points sharing a nearest point carries a relative margin against rounding. Pruning
-//! by the bound is exact.
+//! [`Assignment`]), in double precision. Its cheap lower bound, which prunes candidates before
+//! any assignment, is in `bound.rs`.
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
@@ -77,6 +73,11 @@ impl Patch {
         self.xs.is_empty()
     }
 
+    /// The x, y and z coordinates of every point (m).
+    pub(super) fn coordinates(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.xs, &self.ys, &self.zs)
+    }
+
     fn point(&self, i: usize) -> [f64; 3] {
         [self.xs[i], self.ys[i], self.zs[i]]
     }
@@ -118,36 +119,13 @@ fn two_nearest_squared_block(
     (0..width).map(move |k| (nearest[k], at[k] as usize, second[k]))
 }
 
-/// Reusable buffers for [`ShapeDistance::lower_bound`] and [`ShapeDistance::distance`].
+/// Reusable buffers for [`ShapeDistance::distance`].
 #[derive(Debug, Clone, Default)]
 pub struct ShapeDistance {
     costs: Vec<f64>,
     nearest: Vec<Nearest>,
     computed: Vec<bool>,
-    claims: Vec<Claim>,
     solver: Assignment,
-}
-
-/// The points of the smaller set whose nearest point of the larger is one point: the gaps
-/// between their second nearest and nearest distances (m), summed, and the largest.
-#[derive(Debug, Clone, Copy, Default)]
-struct Claim {
-    count: usize,
-    gaps: f64,
-    largest: f64,
-}
-
-impl Claim {
-    fn add(&mut self, gap: f64) {
-        self.count += 1;
-        self.gaps += gap;
-        self.largest = if gap > self.largest { gap } else { self.largest };
-    }
-
-    /// The least the claimants pay beyond their nearest distances: all but one go elsewhere.
-    fn extra(&self) -> f64 {
-        if self.count < 2 { 0.0 } else { self.gaps - self.largest }
-    }
 }
 
 impl ShapeDistance {
@@ -156,65 +134,31 @@ impl ShapeDistance {
         Self::default()
     }
 
-    widest_method! {
-        /// A lower bound of [`ShapeDistance::distance`] (m). Each point of the smaller set is
-        /// assigned at least its nearest distance into the larger, and of the points that share
-        /// a nearest point at most one gets it: the others pay at least their second nearest
-        /// distance, and the one with the largest such gap is left out of the count. 0 when
-        /// either set is empty. With `cutoff` (m), stops once the bound is proven above it.
-        /// Returns the bound (partial when stopped, still a lower bound) and whether it is not
-        /// above the cut-off; when it is not, the workspace keeps each point's nearest point,
-        /// from which the warp's search starts the assignment.
-        pub fn lower_bound(&mut ShapeDistance, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool)
-            => lower_bound_kernel
-    }
-
+    /// Each point of the smaller set's nearest point of the larger, its distance and the
+    /// second nearest distance (m), into `self.nearest`. Summed from the last row down as the
+    /// assignment sums, and from the same expression as its costs, so the same values.
     #[inline(always)]
-    fn lower_bound_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> (f64, bool) {
+    fn nearest_kernel(&mut self, a: &Patch, b: &Patch) {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
         let n = rows.len();
         self.nearest.clear();
-        if n == 0 {
-            return (0.0, true);
-        }
         self.nearest.resize(n, Nearest { cost: 0.0, column: 0, second: 0.0 });
-        let limit = cutoff.map_or(f64::INFINITY, |c| c * n as f64);
-        self.claims.clear();
-        self.claims.resize(cols.len(), Claim::default());
-        let mut sum = 0.0;
-        // From the last row down, as the assignment sums (so the nearest distances alone never
-        // exceed it), and patches list their points nearest first: the large terms of the rim
-        // come first. The distances come [`LANES`] rows at a time, one row per lane.
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
             let block = two_nearest_squared_block(rows, start..end, cols);
-            for (k, (nearest, column, second)) in block.enumerate().rev() {
-                let nearest = nearest.sqrt();
-                sum += nearest;
-                // The terms still to come are non-negative.
-                if sum > limit {
-                    return (sum / n as f64, false);
-                }
-                let second = second.sqrt();
-                self.nearest[start + k] = Nearest { cost: nearest, column, second };
-                self.claims[column].add(second - nearest);
+            for (k, (nearest, column, second)) in block.enumerate() {
+                self.nearest[start + k] =
+                    Nearest { cost: nearest.sqrt(), column, second: second.sqrt() };
             }
             end = start;
         }
-        // A dual solution of the assignment: each row's second nearest distance, and minus the
-        // largest claimant's gap for each column. Its value bounds the optimum; rounding can
-        // order the sums of different terms either way, and a relative 1e-12 (far beyond the
-        // rounding of a few hundred terms) keeps it below.
-        let extra: f64 = self.claims.iter().map(Claim::extra).sum();
-        let bound = ((sum + extra) * (1.0 - 1e-12)).max(sum);
-        (bound / n as f64, bound <= limit)
     }
 
-    /// Each point of the smaller set's nearest point of the larger and its distance (m): valid
-    /// after a [`ShapeDistance::lower_bound`] that was not stopped by its cut-off, until the
-    /// next call.
-    pub(super) fn nearest(&self) -> &[Nearest] {
+    /// Each point of the smaller set's nearest point of the larger and its distance (m), as
+    /// the last [`ShapeDistance::distance`] found them.
+    #[cfg(test)]
+    fn nearest(&self) -> &[Nearest] {
         &self.nearest
     }
 
@@ -226,28 +170,10 @@ impl ShapeDistance {
             => distance_kernel
     }
 
-    widest_method! {
-        /// [`ShapeDistance::distance`] given `nearest`, what [`ShapeDistance::nearest`] held
-        /// after a complete [`ShapeDistance::lower_bound`] of the same sets: the same value,
-        /// without computing the nearest points again.
-        ///
-        /// # Panics
-        /// If `nearest` does not have one entry per point of the smaller set.
-        pub(super) fn distance_from_nearest(
-            &mut ShapeDistance,
-            a: &Patch,
-            b: &Patch,
-            nearest: &[Nearest],
-            cutoff: Option<f64>,
-        ) -> Option<f64>
-            => distance_from_nearest_kernel
-    }
-
     #[inline(always)]
     fn distance_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
-        // The nearest points first, for the assignment's cut-off: a bound without a cut-off
-        // always completes and keeps them.
-        self.lower_bound_kernel(a, b, None);
+        // The nearest points first: the assignment starts from them.
+        self.nearest_kernel(a, b);
         let nearest = std::mem::take(&mut self.nearest);
         let distance = self.distance_from_nearest_kernel(a, b, &nearest, cutoff);
         self.nearest = nearest;
@@ -334,7 +260,7 @@ mod tests {
     }
 
     #[test]
-    fn patch_distances_equal_exhaustive_search_and_bound_it_from_below() {
+    fn patch_distances_equal_exhaustive_search() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         let mut shapes = ShapeDistance::new();
         for _ in 0..200 {
@@ -348,39 +274,20 @@ mod tests {
             let exact = brute_force(&a, &b);
             let found = shapes.distance(&pa, &pb, None).unwrap();
             assert!((found - exact).abs() < 1e-12, "{n}x{m}: {found} vs {exact}");
-            assert!(shapes.lower_bound(&pa, &pb, None).0 <= found);
             assert_eq!(shapes.distance(&pa, &pb, Some(found)), Some(found));
             assert_eq!(shapes.distance(&pa, &pb, Some(found * 0.5)).is_none(), found > 0.0);
         }
     }
 
     #[test]
-    fn points_sharing_a_nearest_point_raise_the_bound_to_the_optimum_where_one_must_move() {
-        // Both rows have their nearest column at x = 0 (0.1 away); one of them must take the
-        // column at x = 1 (0.9 or 1.1 away): the optimum is (0.1 + 0.9) / 2 = 0.5, the nearest
-        // distances alone give only 0.1.
-        let rows = Patch::from_points(&[Point3::new(0.1, 0.0, 0.0), Point3::new(-0.1, 0.0, 0.0)]);
-        let cols = Patch::from_points(&[Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)]);
-        let mut shapes = ShapeDistance::new();
-        assert!((shapes.distance(&rows, &cols, None).unwrap() - 0.5).abs() < 1e-15);
-        let (bound, complete) = shapes.lower_bound(&rows, &cols, None);
-        assert!(complete && bound <= 0.5 && bound > 0.5 - 1e-12, "bound {bound}");
-        // Proven above a cut-off between the nearest distances and the optimum.
-        assert!(!shapes.lower_bound(&rows, &cols, Some(0.3)).1);
-    }
-
-    #[test]
-    fn an_empty_patch_keeps_no_nearest_points_from_an_earlier_bound() {
+    fn an_empty_patch_keeps_no_nearest_points_from_an_earlier_distance() {
         let points = [Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)];
         let (full, empty) = (Patch::from_points(&points), Patch::new());
         let mut shapes = ShapeDistance::new();
-        assert_eq!(shapes.lower_bound(&full, &full, None), (0.0, true));
+        assert_eq!(shapes.distance(&full, &full, None), Some(0.0));
         assert_eq!(shapes.nearest().len(), 2);
-        assert_eq!(shapes.lower_bound(&empty, &full, None), (0.0, true));
-        let nearest = shapes.nearest().to_vec();
-        assert!(nearest.is_empty());
-        assert_eq!(shapes.distance_from_nearest(&empty, &full, &nearest, None), Some(0.0));
         assert_eq!(shapes.distance(&empty, &full, None), Some(0.0));
+        assert!(shapes.nearest().is_empty());
     }
 
     #[test]
@@ -409,15 +316,15 @@ mod tests {
 
     #[test]
     fn the_avx512_copy_gives_the_baseline_values_bit_for_bit() {
-        // `distance` and `lower_bound` run the AVX-512 copy where the CPU has it; the kernels
-        // called directly here are compiled for the baseline. (Without AVX-512 both are the
-        // baseline and this checks nothing more.)
+        // `distance` runs the AVX-512 copy where the CPU has it; the kernel called directly
+        // here is compiled for the baseline. (Without AVX-512 both are the baseline and this
+        // checks nothing more.)
         eprintln!("AVX-512 copy in use: {}", super::super::simd::has_avx512());
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
         let (mut wide, mut base) = (ShapeDistance::new(), ShapeDistance::new());
         let bits = |v: Option<f64>| v.map(f64::to_bits);
         for _ in 0..60 {
-            // Patch-like sets: points on a bumpy disc of radius 13 mm.
+            // Patch-like sets of different densities: points on a bumpy disc of radius 13 mm.
             let disc = |rng: &mut rand_chacha::ChaCha8Rng| {
                 let len = rng.random_range(1..130);
                 let points: Vec<Point3<f64>> = (0..len)
@@ -431,21 +338,13 @@ mod tests {
             };
             let (a, b) = (disc(&mut rng), disc(&mut rng));
             let exact = wide.distance(&a, &b, None);
-            // Patch-sized sets of different densities: many points share a nearest point.
-            let (bound, complete) = wide.lower_bound(&a, &b, None);
-            assert!(complete && bound <= exact.unwrap(), "bound {bound} above {exact:?}");
-            // The bound's nearest points serve the assignment: the same Delta, bit for bit.
-            let nearest = wide.nearest().to_vec();
-            assert_eq!(bits(wide.distance_from_nearest(&a, &b, &nearest, None)), bits(exact));
             assert_eq!(bits(exact), bits(base.distance_kernel(&a, &b, None)));
+            assert_eq!(wide.nearest(), base.nearest());
             let cutoff = exact.map(|e| e * rng.random_range(0.9..1.1));
             assert_eq!(
                 bits(wide.distance(&a, &b, cutoff)),
                 bits(base.distance_kernel(&a, &b, cutoff))
             );
-            let (wide_bound, wide_done) = wide.lower_bound(&a, &b, cutoff);
-            let (base_bound, base_done) = base.lower_bound_kernel(&a, &b, cutoff);
-            assert_eq!((wide_bound.to_bits(), wide_done), (base_bound.to_bits(), base_done));
         }
     }
 }

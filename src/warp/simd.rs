@@ -1,10 +1,11 @@
 //! Runs the warp's distance kernels with the widest vector instructions the CPU has.
 //!
-//! The crate is built for the x86-64 baseline (two doubles per SSE2 register), so that one
-//! binary runs everywhere. The kernels of `shape.rs` and `assignment.rs` are plain loops over
-//! chunks of [`LANES`] values, which the compiler vectorises for whatever instruction set the
-//! code is compiled for. [`widest_method!`] compiles a kernel a second time for AVX-512 (eight
-//! doubles per register) and picks that copy at run time where the CPU supports it.
+//! The crate is built for the x86-64 baseline (two doubles or four singles per SSE2 register),
+//! so that one binary runs everywhere. The kernels of `shape.rs`, `assignment.rs` and
+//! `bound.rs` are plain loops over chunks of [`LANES`] doubles (or 16 singles in `bound.rs`),
+//! which the compiler vectorises for whatever instruction set the code is compiled for.
+//! [`widest_method!`] compiles a kernel a second time for AVX-512 (eight doubles or 16 singles
+//! per register) and picks that copy at run time where the CPU supports it.
 //!
 //! Both copies compute the same values bit for bit: the kernels only add, subtract, multiply,
 //! take square roots and minima, each correctly rounded whatever the vector width, and every
