@@ -116,10 +116,12 @@ fn two_nearest_squared_block(
 ) -> impl DoubleEndedIterator<Item = (f32, usize, f32)> + ExactSizeIterator {
     let width = block.len();
     // Unused lanes repeat the block's first row.
-    let lane = |k: usize| block.start + k.min(width - 1);
-    let px: [f32; LANES] = std::array::from_fn(|k| rows.xs[lane(k)]);
-    let py: [f32; LANES] = std::array::from_fn(|k| rows.ys[lane(k)]);
-    let pz: [f32; LANES] = std::array::from_fn(|k| rows.zs[lane(k)]);
+    let lanes = |values: &[f32]| {
+        let mut lanes = [values[block.start]; LANES];
+        lanes[..width].copy_from_slice(&values[block.clone()]);
+        lanes
+    };
+    let (px, py, pz) = (lanes(&rows.xs), lanes(&rows.ys), lanes(&rows.zs));
     let mut nearest = [f32::INFINITY; LANES];
     let mut second = [f32::INFINITY; LANES];
     let mut at = [0.0f32; LANES];

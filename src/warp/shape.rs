@@ -96,10 +96,12 @@ fn two_nearest_squared_block(
 ) -> impl DoubleEndedIterator<Item = (f64, usize, f64)> + ExactSizeIterator {
     let width = block.len();
     // Unused lanes repeat the block's first row.
-    let lane = |k: usize| block.start + k.min(width - 1);
-    let px: [f64; LANES] = std::array::from_fn(|k| rows.xs[lane(k)]);
-    let py: [f64; LANES] = std::array::from_fn(|k| rows.ys[lane(k)]);
-    let pz: [f64; LANES] = std::array::from_fn(|k| rows.zs[lane(k)]);
+    let lanes = |values: &[f64]| {
+        let mut lanes = [values[block.start]; LANES];
+        lanes[..width].copy_from_slice(&values[block.clone()]);
+        lanes
+    };
+    let (px, py, pz) = (lanes(&rows.xs), lanes(&rows.ys), lanes(&rows.zs));
     let mut nearest = [f64::INFINITY; LANES];
     let mut second = [f64::INFINITY; LANES];
     let mut at = [0.0; LANES];
