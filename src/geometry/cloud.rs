@@ -100,12 +100,18 @@ impl SurfletCloud {
     /// Every surflet within Euclidean distance `radius` (m, inclusive) of `point`, nearest first.
     pub fn within_radius(&self, point: &Point3<f64>, radius: f64) -> Vec<Neighbour> {
         let mut found = Vec::new();
+        self.within_radius_into(point, radius, &mut found);
+        found
+    }
+
+    /// [`SurfletCloud::within_radius`] into `found` (cleared first), reusing its buffer.
+    pub fn within_radius_into(&self, point: &Point3<f64>, radius: f64, found: &mut Vec<Neighbour>) {
+        found.clear();
         self.visit_within(point, radius, |index, squared| {
             found.push(Neighbour { index, distance: squared.sqrt() });
         });
         found
             .sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then(a.index.cmp(&b.index)));
-        found
     }
 
     /// Calls `visit(index, squared_distance)` for every surflet within `radius` (m, inclusive) of

@@ -5,7 +5,7 @@ use nalgebra::UnitQuaternion;
 
 use super::bound::{NearestBound, Patch32};
 use super::shape::{Patch, ShapeDistance};
-use crate::geometry::{Surflet, SurfletCloud};
+use crate::geometry::{Neighbour, Surflet, SurfletCloud};
 
 /// The cheap terms of one candidate (target surflet `k`, turn `t`).
 pub(super) struct Candidate {
@@ -35,6 +35,8 @@ pub(super) struct Shapes<'a> {
     /// The source patch under the last candidate's M_phi, and its single-precision copy.
     moved: Patch,
     moved32: Patch32,
+    /// The last target patch's surflets, a buffer kept for the next.
+    found: Vec<Neighbour>,
     /// The source patch's largest distance from A(c) (m), rounded up.
     patch_reach: f64,
     bound: NearestBound,
@@ -64,6 +66,7 @@ impl<'a> Shapes<'a> {
             partial: vec![None; count],
             moved: Patch::new(),
             moved32: Patch32::new(),
+            found: Vec::new(),
             patch_reach: Patch32::from_patch(patch).reach(),
             bound: NearestBound::new(),
             distance: ShapeDistance::new(),
@@ -92,13 +95,9 @@ impl<'a> Shapes<'a> {
         if self.target_patches[c.k].is_none() {
             let centre = self.targets[c.k].point;
             let surflets = self.target.surflets();
+            self.target.within_radius_into(&centre, self.radius, &mut self.found);
             let mut patch = Patch::new();
-            patch.extend(
-                self.target
-                    .within_radius(&centre, self.radius)
-                    .iter()
-                    .map(|n| surflets[n.index].point - centre),
-            );
+            patch.extend(self.found.iter().map(|n| surflets[n.index].point - centre));
             let copy = Patch32::from_patch(&patch);
             self.target_patches[c.k] = Some((patch, copy));
         }

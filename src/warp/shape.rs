@@ -38,6 +38,11 @@ impl Patch {
 
     /// Appends points given as coordinate vectors.
     pub fn extend(&mut self, points: impl IntoIterator<Item = Vector3<f64>>) {
+        let points = points.into_iter();
+        let (expected, _) = points.size_hint();
+        for coordinate in [&mut self.xs, &mut self.ys, &mut self.zs] {
+            coordinate.reserve(expected);
+        }
         for p in points {
             self.xs.push(p.x);
             self.ys.push(p.y);
