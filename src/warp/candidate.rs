@@ -32,8 +32,9 @@ pub(super) struct Shapes<'a> {
     /// A nearest-neighbour bound stopped part way at its cut-off: still a lower bound, and
     /// completed (not handed to the assignment) should a later alpha's search reach it.
     pub(super) partial: Vec<Option<f64>>,
-    /// The source patch under the last candidate's M_phi, and its single-precision copy.
+    /// The source patch under M_phi of the last candidate whose Delta was computed.
     moved: Patch,
+    /// The same in single precision, for the last candidate whose bound was computed.
     moved32: Patch32,
     /// The last target patch's surflets, a buffer kept for the next.
     found: Vec<Neighbour>,

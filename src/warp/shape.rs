@@ -98,7 +98,7 @@ fn two_nearest_squared_block(
     rows: &Patch,
     block: std::ops::Range<usize>,
     to: &Patch,
-) -> impl DoubleEndedIterator<Item = (f64, usize, f64)> + ExactSizeIterator {
+) -> impl Iterator<Item = (f64, usize, f64)> {
     let width = block.len();
     // Unused lanes repeat the block's first row.
     let lanes = |values: &[f64]| {
@@ -142,8 +142,8 @@ impl ShapeDistance {
     }
 
     /// Each point of the smaller set's nearest point of the larger, its distance and the
-    /// second nearest distance (m), into `self.nearest`. Summed from the last row down as the
-    /// assignment sums, and from the same expression as its costs, so the same values.
+    /// second nearest distance (m), into `self.nearest`: the assignment starts from them. From
+    /// the same expression as the cost matrix's entries, so the same values.
     #[inline(always)]
     fn nearest_kernel(&mut self, a: &Patch, b: &Patch) {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
