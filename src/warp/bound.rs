@@ -12,14 +12,13 @@
 //! exact. The assignment itself, and the nearest points it starts from, are computed in double
 //! precision (`shape.rs`).
 
-use std::ops::Range;
-
 use nalgebra::Matrix3;
 
-use super::shape::Patch;
+use super::shape::{Patch, two_nearest_squared_block};
 use super::simd::widest_method;
 
-/// Single-precision lanes in one AVX-512 register.
+/// Single-precision lanes in one AVX-512 register: the rows of the nearest-point kernel
+/// (`shape.rs`) computed at once.
 const LANES: usize = 16;
 
 /// The relative part of the margin: above the 2.5 x 2^-24 of a square root of five roundings.
@@ -58,7 +57,7 @@ impl Patch32 {
 
     /// Makes this patch the single-precision copy of `patch`, reusing its buffers.
     pub fn copy_from(&mut self, patch: &Patch) {
-        let (xs, ys, zs) = patch.coordinates();
+        let [xs, ys, zs] = patch.coordinates();
         let mut reach = 0.0f64;
         for (out, from) in [(&mut self.xs, xs), (&mut self.ys, ys), (&mut self.zs, zs)] {
             out.clear();
@@ -78,13 +77,9 @@ impl Patch32 {
     /// taken as `source`'s, `source_reach`, and a part in 1e12 more (far above the rounding of
     /// the products and of a matrix made from a unit quaternion).
     pub fn rotate_from(&mut self, source: &Patch, rotation: &Matrix3<f64>, source_reach: f64) {
-        let (xs, ys, zs) = source.coordinates();
         for (out, r) in [&mut self.xs, &mut self.ys, &mut self.zs].into_iter().zip(0..3) {
-            let (a, b, c) = (rotation[(r, 0)], rotation[(r, 1)], rotation[(r, 2)]);
             out.clear();
-            out.extend(
-                xs.iter().zip(ys).zip(zs).map(|((&x, &y), &z)| (a * x + b * y + c * z) as f32),
-            );
+            out.extend(source.rotated(rotation, r).map(|x| x as f32));
         }
         self.reach = source_reach * (1.0 + 1e-12);
     }
@@ -99,47 +94,14 @@ impl Patch32 {
         self.xs.len()
     }
 
+    fn coordinates(&self) -> [&[f32]; 3] {
+        [&self.xs, &self.ys, &self.zs]
+    }
+
     /// True when the patch has no point.
     pub fn is_empty(&self) -> bool {
         self.xs.is_empty()
     }
-}
-
-/// The smallest squared distance from each point `rows[block]` (at most [`LANES`] of them) to
-/// `to`, the index of the first point at it, and the second smallest (over every point but that
-/// one; equal to the smallest on a tie), in single precision, one row per lane.
-#[inline(always)]
-fn two_nearest_squared_block(
-    rows: &Patch32,
-    block: Range<usize>,
-    to: &Patch32,
-) -> impl DoubleEndedIterator<Item = (f32, usize, f32)> + ExactSizeIterator {
-    let width = block.len();
-    // Unused lanes repeat the block's first row.
-    let lanes = |values: &[f32]| {
-        let mut lanes = [values[block.start]; LANES];
-        lanes[..width].copy_from_slice(&values[block.clone()]);
-        lanes
-    };
-    let (px, py, pz) = (lanes(&rows.xs), lanes(&rows.ys), lanes(&rows.zs));
-    let mut nearest = [f32::INFINITY; LANES];
-    let mut second = [f32::INFINITY; LANES];
-    let mut at = [0.0f32; LANES];
-    let mut column = 0.0f32;
-    for ((&x, &y), &z) in to.xs.iter().zip(&to.ys).zip(&to.zs) {
-        for k in 0..LANES {
-            let (dx, dy, dz) = (px[k] - x, py[k] - y, pz[k] - z);
-            let d = dx * dx + dy * dy + dz * dz;
-            // The second smallest is the smallest of the old second and the larger of the old
-            // smallest and d.
-            let larger = if d > nearest[k] { d } else { nearest[k] };
-            second[k] = if larger < second[k] { larger } else { second[k] };
-            at[k] = if d < nearest[k] { column } else { at[k] };
-            nearest[k] = if d < nearest[k] { d } else { nearest[k] };
-        }
-        column += 1.0;
-    }
-    (0..width).map(move |k| (nearest[k], at[k] as usize, second[k]))
 }
 
 /// The points of the smaller set whose nearest point of the larger is one point: the gaps
@@ -209,8 +171,12 @@ impl NearestBound {
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
-            for (nearest, column, second) in two_nearest_squared_block(rows, start..end, cols).rev()
-            {
+            let block = two_nearest_squared_block::<f32, LANES>(
+                rows.coordinates(),
+                start..end,
+                cols.coordinates(),
+            );
+            for (nearest, column, second) in block.rev() {
                 let nearest = lower(nearest);
                 sum += nearest;
                 // The terms still to come are non-negative.
@@ -323,8 +289,13 @@ mod tests {
         // Both rows have their nearest column at x = 0 (0.1 away); one of them must take the
         // column at x = 1 (0.9 or 1.1 away): the optimum is (0.1 + 0.9) / 2 = 0.5, the nearest
         // distances alone give only 0.1.
-        let rows = patch32(&[Point3::new(0.1, 0.0, 0.0), Point3::new(-0.1, 0.0, 0.0)]);
-        let cols = patch32(&[Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)]);
+        let rows = [Point3::new(0.1, 0.0, 0.0), Point3::new(-0.1, 0.0, 0.0)];
+        let cols = [Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0)];
+        let delta = ShapeDistance::new()
+            .distance(&Patch::from_points(&rows), &Patch::from_points(&cols), None)
+            .unwrap();
+        assert!((delta - 0.5).abs() < 1e-15, "Delta {delta}");
+        let (rows, cols) = (patch32(&rows), patch32(&cols));
         let mut bound = NearestBound::new();
         let (value, complete) = bound.lower_bound(&rows, &cols, None);
         assert!(complete && value <= 0.5 && value > 0.5 - 1e-6, "bound {value}");

@@ -3,6 +3,8 @@
 //! [`Assignment`]), in double precision. Its cheap lower bound, which prunes candidates before
 //! any assignment, is in `bound.rs`.
 
+use std::ops::{Add, Mul, Range, Sub};
+
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use super::assignment::{Assignment, CostRows, Nearest};
@@ -54,18 +56,27 @@ impl Patch {
     /// nalgebra's `rotation * point` (each coordinate summed in column order), a coordinate
     /// array at a time so that it vectorises.
     pub fn rotate_from(&mut self, source: &Patch, rotation: &Matrix3<f64>) {
-        let n = source.len();
         for (out, r) in [&mut self.xs, &mut self.ys, &mut self.zs].into_iter().zip(0..3) {
-            let (a, b, c) = (rotation[(r, 0)], rotation[(r, 1)], rotation[(r, 2)]);
             out.clear();
-            out.extend(
-                source.xs[..n]
-                    .iter()
-                    .zip(&source.ys[..n])
-                    .zip(&source.zs[..n])
-                    .map(|((&x, &y), &z)| a * x + b * y + c * z),
-            );
+            out.extend(source.rotated(rotation, r));
         }
+    }
+
+    /// Coordinate `r` (0, 1, 2: x, y, z) of every point multiplied by `rotation`: the sum of
+    /// three products in column order, as nalgebra's `rotation * point` computes it.
+    #[inline(always)]
+    pub(super) fn rotated(
+        &self,
+        rotation: &Matrix3<f64>,
+        r: usize,
+    ) -> impl Iterator<Item = f64> + '_ {
+        let (a, b, c) = (rotation[(r, 0)], rotation[(r, 1)], rotation[(r, 2)]);
+        let n = self.len();
+        self.xs[..n]
+            .iter()
+            .zip(&self.ys[..n])
+            .zip(&self.zs[..n])
+            .map(move |((&x, &y), &z)| a * x + b * y + c * z)
     }
 
     /// The number of points.
@@ -79,8 +90,8 @@ impl Patch {
     }
 
     /// The x, y and z coordinates of every point (m).
-    pub(super) fn coordinates(&self) -> (&[f64], &[f64], &[f64]) {
-        (&self.xs, &self.ys, &self.zs)
+    pub(super) fn coordinates(&self) -> [&[f64]; 3] {
+        [&self.xs, &self.ys, &self.zs]
     }
 
     fn point(&self, i: usize) -> [f64; 3] {
@@ -88,42 +99,78 @@ impl Patch {
     }
 }
 
-/// The smallest squared distance from each point `rows[block]` (at most [`LANES`] of them) to
-/// `to`, the index of the first point at it, and the second smallest (over every point but that
-/// one; equal to the smallest on a tie), one row per lane so that it vectorises.
-/// `dx * dx + dy * dy + dz * dz` here and in the cost matrix of [`ShapeDistance::distance`]: the
-/// same expression, so the same values.
+/// A coordinate type the nearest-point kernel runs in: `f64` for Delta and its assignment,
+/// `f32` for the pruning bound of `bound.rs`.
+pub(super) trait Coordinate:
+    Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self>
+{
+    /// Positive infinity.
+    const INFINITY: Self;
+    /// Zero.
+    const ZERO: Self;
+    /// One.
+    const ONE: Self;
+    /// A column index counted in this type (exact up to the width of its significand), as an
+    /// index.
+    fn index(self) -> usize;
+}
+
+impl Coordinate for f64 {
+    const INFINITY: Self = f64::INFINITY;
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl Coordinate for f32 {
+    const INFINITY: Self = f32::INFINITY;
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// The smallest squared distance from each point `rows[block]` (at most `L` of them; x, y and z
+/// coordinates) to the points `to`, the index of the first point at it, and the second smallest
+/// (over every point but that one; equal to the smallest on a tie), one row per lane so that it
+/// vectorises. `dx * dx + dy * dy + dz * dz` here and in the cost matrix of
+/// [`ShapeDistance::distance`]: the same expression, so the same values.
 #[inline(always)]
-fn two_nearest_squared_block(
-    rows: &Patch,
-    block: std::ops::Range<usize>,
-    to: &Patch,
-) -> impl Iterator<Item = (f64, usize, f64)> {
+pub(super) fn two_nearest_squared_block<T: Coordinate, const L: usize>(
+    rows: [&[T]; 3],
+    block: Range<usize>,
+    to: [&[T]; 3],
+) -> impl DoubleEndedIterator<Item = (T, usize, T)> + ExactSizeIterator {
     let width = block.len();
     // Unused lanes repeat the block's first row.
-    let lanes = |values: &[f64]| {
-        let mut lanes = [values[block.start]; LANES];
+    let lanes = |values: &[T]| {
+        let mut lanes = [values[block.start]; L];
         lanes[..width].copy_from_slice(&values[block.clone()]);
         lanes
     };
-    let (px, py, pz) = (lanes(&rows.xs), lanes(&rows.ys), lanes(&rows.zs));
-    let mut nearest = [f64::INFINITY; LANES];
-    let mut second = [f64::INFINITY; LANES];
-    let mut at = [0.0; LANES];
-    let mut column = 0.0;
-    for ((&x, &y), &z) in to.xs.iter().zip(&to.ys).zip(&to.zs) {
-        for k in 0..LANES {
+    let [px, py, pz] = rows.map(lanes);
+    let mut nearest = [T::INFINITY; L];
+    let mut second = [T::INFINITY; L];
+    let mut at = [T::ZERO; L];
+    let mut column = T::ZERO;
+    let [xs, ys, zs] = to;
+    for ((&x, &y), &z) in xs.iter().zip(ys).zip(zs) {
+        for k in 0..L {
             let (dx, dy, dz) = (px[k] - x, py[k] - y, pz[k] - z);
             let d = dx * dx + dy * dy + dz * dz;
-            let nearer = d < nearest[k];
-            let runner_up = if d < second[k] { d } else { second[k] };
-            second[k] = if nearer { nearest[k] } else { runner_up };
-            nearest[k] = if nearer { d } else { nearest[k] };
-            at[k] = if nearer { column } else { at[k] };
+            // The second smallest is the smallest of the old second and the larger of the old
+            // smallest and d (in this form, minima and maxima, it vectorises best).
+            let larger = if d > nearest[k] { d } else { nearest[k] };
+            second[k] = if larger < second[k] { larger } else { second[k] };
+            at[k] = if d < nearest[k] { column } else { at[k] };
+            nearest[k] = if d < nearest[k] { d } else { nearest[k] };
         }
-        column += 1.0;
+        column = column + T::ONE;
     }
-    (0..width).map(move |k| (nearest[k], at[k] as usize, second[k]))
+    (0..width).map(move |k| (nearest[k], at[k].index(), second[k]))
 }
 
 /// Reusable buffers for [`ShapeDistance::distance`].
@@ -141,19 +188,22 @@ impl ShapeDistance {
         Self::default()
     }
 
-    /// Each point of the smaller set's nearest point of the larger, its distance and the
+    /// Each point of `rows` (the smaller set)'s nearest point of `cols`, its distance and the
     /// second nearest distance (m), into `self.nearest`: the assignment starts from them. From
     /// the same expression as the cost matrix's entries, so the same values.
     #[inline(always)]
-    fn nearest_kernel(&mut self, a: &Patch, b: &Patch) {
-        let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    fn nearest_kernel(&mut self, rows: &Patch, cols: &Patch) {
         let n = rows.len();
         self.nearest.clear();
         self.nearest.resize(n, Nearest { cost: 0.0, column: 0, second: 0.0 });
         let mut end = n;
         while end > 0 {
             let start = end.saturating_sub(LANES);
-            let block = two_nearest_squared_block(rows, start..end, cols);
+            let block = two_nearest_squared_block::<f64, LANES>(
+                rows.coordinates(),
+                start..end,
+                cols.coordinates(),
+            );
             for (k, (nearest, column, second)) in block.enumerate() {
                 self.nearest[start + k] =
                     Nearest { cost: nearest.sqrt(), column, second: second.sqrt() };
@@ -179,25 +229,10 @@ impl ShapeDistance {
 
     #[inline(always)]
     fn distance_kernel(&mut self, a: &Patch, b: &Patch, cutoff: Option<f64>) -> Option<f64> {
-        // The nearest points first: the assignment starts from them.
-        self.nearest_kernel(a, b);
-        let nearest = std::mem::take(&mut self.nearest);
-        let distance = self.distance_from_nearest_kernel(a, b, &nearest, cutoff);
-        self.nearest = nearest;
-        distance
-    }
-
-    #[inline(always)]
-    fn distance_from_nearest_kernel(
-        &mut self,
-        a: &Patch,
-        b: &Patch,
-        nearest: &[Nearest],
-        cutoff: Option<f64>,
-    ) -> Option<f64> {
         let (rows, cols) = if a.len() <= b.len() { (a, b) } else { (b, a) };
         let (n, m) = (rows.len(), cols.len());
-        assert_eq!(nearest.len(), n, "one nearest point per point of the smaller set");
+        // The nearest points first: the assignment starts from them.
+        self.nearest_kernel(rows, cols);
         if n == 0 {
             return Some(0.0);
         }
@@ -211,7 +246,7 @@ impl ShapeDistance {
         let mut costs =
             ComputedOnRead { rows, cols, costs: &mut self.costs, computed: &mut self.computed };
         let cutoff = cutoff.map(|c| c * n as f64);
-        let sum = self.solver.solve_kernel(&mut costs, n, m, nearest, cutoff)?;
+        let sum = self.solver.solve_kernel(&mut costs, n, m, &self.nearest, cutoff)?;
         Some(sum / n as f64)
     }
 }
