@@ -8,16 +8,12 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group};
+
+use crate::fixtures::cloud;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use warpgrasp::align::{AlignConfig, align, overlap};
-use warpgrasp::geometry::{Mesh, SamplingConfig, SurfletCloud, sample_surface};
+use warpgrasp::geometry::SurfletCloud;
 use warpgrasp::io::{LoadOptions, load_mesh};
-
-fn cloud(mesh: &Mesh, seed: u64) -> SurfletCloud {
-    SurfletCloud::new(
-        sample_surface(mesh, &SamplingConfig { seed, ..Default::default() }).unwrap().surflets,
-    )
-}
 
 fn pair() -> (SurfletCloud, SurfletCloud) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

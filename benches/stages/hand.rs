@@ -7,10 +7,12 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group};
+
+use crate::fixtures::dlr_hand;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::hand::{
-    ClosingConfig, HandShapes, Kinematics, ObjectCollider, Push, RemovalConfig, close_fingers,
-    load_hand, load_hand_description, point_jacobian, remove_collisions,
+    ClosingConfig, Kinematics, ObjectCollider, Push, RemovalConfig, close_fingers, load_hand,
+    point_jacobian, remove_collisions,
 };
 
 fn kinematics(c: &mut Criterion) {
@@ -59,8 +61,7 @@ fn collision(c: &mut Criterion) {
         eprintln!("skipped: {} not found", mesh_path.display());
         return;
     };
-    let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
+    let (hand, shapes) = dlr_hand();
     let object = ObjectCollider::new(&mesh).unwrap();
     let mut kinematics = Kinematics::new(&hand.model);
     let centre = mesh.bounds().centre();

@@ -4,6 +4,7 @@
 //! which start with the stage). `cargo test --release --benches` runs each once, as a test.
 
 mod align;
+mod fixtures;
 mod geometry;
 mod hand;
 mod quality;

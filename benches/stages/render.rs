@@ -5,15 +5,16 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group};
-use warpgrasp::hand::{ClosingConfig, HandShapes, ObjectCollider, load_hand_description};
+
+use crate::fixtures::dlr_hand;
+use warpgrasp::hand::{ClosingConfig, ObjectCollider};
 use warpgrasp::io::load_mesh;
 use warpgrasp::render::{Marker, glb, grasp_scene};
 use warpgrasp::replan::load_source_grasp;
 
 fn render(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
+    let (hand, shapes) = dlr_hand();
     let mesh = load_mesh(root.join("datasets/default/drill_00.ply"), &Default::default()).unwrap();
     let collider = ObjectCollider::new(&mesh).unwrap();
     let grasp = load_source_grasp(root.join("datasets/grasps/drill_00_trigger.toml")).unwrap();

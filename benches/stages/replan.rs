@@ -6,15 +6,16 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group};
-use warpgrasp::hand::{HandShapes, ObjectCollider, load_hand_description};
+
+use crate::fixtures::dlr_hand;
+use warpgrasp::hand::ObjectCollider;
 use warpgrasp::io::load_mesh;
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::{ReachTarget, ReplanConfig, Scene, Status, load_source_grasp, replan};
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let hand = load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
+    let (hand, shapes) = dlr_hand();
     let mesh = load_mesh(root.join("datasets/demo/bottle.obj"), &Default::default()).unwrap();
     let object = ObjectCollider::new(&mesh).unwrap();
     let grasp = load_source_grasp(root.join("datasets/demo/bottle_grasp.toml")).unwrap();

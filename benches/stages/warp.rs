@@ -5,16 +5,12 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group};
+
+use crate::fixtures::cloud;
 use nalgebra::Isometry3;
-use warpgrasp::geometry::{Mesh, SampleSize, SamplingConfig, SurfletCloud, sample_surface};
+use warpgrasp::geometry::{SampleSize, SamplingConfig, sample_surface};
 use warpgrasp::io::{LoadOptions, load_mesh};
 use warpgrasp::warp::{SourceContact, WarpConfig, WarpSearch, warp_contacts};
-
-fn cloud(mesh: &Mesh, seed: u64) -> SurfletCloud {
-    SurfletCloud::new(
-        sample_surface(mesh, &SamplingConfig { seed, ..Default::default() }).unwrap().surflets,
-    )
-}
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
