@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use serde::Serialize;
-use warpgrasp::eval::{JudgeConfig, evaluate, success, write_report};
+use warpgrasp::eval::{JudgeConfig, evaluate, generated, success, write_report};
 use warpgrasp::output::read_rows;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
@@ -48,6 +48,9 @@ struct Report {
     transfers: usize,
     warped_functional: usize,
     naive_functional: usize,
+    /// Transfers in which some valid candidate is functional, with warps and naive.
+    warped_generated: usize,
+    naive_generated: usize,
     files: Vec<PathBuf>,
 }
 
@@ -93,11 +96,14 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         files.extend(sheets);
     }
     let (warped, naive, transfers) = success(&evaluation, &[]);
+    let (warped_generated, naive_generated) = generated(&evaluation, &[]);
     let report = Report {
         report: args.out.join("report.md"),
         transfers,
         warped_functional: warped,
         naive_functional: naive,
+        warped_generated,
+        naive_generated,
         files,
     };
     if output.json {

@@ -18,6 +18,8 @@ pub use judge::{
 };
 pub use map::{canonical_contacts, canonical_source_contacts};
 pub use recipe::{Recipe, RecipeContact, load_recipe};
-pub use report::{Evaluation, Outcome, Transfer, evaluate};
-pub use tables::{Table, sensitivity, stages, table_one, table_three, table_two, transfers};
-pub use write::{SENSITIVITY_RADII, success, write_report};
+pub use report::{Candidates, Evaluation, Outcome, Transfer, evaluate};
+pub use tables::{
+    Table, selection, sensitivity, stages, table_one, table_three, table_two, transfers,
+};
+pub use write::{SENSITIVITY_RADII, generated, success, write_report};

@@ -29,6 +29,9 @@ pub struct Outcome {
     pub failure: Option<String>,
     /// Whether the selected grasp held in the physics validation (null where not simulated).
     pub sim_pass: Option<bool>,
+    /// The valid candidates of the transfer by this method, and how many of them the judge
+    /// finds functional: what any selection rule could have chosen from.
+    pub candidates: Candidates,
     /// Stored judge inputs of the selected grasp: errors, weights and key check.
     #[serde(skip)]
     judged: Option<(Vec<Option<f64>>, Vec<f64>, bool)>,
@@ -42,6 +45,20 @@ impl Outcome {
                 *keys && matched_share(weights, errors, radius) >= min_share
             })
     }
+}
+
+/// The valid (collision-free, FC) candidates of one transfer by one method, and the functional
+/// ones among them (judged at the report's radius; none where there is no ground truth).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Candidates {
+    /// Valid candidates, over every variant and stage.
+    pub valid: usize,
+    /// Of those, the ones the judge finds functional.
+    pub functional: usize,
+    /// Where the best of those ranks among the valid candidates under the selection's score
+    /// (f_g; naive: the joint distance), ties in row order as the selection breaks them: 1
+    /// when the selected grasp is functional. `None` when none is functional.
+    pub functional_rank: Option<usize>,
 }
 
 /// One source grasp onto one target, by both methods.
@@ -137,7 +154,31 @@ pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
     Evaluation { judge: *judge, transfers, rows: rows.len() }
 }
 
+/// The judge's verdict on a stored row at `judge`'s thresholds, from its stored errors; `None`
+/// where the row was not judged (no ground truth, or no contacts to judge).
+fn judged_functional(row: &StoredRow, judge: &JudgeConfig) -> Option<bool> {
+    row.functional?;
+    let keys = row.keys_ok.unwrap_or(false);
+    Some(
+        keys && matched_share(&row.judge_weights, &row.judge_errors, judge.radius)
+            >= judge.min_share,
+    )
+}
+
 fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
+    let valid: Vec<&StoredRow> = rows.iter().copied().filter(|r| r.status == "ok").collect();
+    // The valid candidates in the selection's order: lowest score first, ties to the earlier.
+    let mut ranked: Vec<(usize, &StoredRow)> = valid.iter().copied().enumerate().collect();
+    ranked.sort_by(|(i, a), (j, b)| {
+        let score = |r: &StoredRow| r.f_g.unwrap_or(f64::INFINITY);
+        score(a).total_cmp(&score(b)).then(i.cmp(j))
+    });
+    let is_functional = |r: &StoredRow| judged_functional(r, judge) == Some(true);
+    let candidates = Candidates {
+        valid: valid.len(),
+        functional: valid.iter().filter(|r| is_functional(r)).count(),
+        functional_rank: ranked.iter().position(|(_, r)| is_functional(r)).map(|k| k + 1),
+    };
     let Some(selected) = rows.iter().find(|r| r.selected && r.status == "ok") else {
         let failure = match rows.iter().find(|r| r.status == "failed") {
             Some(r) => format!("failed: {}", r.message.clone().unwrap_or_default()),
@@ -159,6 +200,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
             share: None,
             failure: Some(failure),
             sim_pass: None,
+            candidates,
             judged: None,
         };
     };
@@ -168,15 +210,28 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         .is_some()
         .then(|| (selected.judge_errors.clone(), selected.judge_weights.clone(), keys));
     let share = judged.as_ref().map(|(e, w, _)| matched_share(w, e, judge.radius));
-    let functional = share.is_some_and(|s| keys && s >= judge.min_share);
+    let functional = judged_functional(selected, judge) == Some(true);
+    // Whether a better selection could have saved the transfer: the functional candidates
+    // there were to choose from.
+    let choice = match candidates.functional {
+        0 => format!("none of the {} valid candidates is", candidates.valid),
+        1 => format!("1 of the {} valid candidates is", candidates.valid),
+        k => format!("{k} of the {} valid candidates are", candidates.valid),
+    };
+    let choice = match candidates.functional_rank {
+        Some(rank) => {
+            format!("{choice} functional, the best of them ranked {rank} by the selection")
+        }
+        None => format!("{choice} functional"),
+    };
     let failure = match (share, functional) {
         (None, _) => Some("not judged: no ground truth".to_string()),
         (Some(_), true) => None,
         (Some(s), false) if !keys => {
-            Some(format!("not functional: a key contact is off its part (share {s:.2})"))
+            Some(format!("not functional: a key contact is off its part (share {s:.2}); {choice}"))
         }
         (Some(s), false) => Some(format!(
-            "not functional: {:.0} % of the source contact weight within {:.0} mm",
+            "not functional: {:.0} % of the source contact weight within {:.0} mm; {choice}",
             100.0 * s,
             1e3 * judge.radius
         )),
@@ -192,6 +247,119 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         share,
         failure,
         sim_pass: selected.sim_pass,
+        candidates,
         judged,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::tables::selection;
+
+    /// A stored row of the drill transfer `drill_00/trigger` onto `drill_03` scored `f_g`, with
+    /// two source contacts of weights 3 and 1 at the canonical distances `errors` (m).
+    fn row(
+        method: &str,
+        status: &str,
+        (selected, f_g): (bool, f64),
+        errors: [f64; 2],
+        keys_ok: bool,
+    ) -> StoredRow {
+        StoredRow {
+            category: "drill".into(),
+            source_object: "drill_00".into(),
+            source_grasp: "trigger".into(),
+            target_object: "drill_03".into(),
+            method: method.into(),
+            variant: 0,
+            stage: "sampling".into(),
+            sample: 0,
+            status: status.into(),
+            message: None,
+            selected,
+            epsilon: Some(0.01),
+            f_g: Some(f_g),
+            source_epsilon: Some(0.02),
+            functional: Some(false),
+            keys_ok: Some(keys_ok),
+            judge_errors: errors.iter().map(|&e| Some(e)).collect(),
+            judge_weights: vec![3.0, 1.0],
+            align_error: None,
+            warp_error: None,
+            time_us: 1,
+            sim_pass: None,
+            hand_pose: [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            joints: Vec::new(),
+            contact_links: Vec::new(),
+            contact_points: Vec::new(),
+            contact_normals: Vec::new(),
+            warped_links: Vec::new(),
+            warped_points: Vec::new(),
+            warped_normals: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_functional_candidates_a_selection_could_have_chosen_are_counted_among_valid_ones() {
+        let (near, far) = (0.005, 0.030);
+        let rows = vec![
+            // Selected (the lowest f_g), valid, the heavy contact 30 mm off: share 1/4, not
+            // functional.
+            row("warped", "ok", (true, 0.1), [far, near], true),
+            // Valid and functional: the heavy contact matched (share 3/4), keys on their parts;
+            // third by f_g.
+            row("warped", "ok", (false, 0.3), [near, far], true),
+            // Valid, both contacts matched, but a key contact off its part; second by f_g.
+            row("warped", "ok", (false, 0.2), [near, near], false),
+            // Would be functional, and scores best, but is not FC: not a candidate a selection
+            // could choose.
+            row("warped", "not_fc", (false, 0.0), [near, near], true),
+            // The naive method: the selected grasp is the only valid one, and functional.
+            row("naive", "ok", (true, 0.5), [near, near], true),
+            row("naive", "collision_unresolved", (false, 0.1), [near, near], true),
+        ];
+        let judge = JudgeConfig::default();
+        let evaluation = evaluate(&rows, &judge);
+        let [transfer] = &evaluation.transfers[..] else { panic!("one transfer") };
+        let warped = transfer.warped.as_ref().unwrap();
+        assert_eq!(
+            warped.candidates,
+            Candidates { valid: 3, functional: 1, functional_rank: Some(3) }
+        );
+        assert!(!warped.functional);
+        let failure = warped.failure.as_deref().unwrap();
+        assert!(failure.contains("25 % of the source contact weight within 15 mm"), "{failure}");
+        assert!(
+            failure.ends_with("1 of the 3 valid candidates is functional, the best of them ranked 3 by the selection"),
+            "{failure}"
+        );
+        let naive = transfer.naive.as_ref().unwrap();
+        assert_eq!(
+            naive.candidates,
+            Candidates { valid: 1, functional: 1, functional_rank: Some(1) }
+        );
+        assert!(naive.functional && naive.failure.is_none());
+
+        // At a 4 mm radius nothing matches: no functional candidate left to choose.
+        let strict = evaluate(&rows, &JudgeConfig { radius: 0.004, ..judge });
+        let warped = strict.transfers[0].warped.as_ref().unwrap();
+        assert_eq!(
+            warped.candidates,
+            Candidates { valid: 3, functional: 0, functional_rank: None }
+        );
+        assert!(
+            warped
+                .failure
+                .as_deref()
+                .unwrap()
+                .ends_with("none of the 3 valid candidates is functional")
+        );
+
+        // The table: warped generated one but selected none; naive both.
+        let table = selection(&evaluation);
+        assert_eq!(table.header, ["method", "drill", "total"]);
+        let cells: Vec<&str> = table.rows.iter().map(|r| r[2].as_str()).collect();
+        assert_eq!(cells, ["1/1", "0/1", "1/1", "1/1"]);
     }
 }

@@ -1,7 +1,7 @@
 //! The paper's tables from an [`Evaluation`], as plain rows of cells: each table is rendered to
 //! Markdown for `report.md` and to CSV beside it.
 
-use super::report::{Evaluation, Transfer};
+use super::report::{Evaluation, Outcome, Transfer};
 
 /// A table: a title, a header row and body rows, all text.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +29,31 @@ fn columns(evaluation: &Evaluation) -> Vec<(String, Option<String>)> {
 
 fn header(first: &str, evaluation: &Evaluation) -> Vec<String> {
     std::iter::once(first.to_string()).chain(columns(evaluation).into_iter().map(|c| c.0)).collect()
+}
+
+/// Picks one method's outcome of a transfer.
+type Pick = fn(&Transfer) -> Option<&Outcome>;
+/// A test on an outcome.
+type Test = fn(&Outcome) -> bool;
+
+fn warped(transfer: &Transfer) -> Option<&Outcome> {
+    transfer.warped.as_ref()
+}
+
+fn naive(transfer: &Transfer) -> Option<&Outcome> {
+    transfer.naive.as_ref()
+}
+
+/// A row of counts: `label`, then per category and in total the transfers whose `method`
+/// outcome passes `test`, over all of them.
+fn count_row(evaluation: &Evaluation, label: &str, method: Pick, test: Test) -> Vec<String> {
+    let mut row = vec![label.to_string()];
+    for (_, category) in columns(evaluation) {
+        let transfers: Vec<&Transfer> = evaluation.of(category.as_deref()).collect();
+        let k = transfers.iter().filter_map(|t| method(t)).filter(|o| test(o)).count();
+        row.push(fraction(k, transfers.len()));
+    }
+    row
 }
 
 /// Table I: functional transfers (warped) per category and the stage that produced them.
@@ -65,7 +90,7 @@ pub fn table_one(evaluation: &Evaluation) -> Table {
 /// Table II: mean ratio of epsilon of the functional transferred grasps to their source's.
 pub fn table_two(evaluation: &Evaluation) -> Table {
     let columns = columns(evaluation);
-    let row = |label: &str, method: fn(&Transfer) -> Option<&super::report::Outcome>| {
+    let row = |label: &str, method: Pick| {
         let mut row = vec![label.to_string()];
         for (_, category) in &columns {
             let ratios: Vec<f64> = evaluation
@@ -88,26 +113,14 @@ pub fn table_two(evaluation: &Evaluation) -> Table {
                 their source grasp's"
             .into(),
         header: header("method", evaluation),
-        rows: vec![row("with warps", |t| t.warped.as_ref()), row("naive", |t| t.naive.as_ref())],
+        rows: vec![row("with warps", warped), row("naive", naive)],
     }
 }
 
 /// Table III: success (valid and functional) with warps and with the naive method, and the
 /// stable (valid) counts beside them.
 pub fn table_three(evaluation: &Evaluation) -> Table {
-    let columns = columns(evaluation);
-    type Pick = fn(&Transfer) -> Option<&super::report::Outcome>;
-    type Test = fn(&super::report::Outcome) -> bool;
-    let row = |label: &str, method: Pick, test: Test| {
-        let mut row = vec![label.to_string()];
-        for (_, category) in &columns {
-            let transfers: Vec<&Transfer> = evaluation.of(category.as_deref()).collect();
-            let k = transfers.iter().filter_map(|t| method(t)).filter(|o| test(o)).count();
-            row.push(fraction(k, transfers.len()));
-        }
-        row
-    };
-    let (warped, naive): (Pick, Pick) = (|t| t.warped.as_ref(), |t| t.naive.as_ref());
+    let row = |label, method, test| count_row(evaluation, label, method, test);
     Table {
         name: "table3",
         title: "Table III: stable and functional transfers with warps and with the naive method \
@@ -129,6 +142,29 @@ pub fn table_three(evaluation: &Evaluation) -> Table {
     }
 }
 
+/// Where functional transfers are lost: the transfers in which some valid candidate is
+/// functional (what a perfect selection rule would reach) beside those whose selected grasp is
+/// (f_g of eq. 9 with warps, the joint distance naive), per method.
+pub fn selection(evaluation: &Evaluation) -> Table {
+    let row = |label, method, test| count_row(evaluation, label, method, test);
+    let generated: Test = |o| o.candidates.functional > 0;
+    let selected: Test = |o| o.functional;
+    Table {
+        name: "selection",
+        title: "Functional grasps generated and selected: transfers with at least one valid \
+                (collision-free FC) candidate that the judge finds functional, the most any \
+                selection rule could reach, and those whose selected grasp is functional"
+            .into(),
+        header: header("method", evaluation),
+        rows: vec![
+            row("with warps, a functional candidate generated", warped, generated),
+            row("with warps, selected functional", warped, selected),
+            row("naive, a functional candidate generated", naive, generated),
+            row("naive, selected functional", naive, selected),
+        ],
+    }
+}
+
 /// Success rates with the judge's radius varied.
 pub fn sensitivity(evaluation: &Evaluation, radii: &[f64]) -> Table {
     let min_share = evaluation.judge.min_share;
@@ -136,7 +172,7 @@ pub fn sensitivity(evaluation: &Evaluation, radii: &[f64]) -> Table {
     let rows = radii
         .iter()
         .map(|&radius| {
-            let count = |pick: fn(&Transfer) -> Option<&super::report::Outcome>| {
+            let count = |pick: Pick| {
                 evaluation
                     .transfers
                     .iter()
@@ -145,8 +181,8 @@ pub fn sensitivity(evaluation: &Evaluation, radii: &[f64]) -> Table {
             };
             vec![
                 format!("{:.0}", radius * 1e3),
-                fraction(count(|t| t.warped.as_ref()), n),
-                fraction(count(|t| t.naive.as_ref()), n),
+                fraction(count(warped), n),
+                fraction(count(naive), n),
             ]
         })
         .collect();
@@ -241,13 +277,16 @@ pub fn transfers(evaluation: &Evaluation) -> Table {
                 o.stage.clone().unwrap_or_else(|| "-".into()),
                 o.share.map_or("-".into(), |s| format!("{s:.2}")),
                 o.epsilon_ratio.map_or("-".into(), |r| format!("{r:.2}")),
+                fraction(o.candidates.functional, o.candidates.valid),
+                o.candidates.functional_rank.map_or("-".into(), |r| r.to_string()),
                 o.failure.clone().unwrap_or_default(),
             ]);
         }
     }
     Table {
         name: "transfers",
-        title: "Every transfer: outcome, producing phase, judge share, epsilon ratio, failure"
+        title: "Every transfer: outcome, producing phase, judge share, epsilon ratio, functional \
+                of valid candidates and the best one's rank by the selection score, failure"
             .into(),
         header: [
             "category",
@@ -258,6 +297,8 @@ pub fn transfers(evaluation: &Evaluation) -> Table {
             "phase",
             "share",
             "eps ratio",
+            "functional candidates",
+            "functional rank",
             "failure",
         ]
         .map(String::from)

@@ -2,8 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::report::Evaluation;
-use super::tables::{Table, sensitivity, stages, table_one, table_three, table_two, transfers};
+use super::report::{Evaluation, Outcome, Transfer};
+use super::tables::{
+    Table, selection, sensitivity, stages, table_one, table_three, table_two, transfers,
+};
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
 
@@ -41,6 +43,7 @@ pub fn write_report(evaluation: &Evaluation, manifest: &Path, dir: &Path) -> Res
         table_one(evaluation),
         table_two(evaluation),
         table_three(evaluation),
+        selection(evaluation),
         sensitivity(evaluation, &SENSITIVITY_RADII),
         stages(evaluation),
         transfers(evaluation),
@@ -59,17 +62,33 @@ pub fn write_report(evaluation: &Evaluation, manifest: &Path, dir: &Path) -> Res
 
 /// Success counts (warped, naive, transfers) over the transfers of `categories` (all if empty).
 pub fn success(evaluation: &Evaluation, categories: &[&str]) -> (usize, usize, usize) {
-    let chosen: Vec<_> = evaluation
-        .transfers
-        .iter()
-        .filter(|t| categories.is_empty() || categories.contains(&t.category.as_str()))
-        .collect();
-    let count =
-        |pick: fn(&super::report::Transfer) -> bool| chosen.iter().filter(|t| pick(t)).count();
+    let count = |pick: fn(&Transfer) -> bool| count(evaluation, categories, pick);
     (
         count(|t| t.warped.as_ref().is_some_and(|o| o.functional)),
         count(|t| t.naive.as_ref().is_some_and(|o| o.functional)),
-        chosen.len(),
+        count(|_| true),
+    )
+}
+
+/// The transfers of `categories` (all if empty) for which `pick` holds.
+fn count(evaluation: &Evaluation, categories: &[&str], pick: fn(&Transfer) -> bool) -> usize {
+    evaluation
+        .transfers
+        .iter()
+        .filter(|t| categories.is_empty() || categories.contains(&t.category.as_str()))
+        .filter(|t| pick(t))
+        .count()
+}
+
+/// The transfers of `categories` (all if empty) in which some valid candidate is functional,
+/// with warps and naive: the most any selection rule could have reached.
+pub fn generated(evaluation: &Evaluation, categories: &[&str]) -> (usize, usize) {
+    fn some(outcome: &Option<Outcome>) -> bool {
+        outcome.as_ref().is_some_and(|o| o.candidates.functional > 0)
+    }
+    (
+        count(evaluation, categories, |t| some(&t.warped)),
+        count(evaluation, categories, |t| some(&t.naive)),
     )
 }
 
@@ -80,6 +99,7 @@ fn percent(k: usize, n: usize) -> String {
 fn markdown(evaluation: &Evaluation, manifest: &Path, tables: &[Table]) -> String {
     let (w, n, total) = success(evaluation, &[]);
     let (pw, pn, ptotal) = success(evaluation, &PAPER_CATEGORIES);
+    let (g, pg) = (generated(evaluation, &[]).0, generated(evaluation, &PAPER_CATEGORIES).0);
     let judge = &evaluation.judge;
     let mut out = format!(
         "# warpgrasp evaluation\n\n\
@@ -92,7 +112,10 @@ fn markdown(evaluation: &Evaluation, manifest: &Path, tables: &[Table]) -> Strin
          ## Summary\n\n\
          - All categories: **{w}/{total} ({}) with warps**, {n}/{total} ({}) naive.\n\
          - The paper's four categories: **{pw}/{ptotal} ({}) with warps**, {pn}/{ptotal} ({}) \
-           naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\n",
+           naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\
+         - With warps, some valid candidate is functional in {g}/{total} transfers ({pg}/{ptotal} \
+           on the paper's four categories): the selection by f_g (eq. 9) picks one in {w} \
+           ({pw}).\n\n",
         manifest.display(),
         evaluation.rows,
         total,

@@ -91,12 +91,26 @@ fn the_judge_accepts_a_grasp_itself_and_its_true_correspondent_and_rejects_moved
     assert!(!off.keys_ok && !off.functional, "{off:?}");
 }
 
+/// The cells of a CSV file, with RFC 4180 quotes (cells holding commas or quotes).
 fn read_csv(path: &Path) -> Vec<Vec<String>> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect()
+    let cells = |line: &str| {
+        let (mut cells, mut cell, mut quoted) = (Vec::new(), String::new(), false);
+        let mut chars = line.chars().peekable();
+        while let Some(c) = chars.next() {
+            match (c, quoted) {
+                ('"', true) if chars.peek() == Some(&'"') => {
+                    cell.push('"');
+                    chars.next();
+                }
+                ('"', _) => quoted = !quoted,
+                (',', false) => cells.push(std::mem::take(&mut cell)),
+                (c, _) => cell.push(c),
+            }
+        }
+        cells.push(cell);
+        cells
+    };
+    std::fs::read_to_string(path).unwrap().lines().map(cells).collect()
 }
 
 fn fraction(cell: &str) -> (usize, usize) {
@@ -154,7 +168,15 @@ meshes = ["{mug_target}"]
     assert_eq!(summary["transfers"], 2);
 
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for heading in ["Table I", "Table II", "Table III", "sensitivity", "Failures", "87.5 %"] {
+    for heading in [
+        "Table I",
+        "Table II",
+        "Table III",
+        "generated and selected",
+        "sensitivity",
+        "Failures",
+        "87.5 %",
+    ] {
         assert!(report.contains(heading), "report.md lacks {heading:?}");
     }
     // Table III: both methods judged on the same 2 transfers per total.
@@ -170,8 +192,37 @@ meshes = ["{mug_target}"]
     let phases: usize = table1[1..].iter().map(|r| fraction(&r[total]).0).sum();
     assert_eq!(phases, warped);
     assert!(table1[1..].iter().all(|r| fraction(&r[total]).1 == warped));
-    // transfers.csv: each transfer once per method.
+    // transfers.csv: each transfer once per method, every row as wide as the header; a
+    // successful transfer had a functional valid candidate to select, and there are no more of
+    // them than valid ones.
     let transfers = read_csv(&out.join("transfers.csv"));
     assert_eq!(transfers.len(), 1 + 4);
+    assert!(transfers.iter().all(|r| r.len() == transfers[0].len()), "{transfers:?}");
     assert_eq!(transfers.iter().filter(|r| r[3] == "naive").count(), 2);
+    let column = |name: &str| transfers[0].iter().position(|h| h == name).unwrap();
+    let (success, candidates) = (column("success"), column("functional candidates"));
+    for r in &transfers[1..] {
+        let (functional, valid) = fraction(&r[candidates]);
+        assert!(functional <= valid, "{r:?}");
+        assert!(r[success] == "no" || functional >= 1, "{r:?}");
+        // The selected grasp is functional exactly when the best-scored functional candidate
+        // ranks first: the evaluation orders candidates as the selection did.
+        let rank = &r[column("functional rank")];
+        assert_eq!(r[success] == "yes", rank == "1", "{r:?}");
+        assert_eq!(functional == 0, rank == "-", "{r:?}");
+    }
+    // The selection table: generated bounds selected in every cell, and the selected rows are
+    // Table III's successes.
+    let selection = read_csv(&out.join("selection.csv"));
+    assert_eq!(selection[0], table3[0]);
+    for (generated, selected) in [(1, 2), (3, 4)] {
+        for (g, s) in selection[generated][1..].iter().zip(&selection[selected][1..]) {
+            let ((g, n), (s, m)) = (fraction(g), fraction(s));
+            assert!(s <= g && n == m, "{:?}", selection);
+        }
+    }
+    assert_eq!(fraction(&selection[2][total]).0, warped);
+    assert_eq!(fraction(&selection[4][total]).0, naive);
+    assert_eq!(summary["warped_generated"], fraction(&selection[1][total]).0);
+    assert_eq!(summary["naive_generated"], fraction(&selection[3][total]).0);
 }
