@@ -13,6 +13,8 @@ use warpgrasp::pipeline::{
     generate, load_manifest,
 };
 
+use warpgrasp::replan::Selection;
+
 use super::Output;
 
 /// Arguments of `warpgrasp generate`.
@@ -47,6 +49,11 @@ pub(super) struct Overrides {
     /// (default: the manifest's `validate`, else selected).
     #[arg(long)]
     validate: Option<ValidateMode>,
+    /// Where f_g places the hand's side of each warped contact: reference (eq. 9, the link's
+    /// reference point) or contacts (its contact nearest the warped point) (default: the
+    /// manifest's `selection`, else reference).
+    #[arg(long)]
+    selection: Option<Selection>,
 }
 
 impl Overrides {
@@ -57,6 +64,9 @@ impl Overrides {
         }
         if let Some(mode) = self.validate {
             manifest.parameters.validate = mode;
+        }
+        if let Some(selection) = self.selection {
+            manifest.parameters.selection = selection;
         }
     }
 }

@@ -13,7 +13,7 @@ use warpgrasp::io::{LoadOptions, Units, load_mesh};
 use warpgrasp::output::{CandidateRow, RowIds, write_candidates};
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::{
-    Replan, ReplanConfig, Scene, Stage, Status, load_source_grasp, replan, replan_naive,
+    Replan, ReplanConfig, Scene, Selection, Stage, Status, load_source_grasp, replan, replan_naive,
     variant_targets,
 };
 use warpgrasp::warp::{WarpConfig, warp_contacts};
@@ -47,6 +47,10 @@ pub struct Args {
     /// Seed of sampling, alignment and replanning.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Where f_g places the hand's side of each warped contact: reference (eq. 9, the link's
+    /// reference point) or contacts (its contact nearest the warped point).
+    #[arg(long, default_value = "reference")]
+    selection: Selection,
     /// Length unit of the meshes.
     #[arg(long, default_value = "m")]
     units: Units,
@@ -69,8 +73,12 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         (load_mesh(&args.source, &options)?, load_mesh(&args.target, &options)?);
     let (source_object, target_object) =
         (ObjectCollider::new(&source_mesh)?, ObjectCollider::new(&target_mesh)?);
-    let config =
-        ReplanConfig { seed: args.seed, pose_samples: args.pose_samples, ..Default::default() };
+    let config = ReplanConfig {
+        seed: args.seed,
+        pose_samples: args.pose_samples,
+        selection: args.selection,
+        ..Default::default()
+    };
     let (source_q, contacts) = grasp.contacts(&hand, &shapes, &source_object, &config.closing)?;
     let cloud = |mesh, seed| -> anyhow::Result<SurfletCloud> {
         Ok(SurfletCloud::new(

@@ -114,7 +114,7 @@ fn markdown(evaluation: &Evaluation, manifest: &Path, tables: &[Table]) -> Strin
          - The paper's four categories: **{pw}/{ptotal} ({}) with warps**, {pn}/{ptotal} ({}) \
            naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\
          - With warps, some valid candidate is functional in {g}/{total} transfers ({pg}/{ptotal} \
-           on the paper's four categories): the selection by f_g (eq. 9) picks one in {w} \
+           on the paper's four categories): the selection (lowest f_g) picks one in {w} \
            ({pw}).\n\n",
         manifest.display(),
         evaluation.rows,

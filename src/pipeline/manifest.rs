@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::replan::Selection;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -68,6 +69,11 @@ pub struct Parameters {
     /// Also compute the wrench-hull volume of every force-closure candidate (the whole qhull
     /// hull: about doubles the run time). Default false (the volume column is null).
     pub volume: bool,
+    /// Where f_g (eq. 9) places the hand's side of each warped contact when the warped method
+    /// selects its grasp: `"reference"` (the link's reference point, eq. 9 as printed) or
+    /// `"contacts"` (the link's contact nearest the warped point, where it touches). Default
+    /// `"reference"`.
+    pub selection: Selection,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
     /// Default `"selected"`: the winner of each (grasp, target, method).
     pub validate: ValidateMode,
@@ -143,6 +149,7 @@ impl Default for Parameters {
             cone_edges: 8,
             naive: true,
             volume: false,
+            selection: Selection::Reference,
             validate: ValidateMode::Selected,
             early_stop: None,
             max_candidates: 100_000_000,

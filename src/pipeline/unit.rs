@@ -32,6 +32,7 @@ fn replan_config(manifest: &GenerateManifest, seed: u64, early: bool) -> ReplanC
                 QualityMeasures::Epsilon
             },
         },
+        selection: p.selection,
         stop_below_f_g: p.early_stop.filter(|_| early).map(|e| e.f_g),
         skip_above_f_c: p.early_stop.filter(|_| early).and_then(|e| e.f_c),
         seed,

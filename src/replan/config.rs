@@ -1,5 +1,6 @@
 //! Settings of the replanner, with the paper's values as defaults.
 
+use super::select::Selection;
 use crate::hand::{ClosingConfig, RemovalConfig};
 use crate::quality::{QualityConfig, QualityMeasures};
 
@@ -42,6 +43,9 @@ pub struct ReplanConfig {
     /// Seed of every candidate's random stream (each derived from the seed and the candidate's
     /// stage and index, so results do not depend on scheduling). Default 0.
     pub seed: u64,
+    /// Where f_g (eq. 9) places the hand's side of each target. Default
+    /// [`Selection::Reference`] (eq. 9 as printed).
+    pub selection: Selection,
     /// Early termination: stop once an FC candidate has f_g at most this. Default `None` (off).
     pub stop_below_f_g: Option<f64>,
     /// Early termination: skip sampling and realignment when the optimised f_c exceeds this.
@@ -68,6 +72,7 @@ impl Default for ReplanConfig {
                 ..QualityConfig::default()
             },
             seed: 0,
+            selection: Selection::Reference,
             stop_below_f_g: None,
             skip_above_f_c: None,
         }

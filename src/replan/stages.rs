@@ -208,9 +208,13 @@ fn run_stages(
             let quality = evaluator.evaluate(&contacts);
             kinematics.update(&hand.model, &removal.pose, &closing.q);
             candidate.f_g = match scoring {
-                Scoring::Functional(targets) => {
-                    functional_distance(hand, &kinematics, targets, &closing.contacts)
-                }
+                Scoring::Functional(targets) => functional_distance(
+                    hand,
+                    &kinematics,
+                    targets,
+                    &closing.contacts,
+                    config.selection,
+                ),
                 Scoring::Joints(source) => {
                     closing.q.iter().zip(*source).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
                 }

@@ -226,3 +226,31 @@ meshes = ["{mug_target}"]
     assert_eq!(summary["warped_generated"], fraction(&selection[1][total]).0);
     assert_eq!(summary["naive_generated"], fraction(&selection[3][total]).0);
 }
+
+#[test]
+fn the_development_manifest_has_the_evaluations_sources_and_parameters() {
+    // datasets/eval-dev.toml is datasets/eval.toml with other targets: everything from the hand
+    // on, less the [[target]] tables and comments, must be the same text.
+    let body = |name: &str| {
+        let text = std::fs::read_to_string(repo(name)).unwrap();
+        let mut lines = Vec::new();
+        let mut in_target = false;
+        for line in text.lines().skip_while(|l| !l.starts_with("hand = ")) {
+            if line.starts_with("[[") || line.starts_with('[') {
+                in_target = line == "[[target]]";
+            }
+            let line = line.split('#').next().unwrap().trim_end();
+            if !in_target && !line.is_empty() {
+                lines.push(line.to_string());
+            }
+        }
+        lines
+    };
+    let (eval, dev) = (body("datasets/eval.toml"), body("datasets/eval-dev.toml"));
+    assert!(eval.iter().filter(|l| *l == "[[source]]").count() >= 10, "{eval:?}");
+    assert_eq!(eval, dev);
+    // Every development target is a glob into datasets/dev/, never a default instance.
+    let dev_text = std::fs::read_to_string(repo("datasets/eval-dev.toml")).unwrap();
+    assert!(!dev_text.contains("meshes = "));
+    assert_eq!(dev_text.matches("glob = \"dev/dev_").count(), 7);
+}

@@ -153,7 +153,8 @@ fn a_grasp_transferred_onto_its_own_object_is_force_closure_and_near_the_source(
         &mut kinematics,
     );
     kinematics.update(&hand.model, &Isometry3::identity(), &q_source);
-    let source_f_g = functional_distance(&hand, &kinematics, &targets, &closing.contacts);
+    let source_f_g =
+        functional_distance(&hand, &kinematics, &targets, &closing.contacts, Selection::Reference);
     let feasibility = &result.candidates[0];
     assert_eq!(feasibility.stage, Stage::Feasibility);
     assert_eq!(feasibility.status, Status::Ok, "{feasibility:?}");
@@ -270,4 +271,45 @@ fn sampled_rotations_stay_within_the_angle_and_fill_it_uniformly() {
             cdf(t)
         );
     }
+}
+
+#[test]
+fn f_g_measures_the_reference_point_or_the_contact_as_the_selection_says() {
+    let hand = dlr();
+    let mut kinematics = Kinematics::new(&hand.model);
+    kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
+    let r = &hand.reference_points[0];
+    let at = kinematics.point(r.link, &r.point);
+    let up = nalgebra::UnitVector3::new_normalize(Vector3::z());
+    // The warped contact sits exactly at the reference point, weight 2.
+    let target = ReachTarget { point: at, normal: up, reference_point: 0, weight: 2.0 };
+    // The link touches 5 mm from it, where the surface normal is tilted by 0.2 rad.
+    let tilted =
+        nalgebra::UnitVector3::new_normalize(Vector3::new(0.2f64.sin(), 0.0, 0.2f64.cos()));
+    let touch = |offset: f64, link: usize| HandContact {
+        link,
+        point: at + Vector3::new(offset, 0.0, 0.0),
+        normal: tilted,
+        distance: 0.0,
+        reference_point: None,
+    };
+    let f_g = |contacts: &[HandContact], selection| {
+        functional_distance(&hand, &kinematics, &[target], contacts, selection)
+    };
+    // Eq. 2: d = e / 4 + theta / 100 + e theta, for a distance e (m) and an angle theta (rad).
+    let d = |e: f64, theta: f64| e / 4.0 + theta / 100.0 + e * theta;
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    // Eq. 9: the reference point (e = 0) with the contact's normal.
+    assert!(close(f_g(&[touch(0.005, r.link)], Selection::Reference), 2.0 * d(0.0, 0.2)));
+    // The contact itself, 5 mm away.
+    assert!(close(f_g(&[touch(0.005, r.link)], Selection::Contacts), 2.0 * d(0.005, 0.2)));
+    // Of two contacts of the link, the one nearest the warped point; another link's contact,
+    // nearer still, does not count.
+    let other = hand.reference_points.iter().find(|p| p.link != r.link).unwrap().link;
+    let contacts = [touch(0.009, r.link), touch(0.003, r.link), touch(0.001, other)];
+    assert!(close(f_g(&contacts, Selection::Contacts), 2.0 * d(0.003, 0.2)));
+    // A link that touches nothing is measured at its reference point either way.
+    let untouched = f_g(&[touch(0.001, other)], Selection::Reference);
+    assert_eq!(untouched, f_g(&[touch(0.001, other)], Selection::Contacts));
+    assert!(untouched > 0.0);
 }
