@@ -49,9 +49,9 @@ pub(super) struct Overrides {
     /// (default: the manifest's `validate`, else selected).
     #[arg(long)]
     validate: Option<ValidateMode>,
-    /// Where f_g places the hand's side of each warped contact: reference (eq. 9, the link's
-    /// reference point) or contacts (its contact nearest the warped point) (default: the
-    /// manifest's `selection`, else reference).
+    /// How the warped method scores candidates for the selection: reference (f_g, eq. 9) or
+    /// contacts (the warped contacts' distances to the links' contacts, capped at 20 mm)
+    /// (default: the manifest's `selection`, else reference).
     #[arg(long)]
     selection: Option<Selection>,
 }

@@ -47,8 +47,8 @@ pub struct Args {
     /// Seed of sampling, alignment and replanning.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Where f_g places the hand's side of each warped contact: reference (eq. 9, the link's
-    /// reference point) or contacts (its contact nearest the warped point).
+    /// How candidates are scored for the selection: reference (f_g, eq. 9) or contacts (the
+    /// warped contacts' distances to the links' contacts, capped at 20 mm).
     #[arg(long, default_value = "reference")]
     selection: Selection,
     /// Length unit of the meshes.

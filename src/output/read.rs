@@ -39,7 +39,8 @@ pub struct StoredRow {
     pub selected: bool,
     /// Epsilon quality.
     pub epsilon: Option<f64>,
-    /// f_g (eq. 9; naive: joint distance), null where nothing was scored.
+    /// The selection score: f_g (eq. 9), or with `selection = "contacts"` the capped contact
+    /// distances; naive: the joint distance. Null where nothing was scored.
     pub f_g: Option<f64>,
     /// The source grasp's epsilon.
     pub source_epsilon: Option<f64>,

@@ -69,10 +69,10 @@ pub struct Parameters {
     /// Also compute the wrench-hull volume of every force-closure candidate (the whole qhull
     /// hull: about doubles the run time). Default false (the volume column is null).
     pub volume: bool,
-    /// Where f_g (eq. 9) places the hand's side of each warped contact when the warped method
-    /// selects its grasp: `"reference"` (the link's reference point, eq. 9 as printed) or
-    /// `"contacts"` (the link's contact nearest the warped point, where it touches). Default
-    /// `"reference"`.
+    /// How the warped method scores candidates for the selection (the `f_g` column):
+    /// `"reference"` (f_g, eq. 9 as printed, at the links' reference points) or `"contacts"`
+    /// (each warped contact's distance to the same link's nearest contact, capped at 20 mm;
+    /// `replan::Selection`). Default `"reference"`.
     pub selection: Selection,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
     /// Default `"selected"`: the winner of each (grasp, target, method).

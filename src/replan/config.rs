@@ -43,8 +43,8 @@ pub struct ReplanConfig {
     /// Seed of every candidate's random stream (each derived from the seed and the candidate's
     /// stage and index, so results do not depend on scheduling). Default 0.
     pub seed: u64,
-    /// Where f_g (eq. 9) places the hand's side of each target. Default
-    /// [`Selection::Reference`] (eq. 9 as printed).
+    /// How the warped method scores candidates for the selection (the `f_g` column). Default
+    /// [`Selection::Reference`] (f_g, eq. 9 as printed).
     pub selection: Selection,
     /// Early termination: stop once an FC candidate has f_g at most this. Default `None` (off).
     pub stop_below_f_g: Option<f64>,

@@ -8,20 +8,27 @@ use super::target::ReachTarget;
 use crate::geometry::{Surflet, surflet_distance};
 use crate::hand::{Hand, HandContact, Kinematics};
 
-/// Where f_g (eq. 9) measures a hand link's side of each target.
+/// How candidates are scored against the warped contacts: the paper's f_g (eq. 9), or the
+/// distances from the warped contacts to the links' actual contacts, capped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Selection {
-    /// Eq. 9 as printed: the link's reference point r_i (the centre of the link), with the
-    /// normal at the link's contact nearest to it. The default.
+    /// Eq. 9 as printed: per target, the surflet distance from the warped contact to the
+    /// link's reference point r_i (the centre of the link), with the normal at the link's
+    /// contact nearest to it. The default.
     #[default]
     Reference,
-    /// The link's contact nearest to the warped point, with its normal, where the link touches
-    /// the object (the paper's text: f_g "compares the contact points for the candidate grasps
-    /// with the points coming from the warping process"); the reference point as in eq. 9 where
-    /// it does not.
+    /// Per target, the distance (m) from the warped contact to the nearest contact of the same
+    /// link, capped at [`CONTACT_RADIUS`] (also the cost of a link that touches nothing), times
+    /// kappa. A contact within the cap counts by how near it is; one beyond it, or a finger
+    /// that misses, costs the same whatever it does elsewhere, so one stray contact cannot
+    /// outweigh the others as it can in eq. 9's sum.
     Contacts,
 }
+
+/// The cap of [`Selection::Contacts`] (m): chosen on the development set
+/// (`scripts/selection-dev.sh`) among 10, 15 and 20 mm.
+pub const CONTACT_RADIUS: f64 = 0.02;
 
 impl std::str::FromStr for Selection {
     type Err = String;
@@ -34,12 +41,12 @@ impl std::str::FromStr for Selection {
     }
 }
 
-/// f_g (eq. 9) of a closed configuration (as of the last `kinematics.update`): for each target,
-/// kappa times the surflet distance (eq. 2) between the warped surflet `(p_i, n_p_i)` and a
-/// virtual surflet on the hand, placed as `selection` says: by default the reference point's
-/// position `r_i` and the outward normal `n_q_i` at the contact its link made. A link without a
-/// contact gets its reference point and the direction that point faces, reversed (the normal a
-/// surface touching it there would have).
+/// The score of a closed configuration (as of the last `kinematics.update`) that the selection
+/// minimises, as `selection` says. By default f_g (eq. 9): for each target, kappa times the
+/// surflet distance (eq. 2) between the warped surflet `(p_i, n_p_i)` and the virtual surflet
+/// `(r_i, n_q_i)`: the reference point's position and the outward normal at the contact its
+/// link made. A link without a contact gets the direction its reference point faces, reversed
+/// (the normal a surface touching it there would have).
 pub fn functional_distance(
     hand: &Hand,
     kinematics: &Kinematics,
@@ -51,30 +58,29 @@ pub fn functional_distance(
         .iter()
         .map(|t| {
             let r = &hand.reference_points[t.reference_point];
-            let reference = kinematics.point(r.link, &r.point);
             let nearest_to = |to: &Point3<f64>| {
                 contacts
                     .iter()
                     .filter(|c| c.link == r.link)
                     .min_by(|a, b| (a.point - to).norm().total_cmp(&(b.point - to).norm()))
             };
-            let (position, contact) = match selection {
-                Selection::Reference => (reference, nearest_to(&reference)),
-                Selection::Contacts => match nearest_to(&t.point) {
-                    Some(c) => (c.point, Some(c)),
-                    None => (reference, None),
-                },
+            let cost = match selection {
+                Selection::Reference => {
+                    let position = kinematics.point(r.link, &r.point);
+                    let normal = nearest_to(&position).map(|c| c.normal).unwrap_or_else(|| {
+                        UnitVector3::new_normalize(
+                            -(kinematics.link_pose(r.link).rotation * r.normal.into_inner()),
+                        )
+                    });
+                    surflet_distance(
+                        &Surflet::new(t.point, t.normal),
+                        &Surflet::new(position, normal),
+                    )
+                }
+                Selection::Contacts => nearest_to(&t.point)
+                    .map_or(CONTACT_RADIUS, |c| (c.point - t.point).norm().min(CONTACT_RADIUS)),
             };
-            let normal = contact.map(|c| c.normal).unwrap_or_else(|| {
-                UnitVector3::new_normalize(
-                    -(kinematics.link_pose(r.link).rotation * r.normal.into_inner()),
-                )
-            });
-            t.weight
-                * surflet_distance(
-                    &Surflet::new(t.point, t.normal),
-                    &Surflet::new(position, normal),
-                )
+            t.weight * cost
         })
         .sum()
 }

@@ -274,7 +274,7 @@ fn sampled_rotations_stay_within_the_angle_and_fill_it_uniformly() {
 }
 
 #[test]
-fn f_g_measures_the_reference_point_or_the_contact_as_the_selection_says() {
+fn f_g_measures_the_reference_point_or_the_capped_contact_distance_as_the_selection_says() {
     let hand = dlr();
     let mut kinematics = Kinematics::new(&hand.model);
     kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
@@ -293,23 +293,24 @@ fn f_g_measures_the_reference_point_or_the_contact_as_the_selection_says() {
         distance: 0.0,
         reference_point: None,
     };
-    let f_g = |contacts: &[HandContact], selection| {
+    let score = |contacts: &[HandContact], selection| {
         functional_distance(&hand, &kinematics, &[target], contacts, selection)
     };
     // Eq. 2: d = e / 4 + theta / 100 + e theta, for a distance e (m) and an angle theta (rad).
     let d = |e: f64, theta: f64| e / 4.0 + theta / 100.0 + e * theta;
     let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
     // Eq. 9: the reference point (e = 0) with the contact's normal.
-    assert!(close(f_g(&[touch(0.005, r.link)], Selection::Reference), 2.0 * d(0.0, 0.2)));
-    // The contact itself, 5 mm away.
-    assert!(close(f_g(&[touch(0.005, r.link)], Selection::Contacts), 2.0 * d(0.005, 0.2)));
+    assert!(close(score(&[touch(0.005, r.link)], Selection::Reference), 2.0 * d(0.0, 0.2)));
+    // Contacts: kappa times the distance to the contact, 5 mm.
+    assert!(close(score(&[touch(0.005, r.link)], Selection::Contacts), 2.0 * 0.005));
     // Of two contacts of the link, the one nearest the warped point; another link's contact,
     // nearer still, does not count.
     let other = hand.reference_points.iter().find(|p| p.link != r.link).unwrap().link;
     let contacts = [touch(0.009, r.link), touch(0.003, r.link), touch(0.001, other)];
-    assert!(close(f_g(&contacts, Selection::Contacts), 2.0 * d(0.003, 0.2)));
-    // A link that touches nothing is measured at its reference point either way.
-    let untouched = f_g(&[touch(0.001, other)], Selection::Reference);
-    assert_eq!(untouched, f_g(&[touch(0.001, other)], Selection::Contacts));
-    assert!(untouched > 0.0);
+    assert!(close(score(&contacts, Selection::Contacts), 2.0 * 0.003));
+    // Beyond the cap, and for a link that touches nothing, the cap.
+    assert!(close(score(&[touch(0.05, r.link)], Selection::Contacts), 2.0 * CONTACT_RADIUS));
+    assert!(close(score(&[touch(0.001, other)], Selection::Contacts), 2.0 * CONTACT_RADIUS));
+    // Eq. 9 for a link that touches nothing: its reference point, facing away.
+    assert!(score(&[touch(0.001, other)], Selection::Reference) > 0.0);
 }
