@@ -144,7 +144,7 @@ pub fn table_three(evaluation: &Evaluation) -> Table {
 
 /// Where functional transfers are lost: the transfers in which some valid candidate is
 /// functional (what a perfect selection rule would reach) beside those whose selected grasp is
-/// (f_g of eq. 9 with warps, the joint distance naive), per method.
+/// (the lowest selection score: f_g with warps, the joint distance naive), per method.
 pub fn selection(evaluation: &Evaluation) -> Table {
     let row = |label, method, test| count_row(evaluation, label, method, test);
     let generated: Test = |o| o.candidates.functional > 0;

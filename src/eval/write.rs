@@ -62,11 +62,10 @@ pub fn write_report(evaluation: &Evaluation, manifest: &Path, dir: &Path) -> Res
 
 /// Success counts (warped, naive, transfers) over the transfers of `categories` (all if empty).
 pub fn success(evaluation: &Evaluation, categories: &[&str]) -> (usize, usize, usize) {
-    let count = |pick: fn(&Transfer) -> bool| count(evaluation, categories, pick);
     (
-        count(|t| t.warped.as_ref().is_some_and(|o| o.functional)),
-        count(|t| t.naive.as_ref().is_some_and(|o| o.functional)),
-        count(|_| true),
+        count(evaluation, categories, |t| t.warped.as_ref().is_some_and(|o| o.functional)),
+        count(evaluation, categories, |t| t.naive.as_ref().is_some_and(|o| o.functional)),
+        count(evaluation, categories, |_| true),
     )
 }
 

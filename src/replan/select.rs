@@ -1,7 +1,7 @@
 //! The functional criterion f_g (eq. 9) and the choice of the best candidate.
 
 use nalgebra::{Point3, UnitVector3};
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use super::candidate::{Candidate, Status};
 use super::target::ReachTarget;
@@ -10,7 +10,7 @@ use crate::hand::{Hand, HandContact, Kinematics};
 
 /// How candidates are scored against the warped contacts: the paper's f_g (eq. 9), or the
 /// distances from the warped contacts to the links' actual contacts, capped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Selection {
     /// Eq. 9 as printed: per target, the surflet distance from the warped contact to the
