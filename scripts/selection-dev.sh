@@ -4,7 +4,8 @@
 # sees, evaluated once per selection rule of f_g (`--selection reference`, the paper's eq. 9,
 # and `--selection contacts`). A rule is chosen here, then evaluated once on the default set.
 # Writes datasets/dev/ (git-ignored) and target/selection-dev/RULE/ (report.md and CSVs);
-# about 7 minutes per rule on 2 cores. Extra arguments go to `warpgrasp eval`.
+# about 7 minutes per rule on 2 cores. Extra arguments go to `warpgrasp eval` (e.g. `--pregrasp
+# open` for the other pre-grasp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh

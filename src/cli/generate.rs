@@ -13,7 +13,7 @@ use warpgrasp::pipeline::{
     generate, load_manifest,
 };
 
-use warpgrasp::replan::Selection;
+use warpgrasp::replan::{Pregrasp, Selection};
 
 use super::Output;
 
@@ -51,9 +51,13 @@ pub(super) struct Overrides {
     validate: Option<ValidateMode>,
     /// How the warped method scores candidates for the selection: reference (f_g, eq. 9) or
     /// contacts (the warped contacts' distances to the links' contacts, capped at 20 mm)
-    /// (default: the manifest's `selection`, else reference).
+    /// (default: the manifest's `selection`, else contacts).
     #[arg(long)]
     selection: Option<Selection>,
+    /// How the warped method's fingers get from the open hand to closing: preshaped, open or
+    /// optimised (default: the manifest's `pregrasp`, else preshaped).
+    #[arg(long)]
+    pregrasp: Option<Pregrasp>,
 }
 
 impl Overrides {
@@ -67,6 +71,9 @@ impl Overrides {
         }
         if let Some(selection) = self.selection {
             manifest.parameters.selection = selection;
+        }
+        if let Some(pregrasp) = self.pregrasp {
+            manifest.parameters.pregrasp = pregrasp;
         }
     }
 }

@@ -13,8 +13,8 @@ use warpgrasp::io::{LoadOptions, Units, load_mesh};
 use warpgrasp::output::{CandidateRow, RowIds, write_candidates};
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::{
-    Replan, ReplanConfig, Scene, Selection, Stage, Status, load_source_grasp, replan, replan_naive,
-    variant_targets,
+    Pregrasp, Replan, ReplanConfig, Scene, Selection, Stage, Status, load_source_grasp, replan,
+    replan_naive, variant_targets,
 };
 use warpgrasp::warp::{WarpConfig, warp_contacts};
 
@@ -49,8 +49,12 @@ pub struct Args {
     seed: u64,
     /// How candidates are scored for the selection: reference (f_g, eq. 9) or contacts (the
     /// warped contacts' distances to the links' contacts, capped at 20 mm).
-    #[arg(long, default_value = "reference")]
+    #[arg(long, default_value = "contacts")]
     selection: Selection,
+    /// How the fingers get from the open hand to closing: preshaped (towards the optimised
+    /// joints until they touch), open or optimised.
+    #[arg(long, default_value = "preshaped")]
+    pregrasp: Pregrasp,
     /// Length unit of the meshes.
     #[arg(long, default_value = "m")]
     units: Units,
@@ -77,6 +81,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         seed: args.seed,
         pose_samples: args.pose_samples,
         selection: args.selection,
+        pregrasp: args.pregrasp,
         ..Default::default()
     };
     let (source_q, contacts) = grasp.contacts(&hand, &shapes, &source_object, &config.closing)?;

@@ -24,8 +24,8 @@ use crate::geometry::Mesh;
 use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider};
 use crate::quality::WrenchFrame;
 use crate::replan::{
-    Candidate, ReachTarget, ReplanConfig, Scene, SourceGrasp, Status, optimise_reach, replan,
-    sample_rotation_within,
+    Candidate, Pregrasp, ReachTarget, ReplanConfig, Scene, Selection, SourceGrasp, Status,
+    optimise_reach, replan, sample_rotation_within,
 };
 
 /// Settings of [`author_grasp`].
@@ -36,9 +36,9 @@ pub struct AuthorConfig {
     /// Of them, the lowest-f_c ones replanned in full. Default 6.
     pub replans: usize,
     /// The replanner's settings (its seed also seeds the starts). Default: the replanner's
-    /// defaults, with the open pre-grasp that transfers use too
-    /// ([`Pregrasp::Open`](crate::replan::Pregrasp::Open), the paper's), so closing the open
-    /// hand at the grasp's pose reproduces it. Grasps authored from the optimised finger
+    /// defaults, but with the open pre-grasp ([`Pregrasp::Open`]), so closing the open hand at
+    /// the grasp's pose reproduces it, and eq. 9 ([`Selection::Reference`]), with which the
+    /// committed source grasps were authored. Grasps authored from the optimised finger
     /// placement transfer much worse: in one trial (with a larger search as well) the default
     /// evaluation's successes fell from 23 to 9 of 32 warped and from 14 to 3 naive.
     pub replan: ReplanConfig,
@@ -51,7 +51,11 @@ impl Default for AuthorConfig {
         Self {
             starts: 256,
             replans: 6,
-            replan: ReplanConfig::default(),
+            replan: ReplanConfig {
+                pregrasp: Pregrasp::Open,
+                selection: Selection::Reference,
+                ..ReplanConfig::default()
+            },
             judge: JudgeConfig::default(),
         }
     }

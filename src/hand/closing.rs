@@ -60,10 +60,10 @@ pub struct Closing {
 /// direction times a mimic multiplier), and a bound on the distance of any point of the link from
 /// the joint's axis, valid in every configuration.
 #[derive(Debug, Clone, Copy)]
-struct Drive {
-    dof: usize,
-    rate: f64,
-    lever: f64,
+pub(super) struct Drive {
+    pub(super) dof: usize,
+    pub(super) rate: f64,
+    pub(super) lever: f64,
 }
 
 /// Closes every finger of `hand` from `q` at hand pose `pose` (hand frame to object frame) and
@@ -211,8 +211,9 @@ fn drives_link(drives: &[(usize, Vec<Drive>)], link: usize, dof: usize) -> bool 
     drives.iter().any(|(l, ds)| *l == link && ds.iter().any(|d| d.dof == dof))
 }
 
-/// For every link with shapes that one of the finger's closing DOFs moves: how each moves it.
-fn finger_drives(
+/// For every link with shapes that one of `closing`'s DOFs moves: how each moves it, at the
+/// rate (per unit of time or path) paired with the DOF.
+pub(super) fn finger_drives(
     hand: &Hand,
     shapes: &HandShapes,
     closing: &[(usize, f64)],

@@ -1,5 +1,6 @@
 //! Hand models from URDF: the kinematic tree, forward kinematics and analytic Jacobians,
-//! collision with the object and within the hand, finger closing and collision removal.
+//! collision with the object and within the hand, finger closing, preshaping and collision
+//! removal.
 //!
 //! A hand pose `T` maps the hand frame (the URDF root link) to the object frame. Joint values
 //! `q` are the actuated joints only, in URDF order; `<mimic>` joints follow their leader.
@@ -35,6 +36,7 @@ mod collision;
 mod description;
 mod kinematics;
 mod model;
+mod preshape;
 mod removal;
 
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
@@ -46,4 +48,5 @@ pub use collision::{
 pub use description::{Finger, Hand, ReferencePoint, load_hand_description};
 pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};
 pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKind, load_hand};
+pub use preshape::preshape_fingers;
 pub use removal::{Push, Removal, RemovalConfig, remove_collisions};

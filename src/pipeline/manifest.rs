@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::replan::Selection;
+use crate::replan::{Pregrasp, Selection};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -72,8 +72,14 @@ pub struct Parameters {
     /// How the warped method scores candidates for the selection (the `f_g` column):
     /// `"reference"` (f_g, eq. 9 as printed, at the links' reference points) or `"contacts"`
     /// (each warped contact's distance to the same link's nearest contact, capped at 20 mm;
-    /// `replan::Selection`). Default `"reference"`.
+    /// `replan::Selection`). Default `"contacts"`.
     pub selection: Selection,
+    /// How the warped method's fingers get from the open hand to closing: `"preshaped"` (the
+    /// open hand approaches, the fingers move towards the optimised joints until they touch,
+    /// then close), `"open"` (they close from the open hand) or `"optimised"` (the hand is
+    /// freed of collision with the optimised joints and closes from there);
+    /// `replan::Pregrasp`. Default `"preshaped"`.
+    pub pregrasp: Pregrasp,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
     /// Default `"selected"`: the winner of each (grasp, target, method).
     pub validate: ValidateMode,
@@ -121,8 +127,9 @@ impl std::str::FromStr for ValidateMode {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EarlyStop {
-    /// Stop a variant at a valid candidate with f_g at most this. Default 0.1 (the median f_g
-    /// of the selected functional grasps of the default evaluation is 0.08).
+    /// Stop a variant at a valid candidate with a selection score (the `f_g` column) at most
+    /// this. Default 0.06: the median score of the selected functional grasps of the default
+    /// evaluation with the default `selection` (0.059; with eq. 9 it is about 0.08).
     pub f_g: f64,
     /// Skip pose sampling and realignment of a variant whose optimised f_c exceeds this.
     /// Default: none (on the default evaluation f_c does not separate functional from failed
@@ -135,7 +142,7 @@ pub struct EarlyStop {
 
 impl Default for EarlyStop {
     fn default() -> Self {
-        Self { f_g: 0.1, f_c: None, after: 1 }
+        Self { f_g: 0.06, f_c: None, after: 1 }
     }
 }
 
@@ -149,7 +156,8 @@ impl Default for Parameters {
             cone_edges: 8,
             naive: true,
             volume: false,
-            selection: Selection::Reference,
+            selection: Selection::Contacts,
+            pregrasp: Pregrasp::Preshaped,
             validate: ValidateMode::Selected,
             early_stop: None,
             max_candidates: 100_000_000,

@@ -33,6 +33,7 @@ fn replan_config(manifest: &GenerateManifest, seed: u64, early: bool) -> ReplanC
             },
         },
         selection: p.selection,
+        pregrasp: p.pregrasp,
         stop_below_f_g: p.early_stop.filter(|_| early).map(|e| e.f_g),
         skip_above_f_c: p.early_stop.filter(|_| early).and_then(|e| e.f_c),
         seed,

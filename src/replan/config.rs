@@ -1,4 +1,6 @@
-//! Settings of the replanner, with the paper's values as defaults.
+//! Settings of the replanner, with the paper's values as defaults where it gives them.
+
+use serde::Deserialize;
 
 use super::select::Selection;
 use crate::hand::{ClosingConfig, RemovalConfig};
@@ -30,8 +32,9 @@ pub struct ReplanConfig {
     /// Realignments h_r: pushes out of collision along rotations about the palm's axes, in the
     /// order +x, -x, +y, -y, +z, -z, x+y, x+z, y+z. Default 9 (the paper's).
     pub realignments: usize,
-    /// The finger configuration each candidate's pose is freed from collision in and the fingers
-    /// close from. Default [`Pregrasp::Open`] (the paper's).
+    /// How each candidate's fingers get from the open hand to closing: the configuration its
+    /// pose is freed from collision in, and the one the fingers close from. Default
+    /// [`Pregrasp::Preshaped`].
     pub pregrasp: Pregrasp,
     /// Collision removal.
     pub removal: RemovalConfig,
@@ -44,7 +47,7 @@ pub struct ReplanConfig {
     /// stage and index, so results do not depend on scheduling). Default 0.
     pub seed: u64,
     /// How the warped method scores candidates for the selection (the `f_g` column). Default
-    /// [`Selection::Reference`] (f_g, eq. 9 as printed).
+    /// [`Selection::Contacts`]; [`Selection::Reference`] is eq. 9 as printed.
     pub selection: Selection,
     /// Early termination: stop once an FC candidate has f_g at most this. Default `None` (off).
     pub stop_below_f_g: Option<f64>,
@@ -64,7 +67,7 @@ impl Default for ReplanConfig {
             position_sigma: 0.01,
             max_angle: 30f64.to_radians(),
             realignments: 9,
-            pregrasp: Pregrasp::Open,
+            pregrasp: Pregrasp::Preshaped,
             removal: RemovalConfig::default(),
             closing: ClosingConfig::default(),
             quality: QualityConfig {
@@ -72,24 +75,51 @@ impl Default for ReplanConfig {
                 ..QualityConfig::default()
             },
             seed: 0,
-            selection: Selection::Reference,
+            selection: Selection::Contacts,
             stop_below_f_g: None,
             skip_above_f_c: None,
         }
     }
 }
 
-/// The finger configuration a candidate starts from before collision removal and closing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// How a candidate's fingers get from the open hand to closing. The paper checks that the open
+/// hand reaches the pose without collision (Sec. III-A, "feasibility of the hand motion") and
+/// closes the fingers "starting from G_o", the optimised configuration freed of collisions
+/// (Algorithm 1, steps 2-4); [`Pregrasp::Preshaped`] does both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Pregrasp {
-    /// The hand's open configuration: the hand reaches the pose open and closes from there
-    /// (paper Sec. III-A, "feasibility of the hand motion").
-    #[default]
+    /// The hand's open configuration: the hand reaches the pose open and closes from there,
+    /// whatever the optimised joints were. Source grasps are authored this way.
     Open,
-    /// The optimised joints Q_i of the reach stage: the fingers keep the placement the
-    /// optimiser chose and close the rest of the way. Used to author source grasps, where
-    /// exactly which finger touches where matters more than the approach.
+    /// The optimised joints Q_i of the reach stage: the hand is freed of collision with them
+    /// and the fingers close the rest of the way. About three times slower than the others on
+    /// the evaluation, as the fingers start inside the object; on the development set it
+    /// selects as many functional grasps as [`Pregrasp::Preshaped`] (47 of 60).
     Optimised,
+    /// The open hand is freed of collision at the pose (the approach of [`Pregrasp::Open`]);
+    /// then each finger moves from there straight towards the optimised joints Q_i until it
+    /// touches the object or gets there, and closes the rest of the way. The default: on the
+    /// development set (`scripts/selection-dev.sh`) it selects 47 functional grasps of 60 with
+    /// [`Selection::Contacts`], against 43 with [`Pregrasp::Open`]. Its weakness: the reach
+    /// optimisation places only the reference points, so for contacts on proximal and medial
+    /// links it may curl the fingertips into the object, which preshaping then touches first
+    /// (a cylinder's power grasp replanned on the cylinder itself is force closure with
+    /// [`Pregrasp::Open`], not with this).
+    #[default]
+    Preshaped,
+}
+
+impl std::str::FromStr for Pregrasp {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "open" => Ok(Self::Open),
+            "optimised" => Ok(Self::Optimised),
+            "preshaped" => Ok(Self::Preshaped),
+            _ => Err(format!("{s:?}: expected open, optimised or preshaped")),
+        }
+    }
 }
 
 /// Settings of the reach optimisation (SLSQP).

@@ -1,4 +1,5 @@
-//! The functional criterion f_g (eq. 9) and the choice of the best candidate.
+//! The selection score (f_g of eq. 9, or the capped distances to the actual contacts) and the
+//! choice of the best candidate.
 
 use nalgebra::{Point3, UnitVector3};
 use serde::Deserialize;
@@ -15,14 +16,16 @@ use crate::hand::{Hand, HandContact, Kinematics};
 pub enum Selection {
     /// Eq. 9 as printed: per target, the surflet distance from the warped contact to the
     /// link's reference point r_i (the centre of the link), with the normal at the link's
-    /// contact nearest to it. The default.
-    #[default]
+    /// contact nearest to it.
     Reference,
     /// Per target, the distance (m) from the warped contact to the nearest contact of the same
     /// link, capped at [`CONTACT_RADIUS`] (also the cost of a link that touches nothing), times
     /// kappa. A contact within the cap counts by how near it is; one beyond it, or a finger
     /// that misses, costs the same whatever it does elsewhere, so one stray contact cannot
-    /// outweigh the others as it can in eq. 9's sum.
+    /// outweigh the others as it can in eq. 9's sum. The default: chosen on the development set
+    /// (`scripts/selection-dev.sh`), where it selects 47 functional grasps of 60 against eq. 9's
+    /// 34 (both with [`Pregrasp::Preshaped`](super::Pregrasp::Preshaped)).
+    #[default]
     Contacts,
 }
 
@@ -42,7 +45,7 @@ impl std::str::FromStr for Selection {
 }
 
 /// The score of a closed configuration (as of the last `kinematics.update`) that the selection
-/// minimises, as `selection` says. By default f_g (eq. 9): for each target, kappa times the
+/// minimises, as `selection` says. With [`Selection::Reference`], f_g (eq. 9): for each target, kappa times the
 /// surflet distance (eq. 2) between the warped surflet `(p_i, n_p_i)` and the virtual surflet
 /// `(r_i, n_q_i)`: the reference point's position and the outward normal at the contact its
 /// link made. A link without a contact gets the direction its reference point faces, reversed

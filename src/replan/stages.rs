@@ -14,7 +14,8 @@ use super::reach::{Reach, ReachProblem, optimise_reach};
 use super::select::{best_candidate, functional_distance};
 use super::target::ReachTarget;
 use crate::hand::{
-    Hand, HandShapes, Kinematics, ObjectCollider, Push, close_fingers, remove_collisions,
+    Hand, HandShapes, Kinematics, ObjectCollider, Push, close_fingers, preshape_fingers,
+    remove_collisions,
 };
 use crate::quality::{Contact, QualityEvaluator, WrenchFrame};
 
@@ -90,6 +91,8 @@ pub fn replan(
 /// The naive baseline (paper Sec. IV-D): the transformed source pose `start` with the open hand,
 /// the same collision removal, pose sampling and realignment, and selection by the smallest
 /// Euclidean distance between a candidate's closed joints and the source grasp's `source_q`.
+/// Without an optimisation there are no optimised joints: the hand approaches open and closes
+/// from there whatever `config.pregrasp` says.
 pub fn replan_naive(
     scene: &Scene,
     start: &Isometry3<f64>,
@@ -97,12 +100,13 @@ pub fn replan_naive(
     config: &ReplanConfig,
 ) -> Replan {
     let no_cost = |_: &Isometry3<f64>, _: &[f64]| f64::NAN;
+    let config = ReplanConfig { pregrasp: Pregrasp::Open, ..config.clone() };
     run_stages(
         scene,
         &Scoring::Joints(source_q),
         start,
         &scene.hand.open,
-        config,
+        &config,
         false,
         false,
         &no_cost,
@@ -155,7 +159,7 @@ fn run_stages(
         kinematics.point(hand.palm, &Point3::origin())
     };
     let pregrasp = match config.pregrasp {
-        Pregrasp::Open => &hand.open[..],
+        Pregrasp::Open | Pregrasp::Preshaped => &hand.open[..],
         Pregrasp::Optimised => optimised_q,
     };
     let mut done = false;
@@ -191,12 +195,25 @@ fn run_stages(
             time_us: 0,
         };
         if removal.resolved {
+            let start = match config.pregrasp {
+                Pregrasp::Preshaped => preshape_fingers(
+                    hand,
+                    scene.shapes,
+                    scene.object,
+                    &removal.pose,
+                    &removal.q,
+                    optimised_q,
+                    &config.closing,
+                    &mut kinematics,
+                ),
+                Pregrasp::Open | Pregrasp::Optimised => removal.q.clone(),
+            };
             let closing = close_fingers(
                 hand,
                 scene.shapes,
                 scene.object,
                 &removal.pose,
-                &removal.q,
+                &start,
                 &config.closing,
                 &mut kinematics,
             );

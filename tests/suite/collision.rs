@@ -204,6 +204,102 @@ fn without_an_object_fingers_close_to_their_limits() {
     }
 }
 
+/// Every finger's closing joints at their closing limits: where preshaping heads in the tests.
+fn curled(hand: &Hand) -> Vec<f64> {
+    let mut q = hand.open.clone();
+    for finger in &hand.fingers {
+        for (&j, &c) in finger.joints.iter().zip(&finger.closing) {
+            if let (Some(dof), true) = (hand.model.joints[j].dof, c != 0.0) {
+                let (lo, hi) = hand.model.joints[j].limits;
+                q[dof] = if c > 0.0 { hi } else { lo };
+            }
+        }
+    }
+    q
+}
+
+#[test]
+fn without_an_object_preshaping_arrives_at_the_target_joints() {
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let far = ObjectCollider::new(
+        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
+    )
+    .unwrap();
+    let to = curled(&hand);
+    let mut kinematics = Kinematics::new(&hand.model);
+    let q = preshape_fingers(
+        &hand,
+        &shapes,
+        &far,
+        &Isometry3::identity(),
+        &hand.open,
+        &to,
+        &ClosingConfig::default(),
+        &mut kinematics,
+    );
+    for (dof, (a, b)) in q.iter().zip(&to).enumerate() {
+        assert!((a - b).abs() < 1e-12, "DOF {dof}: {a} against {b}");
+    }
+}
+
+#[test]
+fn preshaping_stops_each_finger_on_a_cylinder_along_its_straight_line() {
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let (x, z) = (0.05, 0.15);
+    let object = ObjectCollider::new(&cylinder(x, z, 0.25)).unwrap();
+    let config = ClosingConfig::default();
+    let to = curled(&hand);
+    let mut kinematics = Kinematics::new(&hand.model);
+    let q = preshape_fingers(
+        &hand,
+        &shapes,
+        &object,
+        &Isometry3::identity(),
+        &hand.open,
+        &to,
+        &config,
+        &mut kinematics,
+    );
+    kinematics.update(&hand.model, &Isometry3::identity(), &q);
+    let inscribed = 0.03 * (std::f64::consts::PI / 64.0).cos();
+    let axis_distance = |p: &Point3<f64>| ((p.x - x).powi(2) + (p.z - z).powi(2)).sqrt();
+    let points = surface_points(&hand, &kinematics);
+    for finger in &hand.fingers {
+        // One path parameter for all the finger's moving joints: the straight line.
+        let moving: Vec<usize> = finger
+            .joints
+            .iter()
+            .filter_map(|&j| hand.model.joints[j].dof)
+            .filter(|&dof| to[dof] != hand.open[dof])
+            .collect();
+        let t: Vec<f64> =
+            moving.iter().map(|&d| (q[d] - hand.open[d]) / (to[d] - hand.open[d])).collect();
+        assert!(t.iter().all(|v| (v - t[0]).abs() < 1e-9), "{}: off the line {t:?}", finger.name);
+        assert!(t[0] > 0.0 && t[0] < 1.0, "{}: t = {}", finger.name, t[0]);
+        // It stopped touching: a link of the finger within the contact distance of the
+        // surface, and none inside it.
+        let mut links: Vec<usize> =
+            finger.joints.iter().map(|&j| hand.model.joints[j].child).collect();
+        let children: Vec<usize> = (hand.model.joints.iter())
+            .filter(|joint| links.contains(&joint.parent))
+            .map(|joint| joint.child)
+            .collect();
+        links.extend(children);
+        let nearest = points
+            .iter()
+            .filter(|(link, p)| links.contains(link) && p.y.abs() < 0.12)
+            .map(|(_, p)| axis_distance(p) - inscribed)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest > -config.contact_distance && nearest < 2.0 * config.contact_distance,
+            "{}: the nearest surface point of the finger is {nearest:.5} m from the cylinder",
+            finger.name
+        );
+    }
+}
+
 /// parry's exact view of the hand against a mesh: the deepest penetration of any link shape
 /// (by GJK/EPA contact with the triangles, or the shape's depth when its centre is inside).
 struct ExactCheck {

@@ -140,7 +140,11 @@ fn a_grasp_transferred_onto_its_own_object_is_force_closure_and_near_the_source(
         object: &object,
         frame: WrenchFrame::of(&mesh.mass_properties()),
     };
-    let result = replan(&scene, &targets, &Isometry3::identity(), &quick());
+    // The source was made by closing the open hand, which the open pre-grasp repeats (the
+    // preshaped one curls the fingertips onto the cylinder first: see `Pregrasp::Preshaped`).
+    let config =
+        ReplanConfig { pregrasp: Pregrasp::Open, selection: Selection::Reference, ..quick() };
+    let result = replan(&scene, &targets, &Isometry3::identity(), &config);
     // The source configuration itself scores this (independent of the replanner).
     let mut kinematics = Kinematics::new(&hand.model);
     let closing = close_fingers(
