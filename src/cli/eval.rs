@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use serde::Serialize;
 use warpgrasp::eval::{JudgeConfig, evaluate, generated, success, write_report};
-use warpgrasp::output::read_rows;
+use warpgrasp::output::{part_files, read_metadata, read_rows};
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
 use super::Output;
@@ -80,7 +80,11 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let judge = JudgeConfig { radius: args.radius, min_share: args.min_share };
     let rows = read_rows(&db)?;
     let evaluation = evaluate(&rows, &judge);
-    let mut files = write_report(&evaluation, &args.manifest, &args.out)?;
+    let metadata = match part_files(&db)?.first() {
+        Some(part) => read_metadata(part)?,
+        None => Vec::new(),
+    };
+    let mut files = write_report(&evaluation, &args.manifest, &metadata, &args.out)?;
     if !args.no_sheets {
         // Fig. 5: one contact sheet per category, linked from report.md.
         let sheets = super::show::write_sheets(&manifest, &rows, &args.out, (240, 240))?;

@@ -37,7 +37,14 @@ kinematics with capsule and box collision shapes; the source grasps come from re
 ";
 
 /// Writes `report.md` and one CSV per table into `dir` (created if missing); returns the files.
-pub fn write_report(evaluation: &Evaluation, manifest: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
+/// `metadata` is the database's key-value metadata (`output::read_metadata`), from which the
+/// report names the replanning settings that generated it.
+pub fn write_report(
+    evaluation: &Evaluation,
+    manifest: &Path,
+    metadata: &[(String, String)],
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
     let tables = [
         table_one(evaluation),
@@ -55,7 +62,7 @@ pub fn write_report(evaluation: &Evaluation, manifest: &Path, dir: &Path) -> Res
         written.push(path);
     }
     let path = dir.join("report.md");
-    write_atomically(&path, markdown(evaluation, manifest, &tables).as_bytes())?;
+    write_atomically(&path, markdown(evaluation, manifest, metadata, &tables).as_bytes())?;
     written.push(path);
     Ok(written)
 }
@@ -95,14 +102,29 @@ fn percent(k: usize, n: usize) -> String {
     if n == 0 { "-".into() } else { format!("{:.1} %", 100.0 * k as f64 / n as f64) }
 }
 
-fn markdown(evaluation: &Evaluation, manifest: &Path, tables: &[Table]) -> String {
+fn markdown(
+    evaluation: &Evaluation,
+    manifest: &Path,
+    metadata: &[(String, String)],
+    tables: &[Table],
+) -> String {
     let (w, n, total) = success(evaluation, &[]);
     let (pw, pn, ptotal) = success(evaluation, &PAPER_CATEGORIES);
     let (g, pg) = (generated(evaluation, &[]).0, generated(evaluation, &PAPER_CATEGORIES).0);
     let judge = &evaluation.judge;
+    let setting = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let replanning = match (setting("selection"), setting("pregrasp")) {
+        (Some(selection), Some(pregrasp)) => format!(
+            "Replanning (from the database's metadata): selection `{selection}`, pre-grasp \
+             `{pregrasp}`."
+        ),
+        _ => "The database's metadata does not name its selection and pre-grasp (written by an \
+              older warpgrasp)."
+            .to_string(),
+    };
     let mut out = format!(
         "# warpgrasp evaluation\n\n\
-         Manifest `{}`, {} candidate rows, {} transfers; warpgrasp {}.\n\n\
+         Manifest `{}`, {} candidate rows, {} transfers; warpgrasp {}. {replanning}\n\n\
          Judge: a transferred grasp is functional when its contacts on the same hand links lie \
          within {:.0} mm (canonical frame) of the source grasp's contacts for at least {:.0} % \
          of the source contact weight, and every key contact (e.g. index fingertip on the \

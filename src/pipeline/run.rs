@@ -113,6 +113,8 @@ pub fn generate(
         ("seed".to_string(), manifest.seed.to_string()),
         ("shard".to_string(), format!("{}/{}", shard.index, shard.count)),
         ("parameters".to_string(), format!("{:?}", manifest.parameters)),
+        ("selection".to_string(), manifest.parameters.selection.name().to_string()),
+        ("pregrasp".to_string(), manifest.parameters.pregrasp.name().to_string()),
     ];
     let threads = options
         .threads

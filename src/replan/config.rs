@@ -110,6 +110,17 @@ pub enum Pregrasp {
     Preshaped,
 }
 
+impl Pregrasp {
+    /// The name the manifest, the command line and the database's metadata use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Open => "open",
+            Self::Optimised => "optimised",
+            Self::Preshaped => "preshaped",
+        }
+    }
+}
+
 impl std::str::FromStr for Pregrasp {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {

@@ -33,6 +33,16 @@ pub enum Selection {
 /// (`scripts/selection-dev.sh`) among 10, 15 and 20 mm.
 pub const CONTACT_RADIUS: f64 = 0.02;
 
+impl Selection {
+    /// The name the manifest, the command line and the database's metadata use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Reference => "reference",
+            Self::Contacts => "contacts",
+        }
+    }
+}
+
 impl std::str::FromStr for Selection {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {

@@ -161,6 +161,7 @@ meshes = ["{mug_target}"]
     let out = dir.path().join("report");
     let run = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
         .args(["eval", manifest.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json"])
+        .args(["--pregrasp", "open"])
         .output()
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
@@ -179,6 +180,8 @@ meshes = ["{mug_target}"]
     ] {
         assert!(report.contains(heading), "report.md lacks {heading:?}");
     }
+    // The settings that generated the database, from its metadata: the flag's and the default.
+    assert!(report.contains("selection `contacts`, pre-grasp `open`"), "{report}");
     // Table III: both methods judged on the same 2 transfers per total.
     let table3 = read_csv(&out.join("table3.csv"));
     let total = table3[0].iter().position(|h| h == "total").unwrap();
