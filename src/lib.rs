@@ -54,6 +54,7 @@ pub mod geometry;
 pub mod hand;
 pub mod inspect;
 pub mod io;
+mod named;
 pub mod output;
 pub mod pipeline;
 pub mod quality;

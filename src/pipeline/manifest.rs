@@ -111,15 +111,24 @@ pub enum ValidateMode {
     None,
 }
 
+impl ValidateMode {
+    /// Every mode.
+    pub const ALL: [Self; 3] = [Self::Selected, Self::Fc, Self::None];
+
+    /// The name the manifest and the command line use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Selected => "selected",
+            Self::Fc => "fc",
+            Self::None => "none",
+        }
+    }
+}
+
 impl std::str::FromStr for ValidateMode {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "selected" => Ok(Self::Selected),
-            "fc" => Ok(Self::Fc),
-            "none" => Ok(Self::None),
-            _ => Err(format!("{s:?}: expected selected, fc or none")),
-        }
+        crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }
 

@@ -111,6 +111,9 @@ pub enum Pregrasp {
 }
 
 impl Pregrasp {
+    /// Every pre-grasp.
+    pub const ALL: [Self; 3] = [Self::Open, Self::Optimised, Self::Preshaped];
+
     /// The name the manifest, the command line and the database's metadata use.
     pub fn name(self) -> &'static str {
         match self {
@@ -124,12 +127,7 @@ impl Pregrasp {
 impl std::str::FromStr for Pregrasp {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "open" => Ok(Self::Open),
-            "optimised" => Ok(Self::Optimised),
-            "preshaped" => Ok(Self::Preshaped),
-            _ => Err(format!("{s:?}: expected open, optimised or preshaped")),
-        }
+        crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }
 

@@ -34,6 +34,9 @@ pub enum Selection {
 pub const CONTACT_RADIUS: f64 = 0.02;
 
 impl Selection {
+    /// Every selection rule.
+    pub const ALL: [Self; 2] = [Self::Reference, Self::Contacts];
+
     /// The name the manifest, the command line and the database's metadata use.
     pub fn name(self) -> &'static str {
         match self {
@@ -46,19 +49,15 @@ impl Selection {
 impl std::str::FromStr for Selection {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "reference" => Ok(Self::Reference),
-            "contacts" => Ok(Self::Contacts),
-            _ => Err(format!("{s:?}: expected reference or contacts")),
-        }
+        crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }
 
 /// The score of a closed configuration (as of the last `kinematics.update`) that the selection
-/// minimises, as `selection` says. With [`Selection::Reference`], f_g (eq. 9): for each target, kappa times the
-/// surflet distance (eq. 2) between the warped surflet `(p_i, n_p_i)` and the virtual surflet
-/// `(r_i, n_q_i)`: the reference point's position and the outward normal at the contact its
-/// link made. A link without a contact gets the direction its reference point faces, reversed
+/// minimises, as `selection` says. With [`Selection::Reference`], f_g (eq. 9): for each
+/// target, kappa times the surflet distance (eq. 2) between the warped surflet `(p_i, n_p_i)`
+/// and the virtual surflet `(r_i, n_q_i)`: the reference point's position and the outward
+/// normal at the contact its link made. A link without a contact gets the direction its reference point faces, reversed
 /// (the normal a surface touching it there would have).
 pub fn functional_distance(
     hand: &Hand,
