@@ -12,7 +12,6 @@ use warpgrasp::pipeline::{
     EarlyStop, GenerateManifest, GenerateOptions, Shard, UnitReport, ValidateMode, all_units,
     generate, load_manifest,
 };
-
 use warpgrasp::replan::{Pregrasp, Selection};
 
 use super::Output;

@@ -195,25 +195,29 @@ fn run_stages(
             time_us: 0,
         };
         if removal.resolved {
+            let preshaped;
             let start = match config.pregrasp {
-                Pregrasp::Preshaped => preshape_fingers(
-                    hand,
-                    scene.shapes,
-                    scene.object,
-                    &removal.pose,
-                    &removal.q,
-                    optimised_q,
-                    &config.closing,
-                    &mut kinematics,
-                ),
-                Pregrasp::Open | Pregrasp::Optimised => removal.q.clone(),
+                Pregrasp::Preshaped => {
+                    preshaped = preshape_fingers(
+                        hand,
+                        scene.shapes,
+                        scene.object,
+                        &removal.pose,
+                        &removal.q,
+                        optimised_q,
+                        &config.closing,
+                        &mut kinematics,
+                    );
+                    &preshaped
+                }
+                Pregrasp::Open | Pregrasp::Optimised => &removal.q,
             };
             let closing = close_fingers(
                 hand,
                 scene.shapes,
                 scene.object,
                 &removal.pose,
-                &start,
+                start,
                 &config.closing,
                 &mut kinematics,
             );

@@ -172,14 +172,19 @@ fn every_allegro_finger_closes_onto_a_cylinder_held_in_the_palm() {
     closes_around_a_cylinder(&hand, 0.045, 0.0);
 }
 
+/// A 2 cm cube 1 m from the hand: an object no finger can reach.
+fn far_away() -> ObjectCollider {
+    ObjectCollider::new(
+        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
+    )
+    .unwrap()
+}
+
 #[test]
 fn without_an_object_fingers_close_to_their_limits() {
     let hand = dlr();
     let shapes = HandShapes::new(&hand).unwrap();
-    let far = ObjectCollider::new(
-        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
-    )
-    .unwrap();
+    let far = far_away();
     let mut kinematics = Kinematics::new(&hand.model);
     let closing = close_fingers(
         &hand,
@@ -222,10 +227,7 @@ fn curled(hand: &Hand) -> Vec<f64> {
 fn without_an_object_preshaping_arrives_at_the_target_joints() {
     let hand = dlr();
     let shapes = HandShapes::new(&hand).unwrap();
-    let far = ObjectCollider::new(
-        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
-    )
-    .unwrap();
+    let far = far_away();
     let to = curled(&hand);
     let mut kinematics = Kinematics::new(&hand.model);
     let q = preshape_fingers(
@@ -467,10 +469,7 @@ fn a_thumb_curled_into_the_palm_self_collides_and_removal_separates_them() {
         .map(|p| (hand.model.links[p.link].as_str(), hand.model.links[p.other.unwrap().0].as_str()))
         .collect();
     assert!(names.contains(&("palm", "thumb_distal")), "{names:?}");
-    let far = ObjectCollider::new(
-        &primitives::cuboid([0.01; 3]).transformed(&Isometry3::translation(1.0, 0.0, 0.0)),
-    )
-    .unwrap();
+    let far = far_away();
     let config = RemovalConfig::default();
     let removal = remove_collisions(
         &hand,
