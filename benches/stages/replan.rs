@@ -45,10 +45,10 @@ fn bench(c: &mut Criterion) {
     eprintln!(
         "{} candidates, {ok} FC; stage times (ms): reach {:.1}, feasibility {:.1}, sampling {:.0}, realignment {:.0}",
         result.candidates.len(),
-        result.stage_us[0] as f64 / 1e3,
-        result.stage_us[1] as f64 / 1e3,
-        result.stage_us[2] as f64 / 1e3,
-        result.stage_us[3] as f64 / 1e3
+        result.times.reach_us as f64 / 1e3,
+        result.times.feasibility_us as f64 / 1e3,
+        result.times.sampling_us as f64 / 1e3,
+        result.times.realignment_us as f64 / 1e3
     );
     let mut group = c.benchmark_group("replan");
     group.sample_size(10);

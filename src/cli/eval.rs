@@ -87,7 +87,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut files = write_report(&evaluation, &args.manifest, &metadata, &args.out)?;
     if !args.no_sheets {
         // Fig. 5: one contact sheet per category, linked from report.md.
-        let sheets = super::show::write_sheets(&manifest, &rows, &args.out, (240, 240))?;
+        let sheets =
+            super::show::write_sheets(&manifest.catalogue(), &rows, &args.out, (240, 240))?;
         let mut text = std::fs::read_to_string(args.out.join("report.md"))?;
         text += "\n## Pictures\n\nEach source grasp left of the dashed line, its transfers \
                  (selected grasps, warped) to the right; orange frame: no valid grasp, red \

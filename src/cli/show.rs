@@ -9,11 +9,11 @@ use anyhow::{Context as _, bail};
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, UnitVector3, Vector3};
 use warpgrasp::geometry::Mesh;
 use warpgrasp::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider, load_hand_description};
-use warpgrasp::io::load_mesh;
-use warpgrasp::output::{StoredRow, part_files, read_metadata, read_rows};
-use warpgrasp::pipeline::{GenerateManifest, load_manifest};
+use warpgrasp::io::{LoadOptions, load_mesh};
+use warpgrasp::output::{StoredRow, read_rows};
+use warpgrasp::pipeline::{Catalogue, load_manifest, read_catalogue};
 use warpgrasp::render::{Image, Marker, frame, grasp_scene, write_glb};
-use warpgrasp::replan::load_source_grasp;
+use warpgrasp::replan::{Method, Status, load_source_grasp};
 
 use super::Output;
 
@@ -30,7 +30,8 @@ pub struct Args {
     /// (default: the selected grasp).
     #[arg(long)]
     candidate: Option<usize>,
-    /// The manifest the database was generated from (default: the one its metadata names).
+    /// The manifest the database was generated from, for its objects (default: the objects its
+    /// metadata names).
     #[arg(long)]
     manifest: Option<PathBuf>,
     /// The output: `.glb` (glTF 2.0 binary) or `.png`.
@@ -51,18 +52,11 @@ const NOT_FUNCTIONAL: [u8; 3] = [220, 30, 30];
 /// Writes the picture or the scene.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let rows = read_rows(&args.db)?;
-    let manifest_path = match &args.manifest {
-        Some(m) => m.clone(),
-        None => {
-            let part = part_files(&args.db)?.remove(0);
-            let metadata = read_metadata(&part)?;
-            let found = metadata.into_iter().find(|(k, _)| k == "manifest").map(|(_, v)| v);
-            PathBuf::from(found.context("the database names no manifest; give --manifest")?)
-        }
+    let catalogue = match &args.manifest {
+        Some(m) => load_manifest(m)?.catalogue(),
+        None => read_catalogue(&args.db)?,
     };
-    let manifest = load_manifest(&manifest_path)
-        .with_context(|| format!("reading the database's manifest {}", manifest_path.display()))?;
-    let hand = load_hand_description(&manifest.hand)?;
+    let hand = load_hand_description(&catalogue.hand)?;
     let shapes = HandShapes::new(&hand)?;
     let filters = parse_select(&args.select)?;
     let (width, height) = parse_size(&args.size)?;
@@ -71,10 +65,10 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         bail!("no row matches --select {:?}", args.select);
     }
     let image = if args.sheet {
-        Some(sheet(&manifest, &hand, &shapes, &chosen, (width, height))?)
+        Some(sheet(&catalogue, &hand, &shapes, &chosen, (width, height))?)
     } else {
         let row = pick(&chosen, args.candidate)?;
-        let object = target_mesh(&manifest, &row.target_object)?;
+        let object = target_mesh(&catalogue, &row.target_object)?;
         let pose = pose_of(row);
         let hand_part =
             (!row.joints.is_empty()).then_some((&hand, &shapes, &pose, &row.joints[..]));
@@ -135,7 +129,7 @@ fn matches(row: &StoredRow, filters: &[(String, String)]) -> bool {
             None => row.source_grasp == *value,
         },
         "target" => row.target_object == *value,
-        "method" => row.method == *value,
+        "method" => row.method.name() == value,
         "category" => row.category == *value,
         _ => false,
     })
@@ -167,13 +161,13 @@ fn pick<'a>(rows: &[&'a StoredRow], candidate: Option<usize>) -> anyhow::Result<
     }
 }
 
-fn target_mesh(manifest: &GenerateManifest, name: &str) -> anyhow::Result<Mesh> {
-    let target = manifest
-        .targets
-        .iter()
-        .find(|t| t.name == name)
-        .with_context(|| format!("the manifest has no target {name:?}"))?;
-    Ok(load_mesh(&target.mesh, &Default::default())?)
+fn target_mesh(catalogue: &Catalogue, name: &str) -> anyhow::Result<Mesh> {
+    load(catalogue, &catalogue.target(name)?.mesh)
+}
+
+/// A mesh of the catalogue, in its units.
+fn load(catalogue: &Catalogue, mesh: &Path) -> anyhow::Result<Mesh> {
+    Ok(load_mesh(mesh, &LoadOptions { units: catalogue.units, ..Default::default() })?)
 }
 
 fn pose_of(row: &StoredRow) -> Isometry3<f64> {
@@ -200,12 +194,12 @@ fn markers(links: &[String], points: &[[f64; 3]], normals: &[[f64; 3]]) -> Vec<M
 /// Writes one contact sheet per category of `rows` (warped method) into `dir` as
 /// `sheet-CATEGORY.png`, tiles of `tile` pixels; returns the files.
 pub(super) fn write_sheets(
-    manifest: &GenerateManifest,
+    catalogue: &Catalogue,
     rows: &[StoredRow],
     dir: &Path,
     tile: (usize, usize),
 ) -> anyhow::Result<Vec<PathBuf>> {
-    let hand = load_hand_description(&manifest.hand)?;
+    let hand = load_hand_description(&catalogue.hand)?;
     let shapes = HandShapes::new(&hand)?;
     let mut categories: Vec<&str> = rows.iter().map(|r| r.category.as_str()).collect();
     categories.sort_unstable();
@@ -213,12 +207,12 @@ pub(super) fn write_sheets(
     let mut written = Vec::new();
     for category in categories {
         let chosen: Vec<&StoredRow> =
-            rows.iter().filter(|r| r.category == category && r.method == "warped").collect();
+            rows.iter().filter(|r| r.category == category && r.method == Method::Warped).collect();
         if chosen.is_empty() {
             continue;
         }
         let path = dir.join(format!("sheet-{category}.png"));
-        sheet(manifest, &hand, &shapes, &chosen, tile)?.write_png(&path)?;
+        sheet(catalogue, &hand, &shapes, &chosen, tile)?.write_png(&path)?;
         written.push(path);
     }
     Ok(written)
@@ -228,7 +222,7 @@ pub(super) fn write_sheets(
 /// (no hand and an orange frame where the transfer failed, a red frame where the judge found
 /// it not functional).
 fn sheet(
-    manifest: &GenerateManifest,
+    catalogue: &Catalogue,
     hand: &Hand,
     shapes: &HandShapes,
     rows: &[&StoredRow],
@@ -240,18 +234,14 @@ fn sheet(
     grasps.dedup();
     let mut grid: Vec<Vec<Cell>> = Vec::new();
     for (source_object, grasp_name) in &grasps {
-        let source = manifest
-            .sources
-            .iter()
-            .find(|s| &s.name == source_object)
-            .with_context(|| format!("the manifest has no source {source_object:?}"))?;
+        let source = catalogue.source(source_object)?;
         let file = &source
             .grasps
             .iter()
             .find(|g| &g.0 == grasp_name)
-            .context("grasp not in the manifest")?
+            .with_context(|| format!("source {source_object:?} has no grasp {grasp_name:?}"))?
             .1;
-        let mesh = load_mesh(&source.mesh, &Default::default())?;
+        let mesh = load(catalogue, &source.mesh)?;
         let collider = ObjectCollider::new(&mesh)?;
         let grasp = load_source_grasp(file)?;
         let (q, contacts) = grasp.contacts(hand, shapes, &collider, &ClosingConfig::default())?;
@@ -280,8 +270,8 @@ fn sheet(
         names.sort_unstable();
         names.dedup();
         for name in names {
-            let mesh = target_mesh(manifest, name)?;
-            match targets.iter().find(|r| r.target_object == name && r.status == "ok") {
+            let mesh = target_mesh(catalogue, name)?;
+            match targets.iter().find(|r| r.target_object == name && r.status == Status::Ok) {
                 Some(r) => {
                     let mark = (r.functional == Some(false)).then_some(NOT_FUNCTIONAL);
                     let m = markers(&r.contact_links, &r.contact_points, &r.contact_normals);

@@ -1,22 +1,19 @@
-//! `warpgrasp transfer`: one source grasp onto one target object (align, warp, replan), or the
-//! naive baseline with `--naive`.
+//! `warpgrasp transfer`: one source grasp onto one target object (align, warp, replan, select,
+//! validate), or the naive baseline with `--naive`, by the library's `pipeline::transfer_one`:
+//! the rows `generate` writes for the same grasp, target and method.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::Context as _;
-use warpgrasp::align::{AlignConfig, align};
-use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
-use warpgrasp::hand::{HandShapes, ObjectCollider, load_hand_description};
-use warpgrasp::io::{LoadOptions, Units, load_mesh};
-use warpgrasp::output::{CandidateRow, RowIds, write_candidates};
-use warpgrasp::quality::WrenchFrame;
-use warpgrasp::replan::{
-    Pregrasp, Replan, ReplanConfig, Scene, Selection, Stage, Status, load_source_grasp, replan,
-    replan_naive, variant_targets,
+use anyhow::{Context as _, bail};
+use warpgrasp::io::Units;
+use warpgrasp::output::write_candidates;
+use warpgrasp::pipeline::{
+    GenerateManifest, Parameters, Shard, SourceObject, TargetObject, Unit, ValidateMode,
+    VariantRun, run_metadata, transfer_one,
 };
-use warpgrasp::warp::{WarpConfig, warp_contacts};
+use warpgrasp::replan::{Method, Pregrasp, Selection, Stage, Status, load_source_grasp};
 
 use super::Output;
 
@@ -44,6 +41,9 @@ pub struct Args {
     /// Pose samples per variant (h_p).
     #[arg(long, default_value_t = 100)]
     pose_samples: usize,
+    /// Realignments per variant (h_r).
+    #[arg(long, default_value_t = 9)]
+    realignments: usize,
     /// Seed of sampling, alignment and replanning.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -58,7 +58,15 @@ pub struct Args {
     /// Length unit of the meshes.
     #[arg(long, default_value = "m")]
     units: Units,
-    /// Write every candidate to this Parquet file (the database schema; see the README).
+    /// The objects' category: with one of the dataset's categories, the judge labels the rows
+    /// where both meshes are dataset instances (empty by default).
+    #[arg(long)]
+    category: Option<String>,
+    /// Which candidates the physics simulation validates: selected, fc or none.
+    #[arg(long, default_value = "selected")]
+    validate: ValidateMode,
+    /// Write every candidate to this Parquet file (the database schema; see the README), with
+    /// the metadata `show` needs to draw it.
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -67,157 +75,142 @@ pub struct Args {
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let clock = Instant::now();
     let grasp = load_source_grasp(&args.grasp)?;
-    let hand_path = args.hand.clone().or(grasp.hand.clone()).with_context(|| {
+    let hand = args.hand.clone().or(grasp.hand).with_context(|| {
         format!("{}: names no hand; give --hand HAND.toml", args.grasp.display())
     })?;
-    let hand = load_hand_description(&hand_path)?;
-    let shapes = HandShapes::new(&hand)?;
-    let options = LoadOptions { units: args.units, ..Default::default() };
-    let (source_mesh, target_mesh) =
-        (load_mesh(&args.source, &options)?, load_mesh(&args.target, &options)?);
-    let (source_object, target_object) =
-        (ObjectCollider::new(&source_mesh)?, ObjectCollider::new(&target_mesh)?);
-    let config = ReplanConfig {
-        seed: args.seed,
+    let stem = |p: &Path| p.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+    let resolve = |p: &Path| p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
+    let category = args.category.clone().unwrap_or_default();
+    let source = SourceObject {
+        name: stem(&args.source),
+        category: category.clone(),
+        mesh: resolve(&args.source),
+        grasps: vec![(stem(&args.grasp), args.grasp.clone())],
+    };
+    let target = TargetObject {
+        name: stem(&args.target),
+        category: category.clone(),
+        mesh: resolve(&args.target),
+    };
+    let method = if args.naive { Method::Naive } else { Method::Warped };
+    let parameters = Parameters {
+        variants: args.variants,
         pose_samples: args.pose_samples,
+        realignments: args.realignments,
+        naive: args.naive,
         selection: args.selection,
         pregrasp: args.pregrasp,
-        ..Default::default()
+        validate: args.validate,
+        units: args.units,
+        ..Parameters::default()
     };
-    let (source_q, contacts) = grasp.contacts(&hand, &shapes, &source_object, &config.closing)?;
-    let cloud = |mesh, seed| -> anyhow::Result<SurfletCloud> {
-        Ok(SurfletCloud::new(
-            sample_surface(mesh, &SamplingConfig { seed, ..Default::default() })?.surflets,
-        ))
-    };
-    let (source, target) = (cloud(&source_mesh, args.seed)?, cloud(&target_mesh, args.seed + 1)?);
-    let alignment =
-        align(&source, &target, &AlignConfig { seed: args.seed, ..Default::default() })?;
-    let start = alignment.transform * grasp.pose;
-    let scene = Scene {
-        hand: &hand,
-        shapes: &shapes,
-        object: &target_object,
-        frame: WrenchFrame::of(&target_mesh.mass_properties()),
-    };
-    let prepared_ms = clock.elapsed().as_secs_f64() * 1e3;
-    let mut runs: Vec<(String, Replan)> = Vec::new();
-    let mut variant_distances = Vec::new();
-    if args.naive {
-        runs.push(("naive".into(), replan_naive(&scene, &start, &source_q, &config)));
-    } else {
-        let warp = warp_contacts(
-            &source,
-            &target,
-            &alignment.transform,
-            &contacts,
-            &WarpConfig::default(),
-        )?;
-        for (k, variant) in warp.variants.iter().take(args.variants).enumerate() {
-            let targets = variant_targets(&hand, &warp, variant);
-            variant_distances.push(variant.total_distance);
-            runs.push((format!("variant {k}"), replan(&scene, &targets, &start, &config)));
-        }
+    let manifest = GenerateManifest::single(hand, source, target, args.seed, parameters);
+    let unit = Unit { category, source: 0, grasp: 0, target: 0, method };
+    let transfer = transfer_one(&manifest, &unit)?;
+    if let [row] = &transfer.rows[..]
+        && row.candidate.status == Status::Failed
+    {
+        bail!("{}", row.message.as_deref().unwrap_or("the transfer failed"));
     }
-    let best = runs
-        .iter()
-        .enumerate()
-        .filter_map(|(r, (_, run))| run.best.map(|b| (r, b, run.candidates[b].f_g)))
-        .min_by(|a, b| a.2.total_cmp(&b.2));
     if let Some(out) = &args.out {
-        let stem =
-            |p: &PathBuf| p.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
-        let method = if args.naive { "naive" } else { "warped" };
-        let mut rows = Vec::new();
-        for (r, (_, run)) in runs.iter().enumerate() {
-            for (b, c) in run.candidates.iter().enumerate() {
-                rows.push(CandidateRow {
-                    ids: RowIds {
-                        category: String::new(),
-                        source_object: stem(&args.source),
-                        source_grasp: stem(&args.grasp),
-                        target_object: stem(&args.target),
-                        method,
-                        variant: r as u32,
-                    },
-                    candidate: c.clone(),
-                    contact_links: c
-                        .contacts
-                        .iter()
-                        .map(|k| hand.model.links[k.link].clone())
-                        .collect(),
-                    message: None,
-                    selected: best.is_some_and(|(br, bb, _)| (br, bb) == (r, b)),
-                    overlap: alignment.overlap,
-                    warp_distance: variant_distances.get(r).copied(),
-                    source_epsilon: None,
-                    truth: Default::default(),
-                    validation: None,
-                    warped: Vec::new(),
-                });
-            }
-        }
-        let metadata = vec![
-            ("warpgrasp_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-            ("seed".to_string(), args.seed.to_string()),
-            ("hand".to_string(), hand_path.display().to_string()),
-        ];
-        write_candidates(out, &rows, &metadata)?;
+        write_candidates(out, &transfer.rows, &run_metadata(&manifest, Shard::ALL))?;
     }
+    let best = transfer.rows.iter().position(|r| r.selected);
+    // Found a valid grasp: 0; ran but found none: 3 (2 is a bad command line).
+    let status = if best.is_some() { ExitCode::SUCCESS } else { ExitCode::from(3) };
     let total_ms = clock.elapsed().as_secs_f64() * 1e3;
+    let name = |run: &VariantRun| match method {
+        Method::Naive => "naive".to_string(),
+        Method::Warped => format!("variant {}", run.variant),
+    };
+    let of_run = |variant: u32| transfer.rows.iter().filter(move |r| r.ids.variant == variant);
+    let overlap = transfer.rows[0].overlap;
     if output.json {
-        let runs_json: Vec<_> = runs
+        let runs: Vec<_> = transfer
+            .runs
             .iter()
-            .map(|(name, run)| serde_json::json!({ "name": name, "replan": run }))
+            .map(|run| {
+                let candidates: Vec<_> = of_run(run.variant).map(|r| &r.candidate).collect();
+                let best = of_run(run.variant).position(|r| r.selected);
+                serde_json::json!({
+                    "name": name(run),
+                    "replan": {
+                        "reach": run.reach,
+                        "candidates": candidates,
+                        "best": best,
+                        "times": run.times,
+                    },
+                })
+            })
             .collect();
+        let best = best.map(|b| {
+            let row = &transfer.rows[b];
+            let run = transfer.runs.iter().position(|r| r.variant == row.ids.variant);
+            let candidate = transfer.rows[..b].iter().filter(|r| r.ids.variant == row.ids.variant);
+            serde_json::json!({ "run": run, "candidate": candidate.count(), "f_g": row.candidate.f_g })
+        });
         outln!(
             "{}",
             serde_json::json!({
-                "source_contacts": contacts,
-                "overlap": alignment.overlap,
-                "runs": runs_json,
-                "best": best.map(|(r, b, f_g)| serde_json::json!({ "run": r, "candidate": b, "f_g": f_g })),
+                "source_contacts": transfer.source_contacts,
+                "overlap": overlap,
+                "runs": runs,
+                "best": best,
                 "time_ms": total_ms,
             })
         );
-        return Ok(if best.is_some() { ExitCode::SUCCESS } else { ExitCode::from(2) });
+        return Ok(status);
     }
     outln!(
-        "{} -> {} ({}, {} source contacts, overlap {:.3}; prepared in {prepared_ms:.0} ms)",
+        "{} -> {} ({}, {} source contacts, overlap {overlap:.3})",
         args.source.display(),
         args.target.display(),
-        if args.naive { "naive" } else { "warped" },
-        contacts.len(),
-        alignment.overlap
+        method.name(),
+        transfer.source_contacts.len(),
     );
-    for (name, run) in &runs {
+    for run in &transfer.runs {
         let count = |stage: Stage| {
-            let of_stage = run.candidates.iter().filter(|c| c.stage == stage);
-            let ok = of_stage.clone().filter(|c| c.status == Status::Ok).count();
+            let of_stage = of_run(run.variant).filter(|r| r.candidate.stage == stage);
+            let ok = of_stage.clone().filter(|r| r.candidate.status == Status::Ok).count();
             format!("{ok}/{} FC", of_stage.count())
         };
         let reach = run.reach.as_ref().map_or(String::new(), |r| {
             format!("f_c {:.2} -> {:.2} in {} evaluations; ", r.initial_cost, r.cost, r.evaluations)
         });
-        let [a, b, c, d] = run.stage_us.map(|us| us as f64 / 1e3);
+        let ms = |us: u64| us as f64 / 1e3;
+        let t = &run.times;
         outln!(
-            "  {name}: {reach}feasibility {}, sampling {}, realignment {}; {:.0} ms (reach {a:.1}, feasibility {b:.1}, sampling {c:.0}, realignment {d:.0})",
+            "  {}: {reach}feasibility {}, sampling {}, realignment {}; {:.0} ms (reach {:.1}, feasibility {:.1}, sampling {:.0}, realignment {:.0})",
+            name(run),
             count(Stage::Feasibility),
             count(Stage::Sampling),
             count(Stage::Realignment),
-            a + b + c + d
+            ms(t.total_us()),
+            ms(t.reach_us),
+            ms(t.feasibility_us),
+            ms(t.sampling_us),
+            ms(t.realignment_us),
         );
     }
-    match best {
-        Some((r, b, f_g)) => {
-            let c = &runs[r].1.candidates[b];
+    match best.map(|b| &transfer.rows[b]) {
+        Some(row) => {
+            let c = &row.candidate;
             let t = c.pose.translation.vector;
             let (roll, pitch, yaw) = c.pose.rotation.euler_angles();
+            let held = match &row.validation {
+                Some(v) if v.pass => ", held in simulation",
+                Some(_) => ", dropped in simulation",
+                None => "",
+            };
             outln!(
-                "best: {} {} #{} f_g {f_g:.4}, epsilon {}, {} contacts",
-                runs[r].0,
+                "best: {} {} #{} score {:.4}, epsilon {}, {} contacts{held}",
+                match method {
+                    Method::Naive => "naive".to_string(),
+                    Method::Warped => format!("variant {}", row.ids.variant),
+                },
                 c.stage.name(),
                 c.sample,
+                c.f_g,
                 c.epsilon.map_or("-".into(), |e| format!("{e:.4}")),
                 c.contacts.len()
             );
@@ -229,8 +222,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             );
             outln!("  joints: {:.3?}", c.q);
         }
-        None => outln!("no force-closure grasp found"),
+        None => outln!("no valid (collision-free, force-closure) grasp found"),
     }
     outln!("total {total_ms:.0} ms");
-    Ok(if best.is_some() { ExitCode::SUCCESS } else { ExitCode::from(2) })
+    Ok(status)
 }

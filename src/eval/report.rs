@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use super::judge::{JudgeConfig, matched_share};
 use crate::output::StoredRow;
+use crate::replan::{Method, Stage, Status};
 
 /// The outcome of one transfer by one method.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -20,7 +21,7 @@ pub struct Outcome {
     /// The selected grasp is valid and functional.
     pub functional: bool,
     /// The replanning stage that produced the selected grasp.
-    pub stage: Option<String>,
+    pub stage: Option<Stage>,
     /// Its epsilon over the source grasp's.
     pub epsilon_ratio: Option<f64>,
     /// The judge's share (at the report's radius).
@@ -129,10 +130,10 @@ pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
     let transfers = groups
         .into_iter()
         .map(|((category, source_object, source_grasp, target_object), rows)| {
-            let method = |name: &str| -> Vec<&StoredRow> {
-                rows.iter().copied().filter(|r| r.method == name).collect()
+            let method = |method: Method| -> Vec<&StoredRow> {
+                rows.iter().copied().filter(|r| r.method == method).collect()
             };
-            let (warped, naive) = (method("warped"), method("naive"));
+            let (warped, naive) = (method(Method::Warped), method(Method::Naive));
             let mut variants: BTreeMap<u32, (f64, Option<f64>)> = BTreeMap::new();
             for r in &warped {
                 let entry = variants.entry(r.variant).or_insert((0.0, r.warp_error));
@@ -166,7 +167,7 @@ fn judged_functional(row: &StoredRow, judge: &JudgeConfig) -> Option<bool> {
 }
 
 fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
-    let valid: Vec<&StoredRow> = rows.iter().copied().filter(|r| r.status == "ok").collect();
+    let valid: Vec<&StoredRow> = rows.iter().copied().filter(|r| r.status == Status::Ok).collect();
     // The valid candidates in the selection's order: lowest score first, ties to the earlier.
     let mut ranked: Vec<(usize, &StoredRow)> = valid.iter().copied().enumerate().collect();
     ranked.sort_by(|(i, a), (j, b)| {
@@ -179,15 +180,15 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         functional: valid.iter().filter(|r| is_functional(r)).count(),
         functional_rank: ranked.iter().position(|(_, r)| is_functional(r)).map(|k| k + 1),
     };
-    let Some(selected) = rows.iter().find(|r| r.selected && r.status == "ok") else {
-        let failure = match rows.iter().find(|r| r.status == "failed") {
+    let Some(selected) = rows.iter().find(|r| r.selected && r.status == Status::Ok) else {
+        let failure = match rows.iter().find(|r| r.status == Status::Failed) {
             Some(r) => format!("failed: {}", r.message.clone().unwrap_or_default()),
             None => {
-                let count = |s: &str| rows.iter().filter(|r| r.status == s).count();
+                let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
                 format!(
                     "no valid candidate ({} not FC, {} collision unresolved, {} in all)",
-                    count("not_fc"),
-                    count("collision_unresolved"),
+                    count(Status::NotFc),
+                    count(Status::CollisionUnresolved),
                     rows.len()
                 )
             }
@@ -239,7 +240,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
     Outcome {
         valid: true,
         functional,
-        stage: Some(selected.stage.clone()),
+        stage: Some(selected.stage),
         epsilon_ratio: match (selected.epsilon, selected.source_epsilon) {
             (Some(e), Some(s)) if s > 0.0 => Some(e / s),
             _ => None,
@@ -260,8 +261,8 @@ mod tests {
     /// A stored row of the drill transfer `drill_00/trigger` onto `drill_03` scored `f_g`, with
     /// two source contacts of weights 3 and 1 at the canonical distances `errors` (m).
     fn row(
-        method: &str,
-        status: &str,
+        method: Method,
+        status: Status,
         (selected, f_g): (bool, f64),
         errors: [f64; 2],
         keys_ok: bool,
@@ -271,11 +272,11 @@ mod tests {
             source_object: "drill_00".into(),
             source_grasp: "trigger".into(),
             target_object: "drill_03".into(),
-            method: method.into(),
+            method,
             variant: 0,
-            stage: "sampling".into(),
+            stage: Stage::Sampling,
             sample: 0,
-            status: status.into(),
+            status,
             message: None,
             selected,
             epsilon: Some(0.01),
@@ -306,18 +307,18 @@ mod tests {
         let rows = vec![
             // Selected (the lowest f_g), valid, the heavy contact 30 mm off: share 1/4, not
             // functional.
-            row("warped", "ok", (true, 0.1), [far, near], true),
+            row(Method::Warped, Status::Ok, (true, 0.1), [far, near], true),
             // Valid and functional: the heavy contact matched (share 3/4), keys on their parts;
             // third by f_g.
-            row("warped", "ok", (false, 0.3), [near, far], true),
+            row(Method::Warped, Status::Ok, (false, 0.3), [near, far], true),
             // Valid, both contacts matched, but a key contact off its part; second by f_g.
-            row("warped", "ok", (false, 0.2), [near, near], false),
+            row(Method::Warped, Status::Ok, (false, 0.2), [near, near], false),
             // Would be functional, and scores best, but is not FC: not a candidate a selection
             // could choose.
-            row("warped", "not_fc", (false, 0.0), [near, near], true),
+            row(Method::Warped, Status::NotFc, (false, 0.0), [near, near], true),
             // The naive method: the selected grasp is the only valid one, and functional.
-            row("naive", "ok", (true, 0.5), [near, near], true),
-            row("naive", "collision_unresolved", (false, 0.1), [near, near], true),
+            row(Method::Naive, Status::Ok, (true, 0.5), [near, near], true),
+            row(Method::Naive, Status::CollisionUnresolved, (false, 0.1), [near, near], true),
         ];
         let judge = JudgeConfig::default();
         let evaluation = evaluate(&rows, &judge);

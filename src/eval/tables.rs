@@ -2,6 +2,7 @@
 //! Markdown for `report.md` and to CSV beside it.
 
 use super::report::{Evaluation, Outcome, Transfer};
+use crate::replan::Stage;
 
 /// A table: a title, a header row and body rows, all text.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,10 +60,10 @@ fn count_row(evaluation: &Evaluation, label: &str, method: Pick, test: Test) -> 
 /// Table I: functional transfers (warped) per category and the stage that produced them.
 pub fn table_one(evaluation: &Evaluation) -> Table {
     let columns = columns(evaluation);
-    let rows = ["feasibility", "sampling", "realignment"]
+    let rows = Stage::ALL
         .iter()
-        .map(|stage| {
-            let mut row = vec![stage.to_string()];
+        .map(|&stage| {
+            let mut row = vec![stage.name().to_string()];
             for (_, category) in &columns {
                 let functional: Vec<&Transfer> = evaluation
                     .of(category.as_deref())
@@ -70,7 +71,7 @@ pub fn table_one(evaluation: &Evaluation) -> Table {
                     .collect();
                 let k = functional
                     .iter()
-                    .filter(|t| t.warped.as_ref().and_then(|o| o.stage.as_deref()) == Some(stage))
+                    .filter(|t| t.warped.as_ref().and_then(|o| o.stage) == Some(stage))
                     .count();
                 row.push(fraction(k, functional.len()));
             }
@@ -274,7 +275,7 @@ pub fn transfers(evaluation: &Evaluation) -> Table {
                 t.target_object.clone(),
                 method.to_string(),
                 if o.functional { "yes" } else { "no" }.to_string(),
-                o.stage.clone().unwrap_or_else(|| "-".into()),
+                o.stage.map_or("-", Stage::name).into(),
                 o.share.map_or("-".into(), |s| format!("{s:.2}")),
                 o.epsilon_ratio.map_or("-".into(), |r| format!("{r:.2}")),
                 fraction(o.candidates.functional, o.candidates.valid),

@@ -317,7 +317,7 @@ fn record_batch(
         dictionary(&|r| &r.ids.source_object),
         dictionary(&|r| &r.ids.source_grasp),
         dictionary(&|r| &r.ids.target_object),
-        dictionary(&|r| r.ids.method),
+        dictionary(&|r| r.ids.method.name()),
         uint32(&|r| r.ids.variant),
         dictionary(&|r| r.candidate.stage.name()),
         uint32(&|r| r.candidate.sample as u32),

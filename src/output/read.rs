@@ -11,6 +11,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::replan::{Method, Stage, Status};
 
 /// One stored candidate row, reduced to its ids, outcome and ground-truth columns.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -23,16 +24,16 @@ pub struct StoredRow {
     pub source_grasp: String,
     /// The target object's name.
     pub target_object: String,
-    /// `warped` or `naive`.
-    pub method: String,
+    /// How the grasp was transferred.
+    pub method: Method,
     /// The contact variant.
     pub variant: u32,
-    /// `feasibility`, `sampling` or `realignment`.
-    pub stage: String,
+    /// The stage that produced it.
+    pub stage: Stage,
     /// The index within the stage.
     pub sample: u32,
-    /// The candidate's status (`ok`, `not_fc`, ...).
-    pub status: String,
+    /// The candidate's status.
+    pub status: Status,
     /// Why, where the status is not ok.
     pub message: Option<String>,
     /// Whether it won its (grasp, target, method).
@@ -141,6 +142,16 @@ fn read_rows_at(path: &Path) -> Result<Vec<StoredRow>> {
     Ok(rows)
 }
 
+/// Row `i` of a dictionary column of enum names (`Method`, `Stage`, `Status`), parsed back.
+fn parsed<T: std::str::FromStr<Err = String>>(
+    column: &str,
+    values: &[Option<String>],
+    i: usize,
+) -> std::result::Result<T, String> {
+    let name = values[i].as_deref().unwrap_or_default();
+    name.parse().map_err(|e| format!("row {i}, column {column}: {e}"))
+}
+
 fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Result<(), String> {
     let column = |name: &str| {
         batch.column_by_name(name).ok_or_else(|| {
@@ -231,16 +242,17 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
     let (method, stage, status, message) = (method?, stage?, status?, message?);
     for i in 0..batch.num_rows() {
         let owned = |v: &[Option<String>]| v[i].clone().unwrap_or_default();
+
         rows.push(StoredRow {
             category: owned(&category),
             source_object: owned(&source_object),
             source_grasp: owned(&source_grasp),
             target_object: owned(&target_object),
-            method: owned(&method),
+            method: parsed("method", &method, i)?,
             variant: variant[i],
-            stage: owned(&stage),
+            stage: parsed("stage", &stage, i)?,
             sample: sample[i],
-            status: owned(&status),
+            status: parsed("status", &status, i)?,
             message: message[i].clone(),
             selected: selected[i].unwrap_or(false),
             epsilon: epsilon[i],

@@ -3,7 +3,7 @@
 use nalgebra::{Point3, UnitVector3};
 use serde::Serialize;
 
-use crate::replan::Candidate;
+use crate::replan::{Candidate, Method};
 
 /// The ids of a row (see ARCHITECTURE.md, "Changes from the data model"): together with
 /// `candidate.stage` and `candidate.sample` they make it unique.
@@ -17,8 +17,8 @@ pub struct RowIds {
     pub source_grasp: String,
     /// The target object's name.
     pub target_object: String,
-    /// `warped` or `naive`.
-    pub method: &'static str,
+    /// How the grasp was transferred.
+    pub method: Method,
     /// The contact variant (0 for the naive method).
     pub variant: u32,
 }

@@ -4,9 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
+use super::names::unique_names;
 use crate::error::{Error, Result};
+use crate::io::Units;
 use crate::replan::{Pregrasp, Selection};
 
 #[derive(Debug, Deserialize)]
@@ -44,10 +46,18 @@ struct GraspEntry {
 struct TargetFile {
     category: String,
     #[serde(default)]
-    meshes: Vec<String>,
+    meshes: Vec<MeshEntry>,
     /// `FOLDER/PREFIX*SUFFIX`: every file in FOLDER whose name matches.
     #[serde(default)]
     glob: Option<String>,
+}
+
+/// One entry of a target's `meshes`: a path, or a path with the name it gets in the database.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum MeshEntry {
+    Path(String),
+    Named { name: String, mesh: String },
 }
 
 /// Stage parameters of a run, with defaults.
@@ -90,6 +100,9 @@ pub struct Parameters {
     /// unit, 1 + h_p + h_r per naive one); a bigger manifest is refused before any work.
     /// Default 100,000,000 (about 20 GB of database).
     pub max_candidates: u64,
+    /// The length unit of every mesh file's coordinates (`"m"`, `"cm"`, `"mm"` or `"in"`; scans
+    /// and CAD exports often use millimetres). Default `"m"`.
+    pub units: Units,
     /// The largest mesh file read (MB); bigger ones are refused before any work. Default 512.
     pub max_mesh_mb: f64,
     /// The most surflets one object may need at the paper's density; an object with a larger
@@ -170,6 +183,7 @@ impl Default for Parameters {
             validate: ValidateMode::Selected,
             early_stop: None,
             max_candidates: 100_000_000,
+            units: Units::Metres,
             max_mesh_mb: 512.0,
             max_surflets: 2_000_000,
         }
@@ -177,26 +191,28 @@ impl Default for Parameters {
 }
 
 /// A source object and its grasps.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SourceObject {
     /// Its name in the database.
     pub name: String,
     /// Its category: it is transferred onto the targets of the same category.
     pub category: String,
-    /// Its mesh.
+    /// Its mesh, resolved (links and `..` followed) where it exists.
     pub mesh: PathBuf,
     /// Its grasps: name and file.
     pub grasps: Vec<(String, PathBuf)>,
 }
 
 /// A target object.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TargetObject {
-    /// Its name in the database (the file stem).
+    /// Its name in the database (the `target_object` column), unique among the manifest's
+    /// targets: the name the manifest gives it, else one derived from its path
+    /// ([`unique_names`](super::unique_names)).
     pub name: String,
     /// Its category.
     pub category: String,
-    /// Its mesh.
+    /// Its mesh, resolved (links and `..` followed) where it exists.
     pub mesh: PathBuf,
 }
 
@@ -219,6 +235,30 @@ pub struct GenerateManifest {
     pub hash: String,
 }
 
+impl GenerateManifest {
+    /// The manifest of one transfer: `source` (with one grasp) onto `target`, for
+    /// [`transfer_one`](super::transfer_one) and `warpgrasp transfer`. It has no file: `path` is
+    /// empty and `hash` is that of its contents.
+    pub fn single(
+        hand: PathBuf,
+        source: SourceObject,
+        target: TargetObject,
+        seed: u64,
+        parameters: Parameters,
+    ) -> Self {
+        let text = format!("{hand:?} {source:?} {target:?} {seed} {parameters:?}");
+        Self {
+            path: PathBuf::new(),
+            hand,
+            seed,
+            parameters,
+            sources: vec![source],
+            targets: vec![target],
+            hash: format!("{:016x}", super::units::stable_hash(&[&text])),
+        }
+    }
+}
+
 /// Reads and validates a manifest. Every missing file, duplicate name, empty glob, category
 /// without targets and bad parameter is reported in one error, each with its key.
 pub fn load_manifest(path: impl AsRef<Path>) -> Result<GenerateManifest> {
@@ -237,12 +277,15 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
             problems.push(format!("{key}: {} does not exist", p.display()));
         }
     };
+    // Meshes by their resolved paths: one file is one object, however the manifest spells it.
+    let resolve = |p: PathBuf| p.canonicalize().unwrap_or(p);
     let hand = folder.join(&file.hand);
     exists(&mut problems, "hand".into(), &hand);
     let mut sources = Vec::new();
     for (i, s) in file.source.iter().enumerate() {
         let mesh = folder.join(&s.mesh);
         exists(&mut problems, format!("source[{i}] ({}).mesh", s.name), &mesh);
+        let mesh = resolve(mesh);
         let mut grasps = Vec::new();
         for (j, g) in s.grasps.iter().enumerate() {
             let grasp = folder.join(&g.file);
@@ -260,21 +303,41 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
             grasps,
         });
     }
+    // Targets as listed (unnamed for now), each with the name the manifest gives it, if any,
+    // and the key that lists it.
     let mut targets = Vec::new();
+    let mut given: Vec<(PathBuf, Option<String>)> = Vec::new();
+    let mut keys = Vec::new();
+    let mut list = |category: &str, mesh: PathBuf, name: Option<String>, key: String| {
+        let mesh = resolve(mesh);
+        targets.push(TargetObject { name: String::new(), category: category.into(), mesh });
+        given.push((targets.last().expect("just pushed").mesh.clone(), name));
+        keys.push(key);
+    };
     for (i, t) in file.target.iter().enumerate() {
         for (j, m) in t.meshes.iter().enumerate() {
-            let mesh = folder.join(m);
-            exists(&mut problems, format!("target[{i}].meshes[{j}]"), &mesh);
-            targets.push(target(&t.category, mesh));
+            let key = format!("target[{i}].meshes[{j}]");
+            let (mesh, name) = match m {
+                MeshEntry::Path(mesh) => (folder.join(mesh), None),
+                MeshEntry::Named { name, mesh } => (folder.join(mesh), Some(name.clone())),
+            };
+            exists(&mut problems, key.clone(), &mesh);
+            list(&t.category, mesh, name, key);
         }
         if let Some(pattern) = &t.glob {
             let matched = glob(folder, pattern);
             if matched.is_empty() {
                 problems.push(format!("target[{i}].glob: {pattern:?} matches no file"));
             }
-            targets.extend(matched.into_iter().map(|m| target(&t.category, m)));
+            for mesh in matched {
+                list(&t.category, mesh, None, format!("target[{i}].glob"));
+            }
         }
     }
+    for (target, name) in targets.iter_mut().zip(unique_names(&given)) {
+        target.name = name;
+    }
+    problems.extend(name_clashes(&targets, &keys));
     let mut names: Vec<&str> = sources.iter().map(|s| s.name.as_str()).collect();
     names.sort_unstable();
     for pair in names.windows(2).filter(|p| p[0] == p[1]) {
@@ -362,9 +425,30 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
     })
 }
 
-fn target(category: &str, mesh: PathBuf) -> TargetObject {
-    let name = mesh.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
-    TargetObject { name, category: category.into(), mesh }
+/// The problems of targets that still share a name, each naming both files and
+/// the keys that list them. Every target's checkpoints, seeds and rows are keyed by its name, so
+/// a shared one would silently merge two objects.
+fn name_clashes(targets: &[TargetObject], keys: &[String]) -> Vec<String> {
+    let mut problems = Vec::new();
+    for (i, a) in targets.iter().enumerate() {
+        if let Some(j) = targets[..i].iter().position(|b| b.name == a.name) {
+            let same = targets[j].mesh == a.mesh;
+            problems.push(format!(
+                "{} and {}: two targets named {:?} ({} and {}){}",
+                keys[j],
+                keys[i],
+                a.name,
+                targets[j].mesh.display(),
+                a.mesh.display(),
+                if same {
+                    ": the same file, listed twice"
+                } else {
+                    "; give each a name: { name = \"...\", mesh = \"...\" }"
+                }
+            ));
+        }
+    }
+    problems
 }
 
 /// The files matching `FOLDER/PREFIX*SUFFIX` (one `*`, in the file name only), sorted by name.

@@ -4,15 +4,20 @@
 //! file per shard. The only module that uses rayon and crossbeam.
 
 mod manifest;
+mod metadata;
+mod names;
 mod prepare;
 mod run;
+mod transfer;
 mod truth;
-mod unit;
 mod units;
 
 pub use manifest::{
     EarlyStop, GenerateManifest, Parameters, SourceObject, TargetObject, ValidateMode,
     load_manifest,
 };
+pub use metadata::{Catalogue, read_catalogue, run_metadata};
+pub use names::unique_names;
 pub use run::{GenerateOptions, Summary, UnitReport, generate};
+pub use transfer::{Transfer, VariantRun, transfer_one};
 pub use units::{Shard, Unit, all_units, stable_hash};

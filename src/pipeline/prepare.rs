@@ -11,7 +11,7 @@ use crate::datasets::GroundTruth;
 use crate::eval::{CanonicalContact, KeyContact, canonical_source_contacts};
 use crate::geometry::{Mesh, PAPER_DENSITY, SamplingConfig, SurfletCloud, sample_surface};
 use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
-use crate::io::load_mesh;
+use crate::io::{LoadOptions, load_mesh};
 use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
 use crate::replan::load_source_grasp;
 use crate::validate::{SimObject, ValidateConfig};
@@ -196,7 +196,8 @@ fn slots<T>(n: usize) -> Vec<Slot<T>> {
 const MIN_SURFLETS: f64 = 100.0;
 
 fn prepare(path: &std::path::Path, seed: u64, limits: &Parameters) -> Result<Prepared, String> {
-    let mesh = load_mesh(path, &Default::default()).map_err(|e| e.to_string())?;
+    let options = LoadOptions { units: limits.units, ..Default::default() };
+    let mesh = load_mesh(path, &options).map_err(|e| e.to_string())?;
     let area = mesh.area();
     let extent = mesh.bounds().size().max();
     let needed = PAPER_DENSITY * area;

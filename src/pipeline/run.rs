@@ -14,13 +14,14 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::manifest::GenerateManifest;
+use super::metadata::run_metadata;
 use super::prepare::Caches;
-use super::unit::run_unit;
+use super::transfer::transfer_unit;
 use super::units::{Shard, Unit, all_units};
 use crate::error::{Error, Result};
 use crate::hand::{HandShapes, load_hand_description};
 use crate::output::{CandidateRow, merge_candidate_files, read_metadata, write_candidates};
-use crate::replan::Status;
+use crate::replan::{Method, Status};
 
 /// What the writer counts: units done, and of them resumed from checkpoints.
 type Tally = (usize, usize);
@@ -106,16 +107,7 @@ pub fn generate(
     }
     std::fs::create_dir_all(&checkpoints).map_err(io(&checkpoints))?;
     let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.key(manifest)));
-    let metadata = vec![
-        ("warpgrasp_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-        ("manifest".to_string(), manifest.path.display().to_string()),
-        ("manifest_hash".to_string(), manifest.hash.clone()),
-        ("seed".to_string(), manifest.seed.to_string()),
-        ("shard".to_string(), format!("{}/{}", shard.index, shard.count)),
-        ("parameters".to_string(), format!("{:?}", manifest.parameters)),
-        ("selection".to_string(), manifest.parameters.selection.name().to_string()),
-        ("pregrasp".to_string(), manifest.parameters.pregrasp.name().to_string()),
-    ];
+    let metadata = run_metadata(manifest, shard);
     let threads = options
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -157,7 +149,7 @@ pub fn generate(
                 let rows = if options.resume && reusable(&checkpoint(unit)) {
                     None
                 } else {
-                    Some(run_unit(unit, manifest, &hand, &caches))
+                    Some(transfer_unit(unit, manifest, &hand, &caches).rows)
                 };
                 // The writer only stops receiving after an error, which it reports itself.
                 let _ = sender.send((index, rows));
@@ -238,11 +230,11 @@ fn count_checkpoints(files: &[PathBuf]) -> Result<Counts> {
     let mut counts = Counts { valid: 0, failed: 0, selected: (0, 0), functional: (0, 0) };
     for file in files {
         let rows = crate::output::read_rows(file)?;
-        counts.valid += rows.iter().filter(|r| r.status == Status::Ok.name()).count();
-        counts.failed += usize::from(rows.iter().any(|r| r.status == Status::Failed.name()));
-        for r in rows.iter().filter(|r| r.selected && r.status == Status::Ok.name()) {
+        counts.valid += rows.iter().filter(|r| r.status == Status::Ok).count();
+        counts.failed += usize::from(rows.iter().any(|r| r.status == Status::Failed));
+        for r in rows.iter().filter(|r| r.selected && r.status == Status::Ok) {
             let good = usize::from(r.functional == Some(true));
-            let (selected, functional) = if r.method == "naive" {
+            let (selected, functional) = if r.method == Method::Naive {
                 (&mut counts.selected.1, &mut counts.functional.1)
             } else {
                 (&mut counts.selected.0, &mut counts.functional.0)

@@ -2,6 +2,7 @@
 //! stable hash for sharding and seeding, and the shard selection.
 
 use super::manifest::GenerateManifest;
+use crate::replan::Method;
 
 /// FNV-1a over the parts (each followed by a separator): stable across runs, platforms and
 /// Rust versions, unlike `std`'s hasher.
@@ -27,8 +28,8 @@ pub struct Unit {
     pub grasp: usize,
     /// Index into `GenerateManifest::targets`.
     pub target: usize,
-    /// `warped` or `naive`.
-    pub method: &'static str,
+    /// How the grasp is transferred.
+    pub method: Method,
 }
 
 impl Unit {
@@ -40,13 +41,21 @@ impl Unit {
             &source.name,
             &source.grasps[self.grasp].0,
             &manifest.targets[self.target].name,
-            self.method,
+            self.method.name(),
         ]
     }
 
-    /// A file-name-safe key, unique within the run.
+    /// A file-name-safe key for the unit's checkpoint: its ids, readable, and a hash of the ids
+    /// and of the files it reads (source mesh, grasp, target mesh, by their resolved paths), so
+    /// that two units never share a key even where names could.
     pub fn key(&self, manifest: &GenerateManifest) -> String {
         let ids = self.ids(manifest);
+        let source = &manifest.sources[self.source];
+        let files =
+            [&source.mesh, &source.grasps[self.grasp].1, &manifest.targets[self.target].mesh]
+                .map(|p| p.to_string_lossy());
+        let hashed: Vec<&str> =
+            ids.iter().copied().chain(files.iter().map(|f| f.as_ref())).collect();
         let clean = |s: &str| {
             s.chars()
                 .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
@@ -55,7 +64,7 @@ impl Unit {
         format!(
             "{}--{:016x}",
             ids.iter().map(|s| clean(s)).collect::<Vec<_>>().join("--"),
-            stable_hash(&ids)
+            stable_hash(&hashed)
         )
     }
 
@@ -77,8 +86,8 @@ pub fn all_units(manifest: &GenerateManifest) -> Vec<Unit> {
                 if target.category != source.category || target.mesh == source.mesh {
                     continue;
                 }
-                let methods: &[&'static str] =
-                    if manifest.parameters.naive { &["naive", "warped"] } else { &["warped"] };
+                let methods: &[Method] =
+                    if manifest.parameters.naive { &Method::ALL } else { &[Method::Warped] };
                 for &method in methods {
                     units.push(Unit {
                         category: source.category.clone(),

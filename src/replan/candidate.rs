@@ -5,6 +5,37 @@ use serde::Serialize;
 
 use crate::hand::HandContact;
 
+/// How a grasp is transferred onto the target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The paper's naive baseline: only the aligned hand pose is transferred, the fingers close
+    /// from the source joints (no warping, no reach optimisation).
+    Naive,
+    /// The paper's method: the contacts are warped and a grasp replanned to reach them.
+    Warped,
+}
+
+impl Method {
+    /// Every method, in the order of their names.
+    pub const ALL: [Self; 2] = [Self::Naive, Self::Warped];
+
+    /// The name used in tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Naive => "naive",
+            Method::Warped => "warped",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        crate::named::parse_named(s, &Self::ALL, Self::name)
+    }
+}
+
 /// The stage of Algorithm 1 that produced a candidate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -18,6 +49,9 @@ pub enum Stage {
 }
 
 impl Stage {
+    /// Every stage, in Algorithm 1's order.
+    pub const ALL: [Self; 3] = [Self::Feasibility, Self::Sampling, Self::Realignment];
+
     /// The name used in tables and files.
     pub fn name(self) -> &'static str {
         match self {
@@ -29,7 +63,7 @@ impl Stage {
 }
 
 /// Why a candidate is or is not a valid grasp.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
     /// Collision-free and force closure: a valid grasp.
@@ -48,6 +82,16 @@ pub enum Status {
 }
 
 impl Status {
+    /// Every status.
+    pub const ALL: [Self; 6] = [
+        Self::Ok,
+        Self::NotFc,
+        Self::CollisionUnresolved,
+        Self::OptimiserFailed,
+        Self::Skipped,
+        Self::Failed,
+    ];
+
     /// The name used in tables and files.
     pub fn name(self) -> &'static str {
         match self {
@@ -58,6 +102,20 @@ impl Status {
             Status::Skipped => "skipped",
             Status::Failed => "failed",
         }
+    }
+}
+
+impl std::str::FromStr for Stage {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        crate::named::parse_named(s, &Self::ALL, Self::name)
+    }
+}
+
+impl std::str::FromStr for Status {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }
 

@@ -15,10 +15,10 @@ mod select;
 mod stages;
 mod target;
 
-pub use candidate::{Candidate, CandidateContact, Stage, Status};
+pub use candidate::{Candidate, CandidateContact, Method, Stage, Status};
 pub use config::{Pregrasp, ReachConfig, ReplanConfig};
 pub use grasp::{SourceGrasp, load_source_grasp};
 pub use reach::{Reach, ReachProblem, optimise_reach};
 pub use select::{CONTACT_RADIUS, Selection, best_candidate, functional_distance};
-pub use stages::{Replan, Scene, replan, replan_naive, sample_rotation_within};
+pub use stages::{Replan, Scene, StageTimes, replan, replan_naive, sample_rotation_within};
 pub use target::{ReachTarget, variant_targets};

@@ -98,9 +98,9 @@ pub fn functional_distance(
 }
 
 /// The index of the valid (status ok) candidate with the lowest f_g; ties go to the earlier one.
-pub fn best_candidate(candidates: &[Candidate]) -> Option<usize> {
+pub fn best_candidate<'a>(candidates: impl IntoIterator<Item = &'a Candidate>) -> Option<usize> {
     candidates
-        .iter()
+        .into_iter()
         .enumerate()
         .filter(|(_, c)| c.status == Status::Ok)
         .min_by(|(i, a), (j, b)| a.f_g.total_cmp(&b.f_g).then(i.cmp(j)))

@@ -42,8 +42,28 @@ pub struct Replan {
     pub candidates: Vec<Candidate>,
     /// The selected candidate (lowest f_g among the valid ones), if any is valid.
     pub best: Option<usize>,
-    /// Wall time per stage (microseconds): reach, feasibility, sampling, realignment.
-    pub stage_us: [u64; 4],
+    /// Wall time per stage.
+    pub times: StageTimes,
+}
+
+/// Wall time of each stage of one variant's replanning (microseconds).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct StageTimes {
+    /// The reach optimisation (0 for the naive method).
+    pub reach_us: u64,
+    /// Collision removal, closing and quality of the optimised (or naive) pose.
+    pub feasibility_us: u64,
+    /// The h_p pose samples.
+    pub sampling_us: u64,
+    /// The h_r realignments.
+    pub realignment_us: u64,
+}
+
+impl StageTimes {
+    /// The sum over the stages (microseconds).
+    pub fn total_us(&self) -> u64 {
+        self.reach_us + self.feasibility_us + self.sampling_us + self.realignment_us
+    }
 }
 
 /// How candidates are scored: against warped targets (f_g of eq. 9) or, for the naive method,
@@ -83,7 +103,7 @@ pub fn replan(
         skip,
         &f_c_at,
     );
-    result.stage_us[0] = reach_us;
+    result.times.reach_us = reach_us;
     result.reach = Some(reach);
     result
 }
@@ -153,7 +173,7 @@ fn run_stages(
     let mut kinematics = Kinematics::new(&hand.model);
     let mut evaluator = QualityEvaluator::new(scene.frame, config.quality);
     let mut candidates = Vec::new();
-    let mut stage_us = [0; 4];
+    let mut times = StageTimes::default();
     let palm = {
         kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
         kinematics.point(hand.palm, &Point3::origin())
@@ -262,7 +282,7 @@ fn run_stages(
     let first = evaluate(Stage::Feasibility, 0, *optimised_pose, Push::Free);
     done |= stop(&first);
     candidates.push(first);
-    stage_us[1] = clock.elapsed().as_micros() as u64;
+    times.feasibility_us = clock.elapsed().as_micros() as u64;
 
     // Steps 6-10: pose sampling around the optimised pose (about the palm's origin).
     let clock = Instant::now();
@@ -283,7 +303,7 @@ fn run_stages(
         done |= stop(&candidate);
         candidates.push(candidate);
     }
-    stage_us[2] = clock.elapsed().as_micros() as u64;
+    times.sampling_us = clock.elapsed().as_micros() as u64;
 
     // Steps 11-14: realignment, pushing out along rotations about the palm's axes.
     let clock = Instant::now();
@@ -311,10 +331,10 @@ fn run_stages(
         done |= stop(&candidate);
         candidates.push(candidate);
     }
-    stage_us[3] = clock.elapsed().as_micros() as u64;
+    times.realignment_us = clock.elapsed().as_micros() as u64;
 
     let best = best_candidate(&candidates);
-    Replan { reach: None, candidates, best, stage_us }
+    Replan { reach: None, candidates, best, times }
 }
 
 fn skipped(stage: Stage, sample: usize, pose: &Isometry3<f64>, q: &[f64]) -> Candidate {

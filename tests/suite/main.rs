@@ -15,6 +15,7 @@ mod eval;
 mod hand;
 mod mesh_loading;
 mod nasty_geometry;
+mod object_names;
 mod output;
 mod pipeline;
 mod quality;

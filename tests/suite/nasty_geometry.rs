@@ -168,7 +168,7 @@ proptest! {
         generate_fails_cleanly_or_gives_finite_rows(dir.path(), &manifest, &format!("{how:?}"))?;
         if how.scale != 1.0 || how.offset != 0.0 {
             let rows = warpgrasp::output::read_rows(dir.path().join("db")).unwrap();
-            prop_assert!(rows.iter().all(|r| r.status == "failed"), "{how:?}: {rows:?}");
+            prop_assert!(rows.iter().all(|r| r.status == warpgrasp::replan::Status::Failed), "{how:?}: {rows:?}");
         }
     }
 }
@@ -254,7 +254,7 @@ fn generate_fails_cleanly_or_gives_finite_rows(
     prop_assert!(matches!(run.status.code(), Some(0 | 3)), "{case}: {stderr}");
     let rows = warpgrasp::output::read_rows(&out).unwrap();
     prop_assert!(!rows.is_empty());
-    for row in rows.iter().filter(|r| r.status == "failed") {
+    for row in rows.iter().filter(|r| r.status == warpgrasp::replan::Status::Failed) {
         prop_assert!(row.message.as_ref().is_some_and(|m| m.len() > 10), "{row:?}");
     }
     for (column, v) in file_floats(&out.join("part-0-of-1.parquet")) {

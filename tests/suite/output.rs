@@ -28,7 +28,7 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
             source_object: "mug_00".into(),
             source_grasp: "handle".into(),
             target_object: format!("mug_0{}", 1 + sample % 2),
-            method: "warped",
+            method: warpgrasp::replan::Method::Warped,
             variant: 3,
         },
         contact_links: contacts.iter().map(|c| format!("link{}", c.link)).collect(),

@@ -200,6 +200,7 @@ glob = "nothing_*.ply"
 fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
     use warpgrasp::output::read_rows;
     use warpgrasp::pipeline::EarlyStop;
+    use warpgrasp::replan::{Method, Status};
     let dir = tempfile::tempdir().unwrap();
     let mut manifest = load_manifest(manifest(dir.path(), false)).unwrap();
     manifest.parameters.variants = 3;
@@ -209,40 +210,45 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
     manifest.parameters.early_stop = Some(EarlyStop { f_g: bound, f_c: None, after: 1 });
     generate(&manifest, &options(&fast, 2, Shard::ALL), &|_| {}).unwrap();
     let (full, fast) = (read_rows(&full).unwrap(), read_rows(&fast).unwrap());
-    let of = |rows: &[warpgrasp::output::StoredRow], target: &str, method: &str, variant: u32| {
+    let of = |rows: &[warpgrasp::output::StoredRow], target: &str, method: Method, variant: u32| {
         rows.iter()
             .filter(|r| r.target_object == target && r.method == method && r.variant == variant)
-            .map(|r| (r.stage.clone(), r.status.clone(), r.epsilon.map(f64::to_bits)))
+            .map(|r| (r.stage, r.status, r.epsilon.map(f64::to_bits)))
             .collect::<Vec<_>>()
     };
     let mut stopped_somewhere = false;
     for target in ["bottle_00", "bottle_01"] {
-        assert_eq!(of(&full, target, "naive", 0), of(&fast, target, "naive", 0));
+        assert_eq!(of(&full, target, Method::Naive, 0), of(&fast, target, Method::Naive, 0));
         let mut reached = false;
         for variant in 0..3 {
-            let (exhaustive, early) =
-                (of(&full, target, "warped", variant), of(&fast, target, "warped", variant));
+            let (exhaustive, early) = (
+                of(&full, target, Method::Warped, variant),
+                of(&fast, target, Method::Warped, variant),
+            );
             if exhaustive.is_empty() {
                 continue;
             }
             if reached {
                 assert_eq!(early.len(), 1, "{target} variant {variant}");
-                assert_eq!(early[0].1, "skipped");
+                assert_eq!(early[0].1, Status::Skipped);
                 stopped_somewhere = true;
                 continue;
             }
             let f_g: Vec<Option<f64>> = full
                 .iter()
                 .filter(|r| {
-                    r.target_object == target && r.method == "warped" && r.variant == variant
+                    r.target_object == target && r.method == Method::Warped && r.variant == variant
                 })
-                .map(|r| (r.status == "ok").then_some(()).and(r.f_g))
+                .map(|r| (r.status == Status::Ok).then_some(()).and(r.f_g))
                 .collect();
             let first = f_g.iter().position(|f| f.is_some_and(|f| f <= bound));
             let kept = first.map_or(exhaustive.len(), |i| i + 1);
             assert_eq!(early.len(), exhaustive.len(), "{target} variant {variant}");
             assert_eq!(early[..kept], exhaustive[..kept], "{target} variant {variant}");
-            assert!(early[kept..].iter().all(|r| r.1 == "skipped"), "{target} variant {variant}");
+            assert!(
+                early[kept..].iter().all(|r| r.1 == Status::Skipped),
+                "{target} variant {variant}"
+            );
             reached |= first.is_some();
         }
     }

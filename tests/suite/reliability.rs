@@ -11,6 +11,7 @@ use std::time::Duration;
 
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::output::{StoredRow, read_rows};
+use warpgrasp::replan::{Method, Stage, Status};
 
 use crate::common::{TestManifest, file_floats, repo_str};
 
@@ -63,7 +64,7 @@ fn parquet_files(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-type Row = (String, String, String, String, u32, String, u32, String, Option<u64>, Vec<u64>);
+type Row = (String, String, Method, Stage, u32, Status, u32, String, Option<u64>, Vec<u64>);
 
 fn rows(db: &Path) -> Vec<Row> {
     let mut rows: Vec<Row> = read_rows(db)
@@ -204,11 +205,11 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
     let summary = warpgrasp::pipeline::generate(&manifest, &options, &|_| {}).unwrap();
     let rows = read_rows(&summary.part).unwrap();
     let (gone, kept): (Vec<_>, Vec<_>) = rows.iter().partition(|r| b.contains(&r.target_object));
-    assert!(!gone.is_empty() && gone.iter().all(|r| r.status == "failed"), "{gone:?}");
+    assert!(!gone.is_empty() && gone.iter().all(|r| r.status == Status::Failed), "{gone:?}");
     let named = |r: &&StoredRow| r.message.as_ref().is_some_and(|m| m.contains("bottle_02.ply"));
     assert!(gone.iter().all(named), "{:?}", gone[0].message);
-    assert!(kept.iter().any(|r| r.status == "ok"));
-    assert!(kept.iter().all(|r| r.status != "failed"));
+    assert!(kept.iter().any(|r| r.status == Status::Ok));
+    assert!(kept.iter().all(|r| r.status != Status::Failed));
     assert_eq!(summary.failed, summary.units / 2);
     // A resumed run reuses every checkpoint and reports the same counts, failures included
     // (so its exit status is the same too).
@@ -226,5 +227,5 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
     std::fs::write(&b, "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n").unwrap();
     let run = generate(&path, &dir.path().join("cli"), false).output().unwrap();
     assert_eq!(code(&run), 3, "{}", String::from_utf8_lossy(&run.stderr));
-    assert!(read_rows(dir.path().join("cli")).unwrap().iter().any(|r| r.status == "failed"));
+    assert!(read_rows(dir.path().join("cli")).unwrap().iter().any(|r| r.status == Status::Failed));
 }

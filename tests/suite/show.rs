@@ -122,3 +122,48 @@ fn the_object_is_drawn_where_its_vertices_project() {
     // A mug fills a good part of its projected box.
     assert!(inside as f64 > 0.4 * (x1 - x0) * (y1 - y0), "{inside}");
 }
+
+/// `transfer --out` writes the rows `generate` writes for the same grasp, target and method
+/// (the truth columns included), and `show` draws its file without a manifest.
+#[test]
+fn a_transfer_file_holds_the_rows_of_generate_and_shows_without_a_manifest() {
+    let dir = tempfile::tempdir().unwrap();
+    // Named as `transfer` names them: file stems.
+    let manifest = TestManifest {
+        seed: Some(7),
+        parameters: "variants = 1\npose_samples = 6\nrealignments = 1\nnaive = false\nvalidate = \"none\"",
+        category: "drill",
+        source: ("drill_00", repo_str("datasets/default/drill_00.ply")),
+        grasps: vec![("drill_00_trigger", repo_str("datasets/grasps/drill_00_trigger.toml"))],
+        targets: vec![repo_str("datasets/default/drill_03.ply")],
+    }
+    .write(dir.path());
+    let db = dir.path().join("db");
+    let options =
+        GenerateOptions { out: db.clone(), shard: Shard::ALL, resume: false, threads: Some(2) };
+    generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+    let file = dir.path().join("t.parquet");
+    let file_arg = file.to_str().unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
+        .args(["transfer", "--source", "datasets/default/drill_00.ply"])
+        .args(["--grasp", "datasets/grasps/drill_00_trigger.toml"])
+        .args(["--target", "datasets/default/drill_03.ply", "--category", "drill"])
+        .args(["--variants", "1", "--pose-samples", "6", "--realignments", "1", "--seed", "7"])
+        .args(["--validate", "none", "--out", file_arg])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(run.status.code().is_some_and(|c| c == 0 || c == 3), "{run:?}");
+    let rows = |path: &Path| {
+        let mut rows = warpgrasp::output::read_rows(path).unwrap();
+        rows.iter_mut().for_each(|r| r.time_us = 0);
+        rows
+    };
+    let (generated, transferred) = (rows(&db), rows(&file));
+    assert_eq!(transferred.len(), 1 + 6 + 1);
+    assert!(generated.iter().any(|r| r.functional.is_some()), "the judge labels the rows");
+    assert_eq!(transferred, generated);
+    let png = dir.path().join("t.png");
+    show(&[file_arg, "--out", png.to_str().unwrap(), "--size", "160x120"]);
+    assert!(std::fs::metadata(&png).unwrap().len() > 0);
+}

@@ -1,21 +1,25 @@
-//! One unit of work: a source grasp onto a target object by one method, as rows.
+//! The transfer operation: one source grasp onto one target object by one method (align, warp,
+//! replan each contact variant, early stop, select, validate, ground truth), as rows. `generate`
+//! runs it for every unit of a manifest, `warpgrasp transfer` for one.
 
 use nalgebra::Isometry3;
 use rayon::prelude::*;
+use serde::Serialize;
 
 use super::manifest::{GenerateManifest, ValidateMode};
 use super::prepare::Caches;
 use super::truth::{alignment_error, judge_candidate, warp_error};
 use super::units::Unit;
-use crate::hand::Hand;
+use crate::error::Result;
+use crate::hand::{Hand, HandShapes, load_hand_description};
 use crate::output::{CandidateRow, RowIds, Truth};
 use crate::quality::{QualityConfig, QualityMeasures, WrenchFrame};
 use crate::replan::{
-    Candidate, ReplanConfig, Scene, Stage, Status, best_candidate, replan, replan_naive,
-    variant_targets,
+    Candidate, Method, Reach, ReplanConfig, Scene, Stage, StageTimes, Status, best_candidate,
+    replan, replan_naive, variant_targets,
 };
 use crate::validate::{ValidateConfig, validate_grasp};
-use crate::warp::{Variant, WarpConfig, warp_contacts};
+use crate::warp::{SourceContact, Variant, WarpConfig, warp_contacts};
 
 /// The replanner's settings for a unit's variant; `early` applies the manifest's early stop.
 fn replan_config(manifest: &GenerateManifest, seed: u64, early: bool) -> ReplanConfig {
@@ -41,14 +45,48 @@ fn replan_config(manifest: &GenerateManifest, seed: u64, early: bool) -> ReplanC
     }
 }
 
-/// Runs `unit` and returns its rows, sorted by (variant, stage, sample). A unit that cannot run
-/// returns one row with status `failed` and the reason.
-pub(crate) fn run_unit(
+/// A transfer's outcome: every candidate as a database row, and what the replanner reports of
+/// each replanned variant beyond its candidates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transfer {
+    /// The rows, sorted by (variant, stage, sample); one `failed` row where the transfer could
+    /// not run, one `skipped` row per variant left out by the early stop.
+    pub rows: Vec<CandidateRow>,
+    /// Per replanned variant (one for the naive method), in variant order.
+    pub runs: Vec<VariantRun>,
+    /// The source grasp's contacts on its object (empty where the transfer failed before).
+    pub source_contacts: Vec<SourceContact>,
+}
+
+/// What replanning one contact variant reports beside its candidates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariantRun {
+    /// The variant (0 for the naive method).
+    pub variant: u32,
+    /// The reach optimisation (absent for the naive method).
+    pub reach: Option<Reach>,
+    /// Wall time per stage.
+    pub times: StageTimes,
+}
+
+/// Transfers `unit` of `manifest` on its own (the hand, objects and alignment prepared for it
+/// alone): the rows `generate` writes for the unit, from the same seeds. `unit` need not be one
+/// of [`all_units`](super::all_units) (a grasp onto its own object is allowed here).
+pub fn transfer_one(manifest: &GenerateManifest, unit: &Unit) -> Result<Transfer> {
+    let hand = load_hand_description(&manifest.hand)?;
+    let shapes = HandShapes::new(&hand)?;
+    let caches = Caches::new(manifest, &hand, &shapes);
+    Ok(transfer_unit(unit, manifest, &hand, &caches))
+}
+
+/// Runs `unit` with the run's shared `caches`. A unit that cannot run gives one row with status
+/// `failed` and the reason.
+pub(crate) fn transfer_unit(
     unit: &Unit,
     manifest: &GenerateManifest,
     hand: &Hand,
     caches: &Caches,
-) -> Vec<CandidateRow> {
+) -> Transfer {
     let ids = unit.ids(manifest);
     let row_ids = |variant: u32| RowIds {
         category: ids[0].to_string(),
@@ -58,7 +96,11 @@ pub(crate) fn run_unit(
         method: unit.method,
         variant,
     };
-    let failed = |message: String| vec![failure_row(row_ids(0), message)];
+    let failed = |message: String| Transfer {
+        rows: vec![failure_row(row_ids(0), message)],
+        runs: Vec::new(),
+        source_contacts: Vec::new(),
+    };
     let (source, target) = match (caches.source(unit.source), caches.target(unit.target)) {
         (Err(e), _) | (_, Err(e)) => return failed(e),
         (Ok(s), Ok(t)) => (s, t),
@@ -83,14 +125,16 @@ pub(crate) fn run_unit(
         c.contacts.iter().map(|k| hand.model.links[k.link].clone()).collect::<Vec<_>>()
     };
     let mut rows: Vec<CandidateRow> = Vec::new();
+    let mut runs: Vec<VariantRun> = Vec::new();
     match unit.method {
-        "naive" => {
+        Method::Naive => {
             let result = replan_naive(
                 &scene,
                 &start,
                 &grasp.q,
                 &replan_config(manifest, unit.seed(manifest, 0), false),
             );
+            runs.push(VariantRun { variant: 0, reach: None, times: result.times });
             rows.extend(result.candidates.into_iter().map(|c| CandidateRow {
                 ids: row_ids(0),
                 contact_links: link_names(&c),
@@ -105,7 +149,7 @@ pub(crate) fn run_unit(
                 candidate: c,
             }));
         }
-        _ => {
+        Method::Warped => {
             let warp = match warp_contacts(
                 &source.cloud,
                 &target.cloud,
@@ -121,11 +165,15 @@ pub(crate) fn run_unit(
             if variants.is_empty() {
                 return failed("warping gave no contact variant".into());
             }
-            let replan_variant = |&(k, variant): &(usize, &Variant)| -> Vec<CandidateRow> {
+            // A variant's rows and its run report (none where the early stop skipped it).
+            type Replanned = (Vec<CandidateRow>, Option<VariantRun>);
+            let replan_variant = |&(k, variant): &(usize, &Variant)| -> Replanned {
                 let targets = variant_targets(hand, &warp, variant);
                 let warp_error = warp_error(source, target, grasp, &warp, variant);
                 let config = replan_config(manifest, unit.seed(manifest, k), true);
                 let result = replan(&scene, &targets, &start, &config);
+                let run =
+                    VariantRun { variant: k as u32, reach: result.reach, times: result.times };
                 let warped: Vec<_> = targets
                     .iter()
                     .map(|t| {
@@ -133,7 +181,7 @@ pub(crate) fn run_unit(
                         (hand.model.links[link].clone(), t.point, t.normal)
                     })
                     .collect();
-                result
+                let rows = result
                     .candidates
                     .into_iter()
                     .map(|c| CandidateRow {
@@ -153,9 +201,10 @@ pub(crate) fn run_unit(
                         warped: warped.clone(),
                         candidate: c,
                     })
-                    .collect()
+                    .collect();
+                (rows, Some(run))
             };
-            let per_variant: Vec<Vec<CandidateRow>> = match manifest.parameters.early_stop {
+            let per_variant: Vec<Replanned> = match manifest.parameters.early_stop {
                 None => variants.par_iter().map(replan_variant).collect(),
                 // Best total D first, one after the other, until `after` variants got a
                 // candidate within f_g; the rest become one skipped row each.
@@ -176,23 +225,25 @@ pub(crate) fn run_unit(
                                 row.candidate.status = Status::Skipped;
                                 row.overlap = alignment.overlap;
                                 row.warp_distance = Some(v.1.total_distance);
-                                return vec![row];
+                                return (vec![row], None);
                             }
-                            let rows = replan_variant(v);
+                            let replanned = replan_variant(v);
                             let good = |r: &CandidateRow| {
                                 r.candidate.status == Status::Ok && r.candidate.f_g <= early.f_g
                             };
-                            reached += usize::from(rows.iter().any(good));
-                            rows
+                            reached += usize::from(replanned.0.iter().any(good));
+                            replanned
                         })
                         .collect()
                 }
             };
-            rows.extend(per_variant.into_iter().flatten());
+            for (variant_rows, run) in per_variant {
+                rows.extend(variant_rows);
+                runs.extend(run);
+            }
         }
     }
-    let candidates: Vec<Candidate> = rows.iter().map(|r| r.candidate.clone()).collect();
-    if let Some(best) = best_candidate(&candidates) {
+    if let Some(best) = best_candidate(rows.iter().map(|r| &r.candidate)) {
         rows[best].selected = true;
     }
     let simulate = |r: &CandidateRow| match manifest.parameters.validate {
@@ -221,7 +272,7 @@ pub(crate) fn run_unit(
             Err(e) => tracing::warn!("{}: not validated: {e}", unit.key(manifest)),
         }
     }
-    rows
+    Transfer { rows, runs, source_contacts: grasp.contacts.clone() }
 }
 
 /// A row standing for a unit that could not run.

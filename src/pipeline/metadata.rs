@@ -1,0 +1,112 @@
+//! What a database's Parquet metadata says about the run that wrote it: the version, manifest,
+//! seed, shard and settings, and the catalogue of its objects (hand, meshes and grasp files, by
+//! the names its rows use), so that a database can be drawn or re-judged without its manifest.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::manifest::{GenerateManifest, SourceObject, TargetObject};
+use super::units::Shard;
+use crate::error::{Error, Result};
+use crate::io::Units;
+use crate::output::{part_files, read_metadata};
+
+/// The metadata key of the catalogue (JSON).
+const CATALOGUE: &str = "objects";
+
+/// The files behind a database's names: the hand, and each source and target object's mesh
+/// (and each source grasp's file), as the run read them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Catalogue {
+    /// The hand description.
+    pub hand: PathBuf,
+    /// The length unit of the mesh files.
+    pub units: Units,
+    /// The source objects, by the names of the `source_object` column.
+    pub sources: Vec<SourceObject>,
+    /// The target objects, by the names of the `target_object` column.
+    pub targets: Vec<TargetObject>,
+}
+
+impl Catalogue {
+    /// The source object called `name`.
+    pub fn source(&self, name: &str) -> Result<&SourceObject> {
+        self.sources.iter().find(|s| s.name == name).ok_or_else(|| missing("source", name))
+    }
+
+    /// The target object called `name`.
+    pub fn target(&self, name: &str) -> Result<&TargetObject> {
+        self.targets.iter().find(|t| t.name == name).ok_or_else(|| missing("target", name))
+    }
+}
+
+fn missing(kind: &'static str, name: &str) -> Error {
+    Error::InvalidParameter {
+        name: kind,
+        detail: format!("the database's catalogue has no {kind} object {name:?}"),
+    }
+}
+
+impl GenerateManifest {
+    /// The manifest's objects.
+    pub fn catalogue(&self) -> Catalogue {
+        Catalogue {
+            hand: self.hand.clone(),
+            units: self.parameters.units,
+            sources: self.sources.clone(),
+            targets: self.targets.clone(),
+        }
+    }
+}
+
+/// The metadata `generate` and `transfer` write into every file of a database (`shard` is
+/// [`Shard::ALL`] for a transfer).
+pub fn run_metadata(manifest: &GenerateManifest, shard: Shard) -> Vec<(String, String)> {
+    let catalogue =
+        serde_json::to_string(&manifest.catalogue()).expect("paths and names serialise");
+    let p = &manifest.parameters;
+    let mut metadata = vec![("warpgrasp_version", env!("CARGO_PKG_VERSION").to_string())];
+    if !manifest.path.as_os_str().is_empty() {
+        metadata.push(("manifest", manifest.path.display().to_string()));
+    }
+    metadata.extend([
+        ("manifest_hash", manifest.hash.clone()),
+        ("seed", manifest.seed.to_string()),
+        ("shard", format!("{}/{}", shard.index, shard.count)),
+        ("parameters", format!("{p:?}")),
+        ("selection", p.selection.name().to_string()),
+        ("pregrasp", p.pregrasp.name().to_string()),
+        ("hand", manifest.hand.display().to_string()),
+        (CATALOGUE, catalogue),
+    ]);
+    metadata.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+}
+
+/// The catalogue a database (an output folder or a part file) stores; for one written before
+/// catalogues were stored, that of the manifest its metadata names.
+pub fn read_catalogue(db: impl AsRef<Path>) -> Result<Catalogue> {
+    read_catalogue_at(db.as_ref())
+}
+
+fn read_catalogue_at(db: &Path) -> Result<Catalogue> {
+    let part = part_files(db)?.swap_remove(0);
+    let metadata = read_metadata(&part)?;
+    let value = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    if let Some(json) = value(CATALOGUE) {
+        return serde_json::from_str(json).map_err(|e| Error::InvalidFile {
+            path: part.clone(),
+            kind: "database",
+            detail: format!("metadata {CATALOGUE:?}: {e}"),
+        });
+    }
+    match value("manifest") {
+        Some(manifest) => Ok(super::load_manifest(manifest)?.catalogue()),
+        None => Err(Error::InvalidFile {
+            path: part.clone(),
+            kind: "database",
+            detail: "its metadata names neither its objects nor a manifest; give the manifest"
+                .into(),
+        }),
+    }
+}

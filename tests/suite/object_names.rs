@@ -1,0 +1,111 @@
+//! Target names in the database: objects whose files share a name (YCB's layout, one
+//! `nontextured.ply` per folder) get names that tell them apart, their own rows, and the rows a
+//! run of each alone gives; what cannot be told apart is refused before any work.
+
+use std::path::{Path, PathBuf};
+
+use warpgrasp::output::{StoredRow, read_rows};
+use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
+
+use crate::common::repo_str;
+
+/// A bottle manifest onto `targets` (TOML entries of `meshes`, written as they are).
+fn manifest(dir: &Path, file: &str, targets: &[String]) -> PathBuf {
+    let path = dir.join(file);
+    let text = format!(
+        "hand = {:?}\nseed = 4\n[parameters]\nvariants = 1\npose_samples = 3\nrealignments = 1\n\
+         [[source]]\nname = \"demo_bottle\"\ncategory = \"bottle\"\nmesh = {:?}\n\
+         grasps = [{{ name = \"wrap\", file = {:?} }}]\n[[target]]\ncategory = \"bottle\"\n\
+         meshes = [{}]\n",
+        repo_str("datasets/hands/dlr_hit2/dlr_hit2.toml"),
+        repo_str("datasets/demo/bottle.obj"),
+        repo_str("datasets/demo/bottle_grasp.toml"),
+        targets.join(", "),
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Two different default-set bottles copied to `DIR/mustard/nontextured.ply` and
+/// `DIR/bleach/nontextured.ply`.
+fn same_file_names(dir: &Path) -> [PathBuf; 2] {
+    let copy = |from: &str, folder: &str| {
+        let to = dir.join(folder).join("nontextured.ply");
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(repo_str(from), &to).unwrap();
+        to
+    };
+    [
+        copy("datasets/default/bottle_00.ply", "mustard"),
+        copy("datasets/default/bottle_01.ply", "bleach"),
+    ]
+}
+
+/// The rows of a one-process run of `manifest`, without the run times (which differ run to run).
+fn run(manifest: &Path, out: &Path) -> Vec<StoredRow> {
+    let manifest = load_manifest(manifest).unwrap();
+    let options =
+        GenerateOptions { out: out.into(), shard: Shard::ALL, resume: false, threads: None };
+    let summary = generate(&manifest, &options, &|_| {}).unwrap();
+    assert_eq!(summary.failed, 0);
+    let mut rows = read_rows(out).unwrap();
+    rows.iter_mut().for_each(|r| r.time_us = 0);
+    rows
+}
+
+#[test]
+fn meshes_with_one_file_name_get_their_folder_names_and_the_rows_of_separate_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let [mustard, bleach] = same_file_names(dir.path());
+    let path = |p: &Path| format!("{:?}", p.display().to_string());
+    let both = manifest(dir.path(), "both.toml", &[path(&mustard), path(&bleach)]);
+    let names: Vec<String> =
+        load_manifest(&both).unwrap().targets.into_iter().map(|t| t.name).collect();
+    assert_eq!(names, ["mustard", "bleach"]);
+    let together = run(&both, &dir.path().join("both"));
+    let of = |rows: &[StoredRow], name: &str| -> Vec<StoredRow> {
+        rows.iter().filter(|r| r.target_object == name).cloned().collect()
+    };
+    let (m, b) = (of(&together, "mustard"), of(&together, "bleach"));
+    assert_eq!(m.len() + b.len(), together.len(), "every row names one of the two");
+    assert!(!m.is_empty() && m.len() == b.len());
+    // Different objects: the outcomes differ, not only the names.
+    let outcome = |r: &StoredRow| (r.hand_pose.map(f64::to_bits), r.f_g.map(f64::to_bits));
+    assert_ne!(
+        m.iter().map(outcome).collect::<Vec<_>>(),
+        b.iter().map(outcome).collect::<Vec<_>>()
+    );
+    // Each alone, under the name it had beside the other, gives the same rows.
+    for (name, mesh, rows) in [("mustard", &mustard, m), ("bleach", &bleach, b)] {
+        let entry = format!("{{ name = {name:?}, mesh = {} }}", path(mesh));
+        let alone = manifest(dir.path(), &format!("{name}.toml"), &[entry]);
+        assert_eq!(run(&alone, &dir.path().join(name)), rows, "{name}");
+    }
+}
+
+#[test]
+fn targets_that_would_share_a_name_are_refused_naming_both_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let [mustard, bleach] = same_file_names(dir.path());
+    let path = |p: &Path| format!("{:?}", p.display().to_string());
+    // A given name equal to another target's derived one (the file stem: it is the only unnamed
+    // `nontextured`).
+    let clash = format!("{{ name = \"nontextured\", mesh = {} }}", path(&mustard));
+    let named = manifest(dir.path(), "named.toml", &[clash, path(&bleach)]);
+    let message = load_manifest(&named).unwrap_err().to_string();
+    for expected in ["named.toml", "target[0].meshes[0]", "target[0].meshes[1]", "\"nontextured\""]
+    {
+        assert!(message.contains(expected), "{expected:?} missing from: {message}");
+    }
+    assert!(message.contains(&mustard.canonicalize().unwrap().display().to_string()), "{message}");
+    assert!(message.contains(&bleach.canonicalize().unwrap().display().to_string()), "{message}");
+    // One file listed twice, spelled two ways.
+    let twice = dir.path().join("mustard/../mustard/nontextured.ply");
+    let listed = manifest(dir.path(), "twice.toml", &[path(&mustard), path(&twice)]);
+    let message = load_manifest(&listed).unwrap_err().to_string();
+    assert!(message.contains("the same file, listed twice"), "{message}");
+    // Distinct names load.
+    assert!(
+        load_manifest(manifest(dir.path(), "ok.toml", &[path(&mustard), path(&bleach)])).is_ok()
+    );
+}
