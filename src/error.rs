@@ -103,6 +103,22 @@ pub enum Error {
         detail: String,
     },
 
+    /// The wrench hull of a force-closure grasp could not be built (qhull's or our reason).
+    #[error("cannot build the wrench hull: {detail}")]
+    Hull {
+        /// Why (fewer than 7 wrenches, all in a hyperplane, qhull's message).
+        detail: String,
+    },
+
+    /// An output could not be encoded (a glTF scene's JSON).
+    #[error("cannot encode {what}: {detail}")]
+    Encoding {
+        /// What was being encoded.
+        what: &'static str,
+        /// The encoder's message.
+        detail: String,
+    },
+
     /// A parameter is out of its valid range.
     #[error("invalid {name}: {detail}")]
     InvalidParameter {

@@ -20,7 +20,8 @@
 //! - [`validate`]: physics validation of grasps with rapier (six-direction shake test).
 //! - [`align`]: global alignment by surflet-pair pose clustering (Sec. II-A).
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
-//! - [`eval`]: the functional judge, source grasps authored from recipes, the paper's tables.
+//! - [`judge`]: the functional judge (does a grasp touch where the reference grasp does?).
+//! - [`eval`]: source grasps authored from recipes, the paper's tables.
 //! - [`render`]: software rendering of meshes to PNG.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
 //!
@@ -54,6 +55,7 @@ pub mod geometry;
 pub mod hand;
 pub mod inspect;
 pub mod io;
+pub mod judge;
 mod named;
 pub mod output;
 pub mod pipeline;

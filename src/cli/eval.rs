@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use serde::Serialize;
-use warpgrasp::eval::{JudgeConfig, evaluate, generated, success, write_report};
+use warpgrasp::eval::{Sheets, evaluate, generated, success, write_report};
+use warpgrasp::judge::JudgeConfig;
 use warpgrasp::output::{part_files, read_metadata, read_rows};
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
@@ -84,22 +85,15 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         Some(part) => read_metadata(part)?,
         None => Vec::new(),
     };
-    let mut files = write_report(&evaluation, &args.manifest, &metadata, &args.out)?;
-    if !args.no_sheets {
-        // Fig. 5: one contact sheet per category, linked from report.md.
-        let sheets =
-            super::show::write_sheets(&manifest.catalogue(), &rows, &args.out, (240, 240))?;
-        let mut text = std::fs::read_to_string(args.out.join("report.md"))?;
-        text += "\n## Pictures\n\nEach source grasp left of the dashed line, its transfers \
-                 (selected grasps, warped) to the right; orange frame: no valid grasp, red \
-                 frame: not functional.\n\n";
-        for sheet in &sheets {
-            let name = sheet.file_name().unwrap_or_default().to_string_lossy();
-            text += &format!("![{name}]({name})\n\n");
-        }
-        warpgrasp::io::write_atomically(&args.out.join("report.md"), text.as_bytes())?;
-        files.extend(sheets);
-    }
+    let catalogue = manifest.catalogue();
+    let sheets = Sheets { catalogue: &catalogue, rows: &rows, tile: (240, 240) };
+    let files = write_report(
+        &evaluation,
+        &args.manifest,
+        &metadata,
+        &args.out,
+        (!args.no_sheets).then_some(sheets),
+    )?;
     let (warped, naive, transfers) = success(&evaluation, &[]);
     let (warped_generated, naive_generated) = generated(&evaluation, &[]);
     let report = Report {

@@ -9,8 +9,8 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use warpgrasp::pipeline::{
-    EarlyStop, GenerateManifest, GenerateOptions, Shard, UnitReport, ValidateMode, all_units,
-    generate, load_manifest,
+    EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Shard, UnitReport, ValidateMode,
+    all_units, generate, load_manifest,
 };
 use warpgrasp::replan::{Pregrasp, Selection};
 
@@ -148,14 +148,14 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         summary.candidates,
         summary.valid,
         100.0 * summary.valid as f64 / summary.candidates.max(1) as f64,
-        summary.selected.0,
-        summary.selected.1
+        summary.selected.warped,
+        summary.selected.naive
     );
-    if summary.functional != (0, 0) {
+    if summary.functional != PerMethod::default() {
         outln!(
             "  of them judged functional (ground truth): {} warped, {} naive",
-            summary.functional.0,
-            summary.functional.1
+            summary.functional.warped,
+            summary.functional.naive
         );
     }
     outln!(

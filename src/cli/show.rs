@@ -6,14 +6,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context as _, bail};
-use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, UnitVector3, Vector3};
-use warpgrasp::geometry::Mesh;
-use warpgrasp::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider, load_hand_description};
-use warpgrasp::io::{LoadOptions, load_mesh};
+use warpgrasp::eval::{grasp_sheet, load_object};
+use warpgrasp::hand::{HandShapes, load_hand_description};
 use warpgrasp::output::{StoredRow, read_rows};
-use warpgrasp::pipeline::{Catalogue, load_manifest, read_catalogue};
-use warpgrasp::render::{Image, Marker, frame, grasp_scene, write_glb};
-use warpgrasp::replan::{Method, Status, load_source_grasp};
+use warpgrasp::pipeline::{load_manifest, read_catalogue};
+use warpgrasp::render::{Marker, grasp_scene, write_glb};
 
 use super::Output;
 
@@ -45,10 +42,6 @@ pub struct Args {
     sheet: bool,
 }
 
-/// Colours of the sheet's marks: a failed transfer, a non-functional one.
-const FAILED: [u8; 3] = [240, 150, 30];
-const NOT_FUNCTIONAL: [u8; 3] = [220, 30, 30];
-
 /// Writes the picture or the scene.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let rows = read_rows(&args.db)?;
@@ -65,18 +58,18 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         bail!("no row matches --select {:?}", args.select);
     }
     let image = if args.sheet {
-        Some(sheet(&catalogue, &hand, &shapes, &chosen, (width, height))?)
+        Some(grasp_sheet(&catalogue, &hand, &shapes, &chosen, (width, height))?)
     } else {
         let row = pick(&chosen, args.candidate)?;
-        let object = target_mesh(&catalogue, &row.target_object)?;
-        let pose = pose_of(row);
+        let object = load_object(&catalogue, &catalogue.target(&row.target_object)?.mesh)?;
+        let pose = row.pose();
         let hand_part =
             (!row.joints.is_empty()).then_some((&hand, &shapes, &pose, &row.joints[..]));
         let scene = grasp_scene(
             &object,
             hand_part,
-            &markers(&row.warped_links, &row.warped_points, &row.warped_normals),
-            &markers(&row.contact_links, &row.contact_points, &row.contact_normals),
+            &Marker::list(&row.warped_links, &row.warped_points, &row.warped_normals),
+            &Marker::list(&row.contact_links, &row.contact_points, &row.contact_normals),
         );
         if is_glb(&args.out) {
             write_glb(&scene, &args.out)?;
@@ -159,160 +152,4 @@ fn pick<'a>(rows: &[&'a StoredRow], candidate: Option<usize>) -> anyhow::Result<
             .find(|r| r.selected)
             .context("the transfer has no selected (valid) grasp; pick one with --candidate"),
     }
-}
-
-fn target_mesh(catalogue: &Catalogue, name: &str) -> anyhow::Result<Mesh> {
-    load(catalogue, &catalogue.target(name)?.mesh)
-}
-
-/// A mesh of the catalogue, in its units.
-fn load(catalogue: &Catalogue, mesh: &Path) -> anyhow::Result<Mesh> {
-    Ok(load_mesh(mesh, &LoadOptions { units: catalogue.units, ..Default::default() })?)
-}
-
-fn pose_of(row: &StoredRow) -> Isometry3<f64> {
-    let [x, y, z, w, i, j, k] = row.hand_pose;
-    Isometry3::from_parts(
-        Translation3::new(x, y, z),
-        UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k)),
-    )
-}
-
-fn markers(links: &[String], points: &[[f64; 3]], normals: &[[f64; 3]]) -> Vec<Marker> {
-    links
-        .iter()
-        .zip(points)
-        .enumerate()
-        .map(|(i, (link, p))| Marker {
-            link: link.clone(),
-            point: Point3::from(*p),
-            normal: normals.get(i).and_then(|n| UnitVector3::try_new(Vector3::from(*n), 1e-9)),
-        })
-        .collect()
-}
-
-/// Writes one contact sheet per category of `rows` (warped method) into `dir` as
-/// `sheet-CATEGORY.png`, tiles of `tile` pixels; returns the files.
-pub(super) fn write_sheets(
-    catalogue: &Catalogue,
-    rows: &[StoredRow],
-    dir: &Path,
-    tile: (usize, usize),
-) -> anyhow::Result<Vec<PathBuf>> {
-    let hand = load_hand_description(&catalogue.hand)?;
-    let shapes = HandShapes::new(&hand)?;
-    let mut categories: Vec<&str> = rows.iter().map(|r| r.category.as_str()).collect();
-    categories.sort_unstable();
-    categories.dedup();
-    let mut written = Vec::new();
-    for category in categories {
-        let chosen: Vec<&StoredRow> =
-            rows.iter().filter(|r| r.category == category && r.method == Method::Warped).collect();
-        if chosen.is_empty() {
-            continue;
-        }
-        let path = dir.join(format!("sheet-{category}.png"));
-        sheet(catalogue, &hand, &shapes, &chosen, tile)?.write_png(&path)?;
-        written.push(path);
-    }
-    Ok(written)
-}
-
-/// One row per source grasp: the source grasp on its object, then each target's selected grasp
-/// (no hand and an orange frame where the transfer failed, a red frame where the judge found
-/// it not functional).
-fn sheet(
-    catalogue: &Catalogue,
-    hand: &Hand,
-    shapes: &HandShapes,
-    rows: &[&StoredRow],
-    tile: (usize, usize),
-) -> anyhow::Result<Image> {
-    let mut grasps: Vec<(String, String)> =
-        rows.iter().map(|r| (r.source_object.clone(), r.source_grasp.clone())).collect();
-    grasps.sort();
-    grasps.dedup();
-    let mut grid: Vec<Vec<Cell>> = Vec::new();
-    for (source_object, grasp_name) in &grasps {
-        let source = catalogue.source(source_object)?;
-        let file = &source
-            .grasps
-            .iter()
-            .find(|g| &g.0 == grasp_name)
-            .with_context(|| format!("source {source_object:?} has no grasp {grasp_name:?}"))?
-            .1;
-        let mesh = load(catalogue, &source.mesh)?;
-        let collider = ObjectCollider::new(&mesh)?;
-        let grasp = load_source_grasp(file)?;
-        let (q, contacts) = grasp.contacts(hand, shapes, &collider, &ClosingConfig::default())?;
-        let source_markers = contacts
-            .iter()
-            .map(|c| Marker {
-                link: c.link.clone().unwrap_or_default(),
-                point: c.point,
-                normal: UnitVector3::try_new(c.normal, 1e-9),
-            })
-            .collect();
-        let mut cells =
-            vec![Cell { mesh, grasp: Some((grasp.pose, q)), contacts: source_markers, mark: None }];
-        let mut targets: Vec<&&StoredRow> = rows
-            .iter()
-            .filter(|r| {
-                &r.source_object == source_object && &r.source_grasp == grasp_name && r.selected
-            })
-            .collect();
-        targets.sort_by(|a, b| a.target_object.cmp(&b.target_object));
-        let mut names: Vec<&str> = rows
-            .iter()
-            .filter(|r| &r.source_object == source_object && &r.source_grasp == grasp_name)
-            .map(|r| r.target_object.as_str())
-            .collect();
-        names.sort_unstable();
-        names.dedup();
-        for name in names {
-            let mesh = target_mesh(catalogue, name)?;
-            match targets.iter().find(|r| r.target_object == name && r.status == Status::Ok) {
-                Some(r) => {
-                    let mark = (r.functional == Some(false)).then_some(NOT_FUNCTIONAL);
-                    let m = markers(&r.contact_links, &r.contact_points, &r.contact_normals);
-                    let grasp = Some((pose_of(r), r.joints.clone()));
-                    cells.push(Cell { mesh, grasp, contacts: m, mark });
-                }
-                None => {
-                    cells.push(Cell { mesh, grasp: None, contacts: Vec::new(), mark: Some(FAILED) })
-                }
-            }
-        }
-        grid.push(cells);
-    }
-    let (w, h) = tile;
-    let columns = grid.iter().map(Vec::len).max().unwrap_or(1);
-    let mut image = Image::new(columns * w, grid.len() * h, [255, 255, 255]);
-    for (r, cells) in grid.iter().enumerate() {
-        for (c, cell) in cells.iter().enumerate() {
-            let hand_part = cell.grasp.as_ref().map(|(pose, q)| (hand, shapes, pose, &q[..]));
-            let scene = grasp_scene(&cell.mesh, hand_part, &[], &cell.contacts);
-            scene.draw(&mut image, (c * w, r * h), (w, h));
-            if let Some(colour) = cell.mark {
-                frame(&mut image, (c * w, r * h), (w, h), colour, 4);
-            }
-        }
-        // The dashed line of Fig. 5 between the source and its transfers.
-        for y in (r * h..(r + 1) * h).step_by(8) {
-            for x in w.saturating_sub(1)..(w + 1).min(image.width) {
-                for dy in 0..4.min(image.height - y) {
-                    image.set(x, y + dy, [90, 90, 90]);
-                }
-            }
-        }
-    }
-    Ok(image)
-}
-
-/// One tile of a sheet.
-struct Cell {
-    mesh: Mesh,
-    grasp: Option<(Isometry3<f64>, Vec<f64>)>,
-    contacts: Vec<Marker>,
-    mark: Option<[u8; 3]>,
 }

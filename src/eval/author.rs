@@ -15,13 +15,14 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::judge::{CanonicalContact, JudgeConfig, Judgement, KeyContact, judge};
-use super::map::canonical_contacts;
 use super::recipe::Recipe;
 use crate::datasets::{GroundTruth, InstanceInfo};
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider};
+use crate::judge::{
+    CanonicalContact, JudgeConfig, Judgement, KeyContact, canonical_contacts, judge,
+};
 use crate::quality::WrenchFrame;
 use crate::replan::{
     Candidate, Pregrasp, ReachTarget, ReplanConfig, Scene, Selection, SourceGrasp, Status,

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::judge::{JudgeConfig, matched_share};
+use crate::judge::{JudgeConfig, matched_share};
 use crate::output::StoredRow;
 use crate::replan::{Method, Stage, Status};
 

@@ -3,11 +3,14 @@
 use std::path::{Path, PathBuf};
 
 use super::report::{Evaluation, Outcome, Transfer};
+use super::sheet::write_sheets;
 use super::tables::{
     Table, selection, sensitivity, stages, table_one, table_three, table_two, transfers,
 };
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
+use crate::output::StoredRow;
+use crate::pipeline::Catalogue;
 
 /// The judge radii of the sensitivity table (m).
 pub const SENSITIVITY_RADII: [f64; 4] = [0.010, 0.015, 0.020, 0.025];
@@ -36,14 +39,28 @@ kinematics with capsule and box collision shapes; the source grasps come from re
 `warpgrasp author` rather than from a human demonstrator.
 ";
 
-/// Writes `report.md` and one CSV per table into `dir` (created if missing); returns the files.
-/// `metadata` is the database's key-value metadata (`output::read_metadata`), from which the
-/// report names the replanning settings that generated it.
+/// The contact sheets a report draws (Fig. 5): the database's rows and the catalogue of the
+/// objects and hand they name.
+#[derive(Debug, Clone, Copy)]
+pub struct Sheets<'a> {
+    /// The objects and hand.
+    pub catalogue: &'a Catalogue,
+    /// The database's rows.
+    pub rows: &'a [StoredRow],
+    /// Tile size (pixels).
+    pub tile: (usize, usize),
+}
+
+/// Writes `report.md` and one CSV per table into `dir` (created if missing), and with `sheets`
+/// one contact sheet per category (`sheet-CATEGORY.png`) that the report shows; returns the
+/// files. `metadata` is the database's key-value metadata (`output::read_metadata`), from which
+/// the report names the replanning settings that generated it.
 pub fn write_report(
     evaluation: &Evaluation,
     manifest: &Path,
     metadata: &[(String, String)],
     dir: &Path,
+    sheets: Option<Sheets>,
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
     let tables = [
@@ -61,8 +78,20 @@ pub fn write_report(
         write_atomically(&path, table.csv().as_bytes())?;
         written.push(path);
     }
+    let mut text = markdown(evaluation, manifest, metadata, &tables);
+    if let Some(Sheets { catalogue, rows, tile }) = sheets {
+        let pictures = write_sheets(catalogue, rows, dir, tile)?;
+        text += "\n## Pictures\n\nEach source grasp left of the dashed line, its transfers \
+                 (selected grasps, warped) to the right; orange frame: no valid grasp, red \
+                 frame: not functional.\n\n";
+        for sheet in &pictures {
+            let name = sheet.file_name().unwrap_or_default().to_string_lossy();
+            text += &format!("![{name}]({name})\n\n");
+        }
+        written.extend(pictures);
+    }
     let path = dir.join("report.md");
-    write_atomically(&path, markdown(evaluation, manifest, metadata, &tables).as_bytes())?;
+    write_atomically(&path, text.as_bytes())?;
     written.push(path);
     Ok(written)
 }

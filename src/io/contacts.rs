@@ -3,43 +3,14 @@
 
 use std::path::Path;
 
-use serde::de::DeserializeOwned;
-
-use crate::error::{Error, Result};
+use super::files::load_json;
+use crate::error::Result;
 use crate::quality::Contact;
 
 /// Reads a JSON list of contacts (see the module docs). Errors name the file and, for bad JSON,
 /// the line and column.
 pub fn load_contacts(path: impl AsRef<Path>) -> Result<Vec<Contact>> {
     load_json(path.as_ref(), "contacts", r#"a list of {"point": [x, y, z], "normal": [x, y, z]}"#)
-}
-
-/// Reads a TOML file into `T`. Errors name the file and what it should hold (`kind`); a parse
-/// error keeps the parser's position on one line.
-pub(crate) fn load_toml<T: DeserializeOwned>(path: &Path, kind: &'static str) -> Result<T> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?;
-    toml::from_str(&text).map_err(|e| Error::InvalidFile {
-        path: path.into(),
-        kind,
-        detail: e.to_string().trim().replace('\n', " "),
-    })
-}
-
-/// Reads a JSON file into `T`. Errors name the file, say what it should hold (`kind`, `expected`)
-/// and, for bad JSON, give the line and column.
-pub(crate) fn load_json<T: DeserializeOwned>(
-    path: &Path,
-    kind: &'static str,
-    expected: &str,
-) -> Result<T> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?;
-    serde_json::from_str(&text).map_err(|e| Error::InvalidFile {
-        path: path.into(),
-        kind,
-        detail: format!("{e}; expected {expected}"),
-    })
 }
 
 #[cfg(test)]

@@ -1,4 +1,5 @@
-//! Reading input files (triangle meshes, contact sets as JSON) and writing meshes as PLY.
+//! Reading input files (triangle meshes, contact sets as JSON, TOML and JSON settings) and
+//! writing meshes as PLY, every output file atomically.
 //!
 //! [`load_mesh`] picks the reader by the file's extension: Wavefront OBJ (through `tobj`), STL in
 //! its binary and ASCII forms (through `stl_io`), and PLY in its ASCII and binary forms (through
@@ -8,6 +9,7 @@
 //! This is the only module that touches the file-format crates.
 
 mod contacts;
+mod files;
 mod format;
 mod load;
 mod obj;
@@ -17,8 +19,9 @@ mod ply_write;
 mod stl;
 
 pub use contacts::load_contacts;
-pub(crate) use contacts::{load_json, load_toml};
+pub(crate) use files::{load_json, load_toml};
+pub use files::{partial_path, write_atomically};
 pub use format::MeshFormat;
 pub use load::{load_mesh, load_mesh_from_bytes};
 pub use options::{LoadOptions, Orientation, Units};
-pub use ply_write::{write_atomically, write_ply};
+pub use ply_write::write_ply;

@@ -1,9 +1,9 @@
 //! Writing meshes as binary little-endian PLY, atomically and byte for byte reproducibly.
 
-use std::io::Write;
 use std::path::Path;
 
-use crate::error::{Error, Result};
+use super::files::write_atomically;
+use crate::error::Result;
 use crate::geometry::Mesh;
 
 /// Writes `mesh` to `path` as binary little-endian PLY: float `x y z`, then every per-vertex
@@ -59,19 +59,6 @@ fn write_ply_at(path: &Path, mesh: &Mesh, comments: &[String]) -> Result<()> {
         }
     }
     write_atomically(path, &out)
-}
-
-/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = path.with_file_name(format!(".{name}.partial"));
-    let written = std::fs::File::create(&temporary)
-        .and_then(|mut file| file.write_all(bytes).and_then(|()| file.sync_all()))
-        .and_then(|()| std::fs::rename(&temporary, path));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        Error::write(path, e)
-    })
 }
 
 #[cfg(test)]

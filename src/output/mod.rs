@@ -5,9 +5,11 @@
 mod parquet;
 mod read;
 mod row;
+mod schema;
 
 pub use self::parquet::{
     CandidateWriter, candidate_schema, merge_candidate_files, write_candidates,
 };
 pub use read::{StoredRow, part_files, read_metadata, read_rows};
 pub use row::{CandidateRow, RowIds, Truth};
+pub use schema::{COLUMNS, Column, Values, schema_markdown};

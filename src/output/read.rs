@@ -7,11 +7,23 @@ use std::path::{Path, PathBuf};
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, Int32Type, UInt32Type};
 use arrow_array::{Array, RecordBatch};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::replan::{Method, Stage, Status};
+
+impl StoredRow {
+    /// The hand pose (hand frame in the target frame).
+    pub fn pose(&self) -> Isometry3<f64> {
+        let [x, y, z, w, i, j, k] = self.hand_pose;
+        Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k)),
+        )
+    }
+}
 
 /// One stored candidate row, reduced to its ids, outcome and ground-truth columns.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -54,7 +54,7 @@ pub struct CandidateRow {
 /// What the ground truth says about a row (every field empty when the objects carry none).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Truth {
-    /// The functional judge's verdict (see `eval::judge`).
+    /// The functional judge's verdict (see `judge`).
     pub functional: Option<bool>,
     /// The share of the source grasp's contact weight matched within the judge's radius.
     pub judge_share: Option<f64>,

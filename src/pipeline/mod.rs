@@ -18,6 +18,6 @@ pub use manifest::{
 };
 pub use metadata::{Catalogue, read_catalogue, run_metadata};
 pub use names::unique_names;
-pub use run::{GenerateOptions, Summary, UnitReport, generate};
+pub use run::{GenerateOptions, PerMethod, Summary, UnitReport, generate};
 pub use transfer::{Transfer, VariantRun, transfer_one};
 pub use units::{Shard, Unit, all_units, stable_hash};

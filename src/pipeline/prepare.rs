@@ -8,10 +8,10 @@ use nalgebra::{Isometry3, Rotation3};
 
 use crate::align::{AlignConfig, Alignment, align};
 use crate::datasets::GroundTruth;
-use crate::eval::{CanonicalContact, KeyContact, canonical_source_contacts};
 use crate::geometry::{Mesh, PAPER_DENSITY, SamplingConfig, SurfletCloud, sample_surface};
 use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
 use crate::io::{LoadOptions, load_mesh};
+use crate::judge::{CanonicalContact, KeyContact, canonical_source_contacts};
 use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
 use crate::replan::load_source_grasp;
 use crate::validate::{SimObject, ValidateConfig};

@@ -58,6 +58,25 @@ pub struct UnitReport {
     pub total: usize,
 }
 
+/// A count for each method.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct PerMethod {
+    /// With warps.
+    pub warped: usize,
+    /// The naive baseline.
+    pub naive: usize,
+}
+
+impl PerMethod {
+    /// The count of `method`, to change.
+    fn of(&mut self, method: Method) -> &mut usize {
+        match method {
+            Method::Warped => &mut self.warped,
+            Method::Naive => &mut self.naive,
+        }
+    }
+}
+
 /// The end-of-run summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -73,10 +92,10 @@ pub struct Summary {
     pub candidates: usize,
     /// Of them, valid (status ok: collision-free and FC).
     pub valid: usize,
-    /// Selected grasps that are valid, per method: (warped, naive).
-    pub selected: (usize, usize),
-    /// Of them, judged functional (where the objects carry ground truth): (warped, naive).
-    pub functional: (usize, usize),
+    /// Selected grasps that are valid, per method.
+    pub selected: PerMethod,
+    /// Of them, judged functional (where the objects carry ground truth), per method.
+    pub functional: PerMethod,
     /// Wall time (s).
     pub wall_s: f64,
     /// Worker threads.
@@ -220,27 +239,26 @@ fn write_checkpoints(
 struct Counts {
     valid: usize,
     failed: usize,
-    selected: (usize, usize),
-    functional: (usize, usize),
+    selected: PerMethod,
+    functional: PerMethod,
 }
 
 /// Counts the rows of the checkpoint files (one per unit): valid rows, failed units, and the
 /// valid selected and functional grasps per method (warped, naive).
 fn count_checkpoints(files: &[PathBuf]) -> Result<Counts> {
-    let mut counts = Counts { valid: 0, failed: 0, selected: (0, 0), functional: (0, 0) };
+    let mut counts = Counts {
+        valid: 0,
+        failed: 0,
+        selected: PerMethod::default(),
+        functional: PerMethod::default(),
+    };
     for file in files {
         let rows = crate::output::read_rows(file)?;
         counts.valid += rows.iter().filter(|r| r.status == Status::Ok).count();
         counts.failed += usize::from(rows.iter().any(|r| r.status == Status::Failed));
         for r in rows.iter().filter(|r| r.selected && r.status == Status::Ok) {
-            let good = usize::from(r.functional == Some(true));
-            let (selected, functional) = if r.method == Method::Naive {
-                (&mut counts.selected.1, &mut counts.functional.1)
-            } else {
-                (&mut counts.selected.0, &mut counts.functional.0)
-            };
-            *selected += 1;
-            *functional += good;
+            *counts.selected.of(r.method) += 1;
+            *counts.functional.of(r.method) += usize::from(r.functional == Some(true));
         }
     }
     Ok(counts)

@@ -6,8 +6,8 @@ use nalgebra::{Isometry3, Point3, Rotation3};
 
 use super::prepare::{Prepared, PreparedGrasp};
 use crate::datasets::GroundTruth;
-use crate::eval::{JudgeConfig, canonical_contacts, judge_up_to};
 use crate::hand::Hand;
+use crate::judge::{JudgeConfig, canonical_contacts, judge_up_to};
 use crate::output::Truth;
 use crate::replan::Candidate;
 use crate::warp::{Variant, WarpResult};

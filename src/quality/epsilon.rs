@@ -4,6 +4,7 @@ use nalgebra::Matrix6;
 use qhull::Qh;
 
 use super::wrench::Wrench;
+use crate::error::{Error, Result};
 
 /// Relative gap between the upper and lower bound at which [`epsilon()`] stops.
 const EPSILON_RELATIVE_GAP: f64 = 1e-10;
@@ -24,7 +25,11 @@ const SUBSET_OPTIONS: &str = "QJ";
 /// so the loop ends, at the latest when `S` holds every wrench. Subset hulls are built with
 /// qhull's joggle (`QJ`, which never merges facets and is several times faster here); the result
 /// is then made exact by recomputing the final facets' hyperplanes from the original wrenches.
-pub fn epsilon(wrenches: &[Wrench]) -> Result<f64, String> {
+pub fn epsilon(wrenches: &[Wrench]) -> Result<f64> {
+    epsilon_or_message(wrenches).map_err(|detail| Error::Hull { detail })
+}
+
+fn epsilon_or_message(wrenches: &[Wrench]) -> std::result::Result<f64, String> {
     if wrenches.len() < 7 {
         return Err(format!("{} wrenches cannot span a 6-D hull (7 needed)", wrenches.len()));
     }
@@ -140,7 +145,7 @@ fn halton_direction(index: u64) -> [f64; 6] {
     u
 }
 
-fn subset_hull(wrenches: &[Wrench], subset: &[usize]) -> Result<Qh<'static>, String> {
+fn subset_hull(wrenches: &[Wrench], subset: &[usize]) -> std::result::Result<Qh<'static>, String> {
     Qh::builder()
         .qhull_args([SUBSET_OPTIONS])
         .map_err(|e| e.to_string())?

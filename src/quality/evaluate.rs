@@ -114,9 +114,12 @@ impl QualityEvaluator {
                 quality.epsilon = Some(epsilon);
                 quality.volume = volume;
             }
-            Err(message) => {
+            Err(error) => {
                 quality.status = QualityStatus::HullFailed;
-                quality.message = Some(message);
+                quality.message = Some(match error {
+                    crate::error::Error::Hull { detail } => detail,
+                    other => other.to_string(),
+                });
             }
         }
         quality

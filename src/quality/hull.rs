@@ -9,6 +9,7 @@ use nalgebra::Matrix6;
 use qhull::Qh;
 
 use super::wrench::Wrench;
+use crate::error::{Error, Result};
 
 /// Quality measures of a wrench hull.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,7 +25,11 @@ pub struct HullQuality {
 
 /// The epsilon and volume of the hull of `wrenches`, or qhull's message when it cannot build one
 /// (fewer than 7 points, or all in a hyperplane).
-pub fn hull_quality(wrenches: &[Wrench]) -> Result<HullQuality, String> {
+pub fn hull_quality(wrenches: &[Wrench]) -> Result<HullQuality> {
+    hull_or_message(wrenches).map_err(|detail| Error::Hull { detail })
+}
+
+fn hull_or_message(wrenches: &[Wrench]) -> std::result::Result<HullQuality, String> {
     if wrenches.len() < 7 {
         return Err(format!("{} wrenches cannot span a 6-D hull (7 needed)", wrenches.len()));
     }

@@ -1,4 +1,4 @@
-//! glTF 2.0 binary (.glb) output of a [`Scene`] (the only module that uses gltf-json): one node
+//! glTF 2.0 binary (.glb) output of a [`RenderScene`] (the only module that uses gltf-json): one node
 //! per mesh, named after what it is, with flat per-face normals and a colour material each.
 
 use std::path::Path;
@@ -6,22 +6,23 @@ use std::path::Path;
 use gltf_json as json;
 use json::validation::{Checked, USize64};
 
-use super::scene::Scene;
+use super::scene::RenderScene;
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
 
 /// Writes `scene` as a binary glTF file at `path` (atomically).
-pub fn write_glb(scene: &Scene, path: &Path) -> Result<()> {
-    let bytes = glb(scene).map_err(|detail| Error::InvalidFile {
-        path: path.into(),
-        kind: "glTF output",
-        detail,
+pub fn write_glb(scene: &RenderScene, path: &Path) -> Result<()> {
+    let bytes = glb(scene).map_err(|e| match e {
+        Error::Encoding { detail, .. } => {
+            Error::InvalidFile { path: path.into(), kind: "glTF output", detail }
+        }
+        other => other,
     })?;
     write_atomically(path, &bytes)
 }
 
 /// The scene as .glb bytes.
-pub fn glb(scene: &Scene) -> std::result::Result<Vec<u8>, String> {
+pub fn glb(scene: &RenderScene) -> Result<Vec<u8>> {
     let mut root = json::Root {
         asset: json::Asset {
             copyright: None,
@@ -139,7 +140,9 @@ pub fn glb(scene: &Scene) -> std::result::Result<Vec<u8>, String> {
         nodes,
     });
     root.scene = Some(scene_index);
-    let mut text = root.to_vec().map_err(|e| e.to_string())?;
+    let mut text = root
+        .to_vec()
+        .map_err(|e| Error::Encoding { what: "a glTF scene", detail: e.to_string() })?;
     while !text.len().is_multiple_of(4) {
         text.push(b' ');
     }

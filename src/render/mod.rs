@@ -14,7 +14,7 @@ pub use camera::Camera;
 pub use gltf::{glb, write_glb};
 pub use image::{Image, Rgb};
 pub use raster::draw_mesh;
-pub use scene::{Marker, Scene, SceneMesh, frame, grasp_scene};
+pub use scene::{Marker, RenderScene, SceneMesh, frame, grasp_scene};
 pub use sheet::contact_sheet;
 
 /// A palette of distinct colours for part labels or contact indices, cycling.

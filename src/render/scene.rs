@@ -33,7 +33,7 @@ pub struct SceneMesh {
 
 /// Meshes to draw together.
 #[derive(Debug, Clone, Default)]
-pub struct Scene {
+pub struct RenderScene {
     /// The meshes, drawn in order.
     pub meshes: Vec<SceneMesh>,
 }
@@ -49,7 +49,24 @@ pub struct Marker {
     pub normal: Option<UnitVector3<f64>>,
 }
 
-impl Scene {
+impl Marker {
+    /// Markers from parallel lists, as a database row stores them: per contact its link, point
+    /// (m) and outward normal (missing or zero normals give none).
+    pub fn list(links: &[String], points: &[[f64; 3]], normals: &[[f64; 3]]) -> Vec<Marker> {
+        links
+            .iter()
+            .zip(points)
+            .enumerate()
+            .map(|(i, (link, p))| Marker {
+                link: link.clone(),
+                point: Point3::from(*p),
+                normal: normals.get(i).and_then(|n| UnitVector3::try_new(Vector3::from(*n), 1e-9)),
+            })
+            .collect()
+    }
+}
+
+impl RenderScene {
     /// The box around every mesh.
     pub fn bounds(&self) -> Aabb {
         let mut points = self.meshes.iter().flat_map(|m| m.mesh.vertices().iter());
@@ -86,8 +103,8 @@ pub fn grasp_scene(
     hand: Option<(&Hand, &HandShapes, &Isometry3<f64>, &[f64])>,
     warped: &[Marker],
     contacts: &[Marker],
-) -> Scene {
-    let mut scene = Scene::default();
+) -> RenderScene {
+    let mut scene = RenderScene::default();
     scene.meshes.push(SceneMesh { name: "object".into(), mesh: object.clone(), colour: OBJECT });
     if let Some((hand, shapes, pose, q)) = hand {
         let mut kinematics = Kinematics::new(&hand.model);

@@ -8,7 +8,7 @@ use super::shape::{Patch, ShapeDistance};
 use crate::geometry::{Neighbour, Surflet, SurfletCloud};
 
 /// The cheap terms of one candidate (target surflet `k`, turn `t`).
-pub(super) struct Candidate {
+pub(super) struct WarpCandidate {
     pub(super) k: usize,
     pub(super) turn: usize,
     pub(super) position: f64,
@@ -77,7 +77,7 @@ impl<'a> Shapes<'a> {
 
     /// M_phi applied to the source patch, relative to the target surflet: turned onto it.
     /// Gathers the target surflet's patch on first use.
-    fn prepare(&mut self, c: &Candidate) {
+    fn prepare(&mut self, c: &WarpCandidate) {
         let rotation = c.rotation.to_rotation_matrix();
         self.moved.rotate_from(self.patch, rotation.matrix());
         self.gather(c);
@@ -85,14 +85,14 @@ impl<'a> Shapes<'a> {
 
     /// The source patch under M_phi in single precision, for the bound; gathers the target
     /// surflet's patch on first use.
-    fn prepare_bound(&mut self, c: &Candidate) {
+    fn prepare_bound(&mut self, c: &WarpCandidate) {
         let rotation = c.rotation.to_rotation_matrix();
         self.moved32.rotate_from(self.patch, rotation.matrix(), self.patch_reach);
         self.gather(c);
     }
 
     /// Gathers the target surflet's patch, if not yet done.
-    fn gather(&mut self, c: &Candidate) {
+    fn gather(&mut self, c: &WarpCandidate) {
         if self.target_patches[c.k].is_none() {
             let centre = self.targets[c.k].point;
             let surflets = self.target.surflets();
@@ -104,7 +104,7 @@ impl<'a> Shapes<'a> {
         }
     }
 
-    pub(super) fn exact(&mut self, i: usize, c: &Candidate) -> f64 {
+    pub(super) fn exact(&mut self, i: usize, c: &WarpCandidate) -> f64 {
         self.exact_within(i, c, None).expect("no cut-off")
     }
 
@@ -112,7 +112,7 @@ impl<'a> Shapes<'a> {
     pub(super) fn exact_within(
         &mut self,
         i: usize,
-        c: &Candidate,
+        c: &WarpCandidate,
         cutoff: Option<f64>,
     ) -> Option<f64> {
         if let Some(value) = self.exact[i] {
@@ -134,7 +134,7 @@ impl<'a> Shapes<'a> {
     pub(super) fn lower_within(
         &mut self,
         i: usize,
-        c: &Candidate,
+        c: &WarpCandidate,
         cutoff: Option<f64>,
     ) -> Option<f64> {
         if let Some(value) = self.exact[i].or(self.lower[i]) {

@@ -7,7 +7,7 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Point3, UnitQuaternion, UnitVector3, Vector3};
 use serde::Serialize;
 
-use super::candidate::{Candidate, Shapes};
+use super::candidate::{Shapes, WarpCandidate};
 use super::config::{WarpConfig, WarpSearch};
 use super::contact::SourceContact;
 use super::shape::Patch;
@@ -162,7 +162,7 @@ fn warp_one(
         let position = (t.point - aligned.point).norm();
         for (turn, &phi) in config.turns.iter().enumerate() {
             let rotation = UnitQuaternion::from_axis_angle(&t.normal, phi) * align;
-            candidates.push(Candidate { k, turn, position, angle: rotation.angle(), rotation });
+            candidates.push(WarpCandidate { k, turn, position, angle: rotation.angle(), rotation });
         }
     }
     stats.candidates += candidates.len();
@@ -171,7 +171,7 @@ fn warp_one(
     let mut alternatives: Vec<Alternative> = Vec::new();
     let mut previous: Option<usize> = None;
     for &alpha in &config.alphas {
-        let cheap = |c: &Candidate| alpha * c.position + config.beta * c.angle;
+        let cheap = |c: &WarpCandidate| alpha * c.position + config.beta * c.angle;
         // The minimiser, ties to the lower candidate index.
         let mut best: Option<(f64, usize)> = None;
         let better = |d: f64, i: usize, best: &Option<(f64, usize)>| {

@@ -6,9 +6,9 @@ use std::process::Command;
 
 use nalgebra::{UnitVector3, Vector3};
 use warpgrasp::datasets::GroundTruth;
-use warpgrasp::eval::{CanonicalContact, JudgeConfig, KeyContact, canonical_contacts, judge};
 use warpgrasp::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider, load_hand_description};
 use warpgrasp::io::load_mesh;
+use warpgrasp::judge::{CanonicalContact, JudgeConfig, KeyContact, canonical_contacts, judge};
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
 
 use crate::common::repo;

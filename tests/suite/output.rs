@@ -66,7 +66,8 @@ fn rows_read_back_with_their_values_types_and_metadata() {
     let rows: Vec<_> = (0..7).map(|i| row(i, i % 2 == 1)).collect();
     let metadata = vec![("seed".to_string(), "42".to_string())];
     assert_eq!(write_candidates(&path, &rows, &metadata).unwrap(), 7);
-    assert!(!dir.path().join("part.parquet.partial").exists());
+    assert!(!warpgrasp::io::partial_path(&path).exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left");
     let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap()).unwrap();
     let kv = builder.metadata().file_metadata().key_value_metadata().unwrap();
     assert!(kv.iter().any(|k| k.key == "seed" && k.value.as_deref() == Some("42")));
@@ -119,4 +120,22 @@ fn an_unfinished_file_never_appears_under_its_name() {
 fn arrow_select_concat(batches: &[arrow_array::RecordBatch]) -> arrow_array::RecordBatch {
     assert_eq!(batches.len(), 1, "one batch was written");
     batches[0].clone()
+}
+
+/// The README's schema table is the one the code defines ([`warpgrasp::output::COLUMNS`]), and
+/// the writer writes exactly those columns, in that order, with those types.
+#[test]
+fn the_readme_schema_table_is_the_written_schema() {
+    let readme = std::fs::read_to_string(crate::common::repo("README.md")).unwrap();
+    let start = readme.find("| column | type | meaning |").expect("the README has the table");
+    let end = readme[start..].find("\n\n").map_or(readme.len(), |e| start + e + 1);
+    let expected = warpgrasp::output::schema_markdown();
+    assert!(
+        readme[start..end] == expected,
+        "README.md's schema table differs from the code's; replace it with:\n{expected}"
+    );
+    let schema = warpgrasp::output::candidate_schema();
+    let names: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
+    let defined: Vec<&str> = warpgrasp::output::COLUMNS.iter().map(|c| c.name).collect();
+    assert_eq!(names, defined);
 }

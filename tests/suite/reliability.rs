@@ -163,7 +163,7 @@ fn a_full_disk_stops_the_run_with_status_4_keeps_finished_units_and_resumes() {
     let folder = faulty.join(".units/0-of-1");
     std::fs::create_dir_all(&folder).unwrap();
     let name = checkpoints[1].file_name().unwrap().to_string_lossy().into_owned();
-    let trap = folder.join(format!("{name}.partial"));
+    let trap = warpgrasp::io::partial_path(&folder.join(&name));
     std::os::unix::fs::symlink("/dev/full", &trap).unwrap();
     let run = generate(&manifest, &faulty, true).output().unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
@@ -220,7 +220,7 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
         (again.failed, again.valid, again.selected, again.functional),
         (summary.failed, summary.valid, summary.selected, summary.functional)
     );
-    assert!(summary.selected.0 > 0);
+    assert!(summary.selected.warped > 0);
 
     // On the command line a run with failed units (here the mesh is back, but garbage)
     // finishes with status 3.

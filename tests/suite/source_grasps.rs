@@ -5,9 +5,10 @@
 use std::path::PathBuf;
 
 use warpgrasp::datasets::{GroundTruth, InstanceInfo};
-use warpgrasp::eval::{JudgeConfig, canonical_contacts, judge, load_recipe, recipe_targets};
+use warpgrasp::eval::{load_recipe, recipe_targets};
 use warpgrasp::hand::{ClosingConfig, HandShapes, ObjectCollider, load_hand_description};
 use warpgrasp::io::load_mesh;
+use warpgrasp::judge::{JudgeConfig, canonical_contacts, judge};
 use warpgrasp::quality::{Contact, QualityConfig, QualityEvaluator, WrenchFrame};
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
 

@@ -1,6 +1,6 @@
 //! Contacts into the canonical frame, through an instance's ground truth.
 
-use super::judge::CanonicalContact;
+use super::verdict::CanonicalContact;
 use crate::datasets::GroundTruth;
 use crate::hand::Hand;
 use crate::replan::CandidateContact;

@@ -1,0 +1,329 @@
+//! The candidate table's columns, defined once: each column's name, Arrow type, nullability,
+//! meaning and how its value is read from a [`CandidateRow`]. The writer builds its schema and
+//! its record batches from [`COLUMNS`], the reader asks for these names, and the README's schema
+//! table is [`schema_markdown`] (a test keeps the two equal).
+
+use nalgebra::{Point3, UnitVector3};
+
+use super::row::CandidateRow;
+
+/// The values of one column, read from a row: the column's Arrow type follows from the variant.
+#[derive(Clone, Copy)]
+pub enum Values {
+    /// A dictionary-encoded string (ids and enum names).
+    Dictionary(fn(&CandidateRow) -> &str),
+    /// A nullable string.
+    Text(fn(&CandidateRow) -> Option<&str>),
+    /// A boolean; `nullable` columns write `None` as null.
+    Bool(fn(&CandidateRow) -> Option<bool>),
+    /// An unsigned 16-bit integer.
+    UInt16(fn(&CandidateRow) -> u16),
+    /// An unsigned 32-bit integer.
+    UInt32(fn(&CandidateRow) -> u32),
+    /// A 64-bit float; `None` and non-finite values are written as null.
+    Float(fn(&CandidateRow) -> Option<f64>),
+    /// A pose: 7 floats (x, y, z, quaternion w, x, y, z).
+    Pose(fn(&CandidateRow) -> [f64; 7]),
+    /// A list of floats (non-finite items as null).
+    Floats(fn(&CandidateRow) -> Vec<Option<f64>>),
+    /// A list of strings.
+    Texts(fn(&CandidateRow) -> Vec<&str>),
+    /// A list of 3-vectors.
+    Triples(fn(&CandidateRow) -> Vec<[f64; 3]>),
+}
+
+/// One column of the candidate table.
+#[derive(Clone, Copy)]
+pub struct Column {
+    /// Its name.
+    pub name: &'static str,
+    /// Whether it may hold nulls.
+    pub nullable: bool,
+    /// What it means, with units (Markdown).
+    pub doc: &'static str,
+    /// Its values.
+    pub values: Values,
+}
+
+impl Column {
+    /// Its type as the README spells it.
+    pub fn type_name(&self) -> &'static str {
+        match self.values {
+            Values::Dictionary(_) => "dictionary string",
+            Values::Text(_) => "string",
+            Values::Bool(_) => "bool",
+            Values::UInt16(_) => "uint16",
+            Values::UInt32(_) => "uint32",
+            Values::Float(_) => "float64",
+            Values::Pose(_) => "7 x float64",
+            Values::Floats(_) => "list of float64",
+            Values::Texts(_) => "list of string",
+            Values::Triples(_) => "list of 3 x float64",
+        }
+    }
+}
+
+impl std::fmt::Debug for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Column").field("name", &self.name).field("type", &self.type_name()).finish()
+    }
+}
+
+const fn column(name: &'static str, nullable: bool, doc: &'static str, values: Values) -> Column {
+    Column { name, nullable, doc, values }
+}
+
+fn triples<'a>(points: impl Iterator<Item = &'a Point3<f64>>) -> Vec<[f64; 3]> {
+    points.map(|p| [p.x, p.y, p.z]).collect()
+}
+
+fn normals<'a>(normals: impl Iterator<Item = &'a UnitVector3<f64>>) -> Vec<[f64; 3]> {
+    normals.map(|n| [n.x, n.y, n.z]).collect()
+}
+
+use Values::*;
+
+/// Every column of the candidate table, in file order.
+pub const COLUMNS: [Column; 42] = [
+    column(
+        "category",
+        false,
+        "the object category (for `transfer`: `--category`, default empty)",
+        Dictionary(|r| &r.ids.category),
+    ),
+    column(
+        "source_object",
+        false,
+        "the source object's name (for `transfer`: the mesh's file stem)",
+        Dictionary(|r| &r.ids.source_object),
+    ),
+    column(
+        "source_grasp",
+        false,
+        "the source grasp's name (for `transfer`: the grasp file's stem)",
+        Dictionary(|r| &r.ids.source_grasp),
+    ),
+    column(
+        "target_object",
+        false,
+        "the target object's name, unique in the manifest (for `transfer`: the mesh's file stem)",
+        Dictionary(|r| &r.ids.target_object),
+    ),
+    column("method", false, "`warped` or `naive`", Dictionary(|r| r.ids.method.name())),
+    column(
+        "variant",
+        false,
+        "contact variant (best total D first); 0 for naive",
+        UInt32(|r| r.ids.variant),
+    ),
+    column(
+        "stage",
+        false,
+        "`feasibility`, `sampling` or `realignment`",
+        Dictionary(|r| r.candidate.stage.name()),
+    ),
+    column("sample", false, "index within the stage", UInt32(|r| r.candidate.sample as u32)),
+    column(
+        "status",
+        false,
+        "`ok` (collision-free, FC), `not_fc`, `collision_unresolved`, `optimiser_failed`, `skipped` (early stop) or `failed` (the unit could not run; see `message`)",
+        Dictionary(|r| r.candidate.status.name()),
+    ),
+    column("message", true, "why, where known", Text(|r| r.message.as_deref())),
+    column(
+        "selected",
+        false,
+        "the valid candidate of its (grasp, target, method) with the lowest selection score",
+        Bool(|r| Some(r.selected)),
+    ),
+    column(
+        "hand_pose",
+        false,
+        "hand frame in the target frame: x, y, z (m), quaternion w, x, y, z",
+        Pose(|r| {
+            let (t, q) =
+                (r.candidate.pose.translation.vector, r.candidate.pose.rotation.quaternion());
+            [t.x, t.y, t.z, q.w, q.i, q.j, q.k]
+        }),
+    ),
+    column(
+        "joints",
+        false,
+        "actuated joints (rad), URDF order, after closing",
+        Floats(|r| r.candidate.q.iter().map(|&q| Some(q)).collect()),
+    ),
+    column(
+        "n_contacts",
+        false,
+        "contacts after closing",
+        UInt16(|r| r.candidate.contacts.len().min(u16::MAX as usize) as u16),
+    ),
+    column(
+        "contact_links",
+        false,
+        "per contact: the hand link",
+        Texts(|r| r.contact_links.iter().map(String::as_str).collect()),
+    ),
+    column(
+        "contact_points",
+        false,
+        "per contact: the object point (m)",
+        Triples(|r| triples(r.candidate.contacts.iter().map(|c| &c.point))),
+    ),
+    column(
+        "contact_normals",
+        false,
+        "per contact: the object's outward normal",
+        Triples(|r| normals(r.candidate.contacts.iter().map(|c| &c.normal))),
+    ),
+    column("fc", false, "force closure", Bool(|r| Some(r.candidate.fc))),
+    column(
+        "epsilon",
+        true,
+        "Ferrari-Canny epsilon (null where not computed)",
+        Float(|r| r.candidate.epsilon),
+    ),
+    column(
+        "volume",
+        true,
+        "wrench hull volume (null where not computed)",
+        Float(|r| r.candidate.volume),
+    ),
+    column("f_c", true, "eq. 7 of the start configuration", Float(|r| Some(r.candidate.f_c))),
+    column(
+        "f_g",
+        true,
+        "the selection score: by default the capped contact distances (`selection = \"contacts\"`, m), or eq. 9 with `selection = \"reference\"` (naive: joint distance to the source grasp)",
+        Float(|r| Some(r.candidate.f_g)),
+    ),
+    column(
+        "overlap",
+        true,
+        "Omega of the alignment (null where the unit failed before aligning)",
+        Float(|r| Some(r.overlap)),
+    ),
+    column(
+        "warp_distance",
+        true,
+        "total D of the variant (warped only)",
+        Float(|r| r.warp_distance),
+    ),
+    column(
+        "removal_translation",
+        false,
+        "how far collision removal moved the palm (m)",
+        Float(|r| Some(r.candidate.removal_translation)),
+    ),
+    column(
+        "removal_rotation",
+        false,
+        "how far collision removal turned the hand (rad)",
+        Float(|r| Some(r.candidate.removal_rotation)),
+    ),
+    column(
+        "time_us",
+        false,
+        "time spent on the candidate (microseconds)",
+        UInt32(|r| r.candidate.time_us.min(u32::MAX as u64) as u32),
+    ),
+    column(
+        "source_epsilon",
+        true,
+        "epsilon of the source grasp on its source object",
+        Float(|r| r.source_epsilon),
+    ),
+    column(
+        "functional",
+        true,
+        "the functional judge's verdict (null unless both objects are dataset instances)",
+        Bool(|r| r.truth.functional),
+    ),
+    column(
+        "judge_share",
+        true,
+        "share of the source contact weight matched within 15 mm (canonical frame)",
+        Float(|r| r.truth.judge_share),
+    ),
+    column(
+        "keys_ok",
+        true,
+        "every key contact of the source grasp on its part",
+        Bool(|r| r.truth.keys_ok),
+    ),
+    column(
+        "judge_errors",
+        false,
+        "per source contact: canonical distance (m) to the nearest contact on the same link (null: none); re-judge at any radius from these",
+        Floats(|r| r.truth.judge_errors.clone()),
+    ),
+    column(
+        "judge_weights",
+        false,
+        "per source contact: its weight",
+        Floats(|r| r.truth.judge_weights.iter().map(|&w| Some(w)).collect()),
+    ),
+    column(
+        "align_error",
+        true,
+        "mean distance (m) of aligned source points to their true correspondents",
+        Float(|r| r.truth.align_error),
+    ),
+    column(
+        "warp_error",
+        true,
+        "mean distance (m) of the variant's warped contacts to their true correspondents",
+        Float(|r| r.truth.warp_error),
+    ),
+    column(
+        "sim_pass",
+        true,
+        "the grasp held the object in the six-direction physics test (null: not simulated)",
+        Bool(|r| r.validation.as_ref().map(|v| v.pass)),
+    ),
+    column(
+        "sim_max_disp",
+        true,
+        "the object's largest displacement (m) relative to the hand over the six directions",
+        Float(|r| r.validation.as_ref().map(|v| v.max_displacement)),
+    ),
+    column(
+        "sim_max_rot",
+        true,
+        "the object's largest rotation (rad) relative to the hand over the six directions",
+        Float(|r| r.validation.as_ref().map(|v| v.max_rotation)),
+    ),
+    column(
+        "sim_penetration",
+        true,
+        "the deepest hand-object penetration at the grasp, before the squeeze (m)",
+        Float(|r| r.validation.as_ref().map(|v| v.penetration)),
+    ),
+    column(
+        "warped_links",
+        false,
+        "per warped contact the replanner reached for: the link (empty for naive)",
+        Texts(|r| r.warped.iter().map(|w| w.0.as_str()).collect()),
+    ),
+    column(
+        "warped_points",
+        false,
+        "per warped contact: the target point (m)",
+        Triples(|r| triples(r.warped.iter().map(|w| &w.1))),
+    ),
+    column(
+        "warped_normals",
+        false,
+        "per warped contact: the target's outward normal",
+        Triples(|r| normals(r.warped.iter().map(|w| &w.2))),
+    ),
+];
+
+/// The README's schema table: one line per column (name, type, meaning).
+pub fn schema_markdown() -> String {
+    let mut table = String::from("| column | type | meaning |\n|---|---|---|\n");
+    for c in &COLUMNS {
+        let null = if c.nullable { ", null" } else { "" };
+        table += &format!("| {} | {}{null} | {} |\n", c.name, c.type_name(), c.doc);
+    }
+    table
+}
