@@ -32,6 +32,12 @@ BASES = {
 }
 LIMITS = [(-math.radians(15), math.radians(15)), (0.0, math.radians(85)), (0.0, math.radians(65)), (0.0, math.radians(65))]
 RADII = {"proximal": 0.009, "medial": 0.0085, "distal": 0.008}
+# Joint torque limits (N m), from the published fingertip force of about 10 N: the force times the
+# lever from the joint to the fingertip of the straight finger (J1: 55 + 25 + 25 mm, J2: 25 + 25 mm,
+# J3: 25 mm), rounded; abduction (J0) taken as J1. The physics validation drives each joint with at
+# most this torque.
+FINGERTIP_FORCE = 10.0
+EFFORTS = [1.0, 1.0, 0.5, 0.25]
 
 
 def matmul(a, b):
@@ -106,7 +112,7 @@ def main():
             lower, upper = LIMITS[j]
             out.append(f'  <joint name="{finger}_j{j}" type="revolute"><parent link="{names[j]}"/>'
                        f'<child link="{names[j + 1]}"/><origin {xyz_rpy(row_transform(d, theta, a, alpha))}/>'
-                       f'<axis xyz="0 0 1"/><limit lower="{lower:.9f}" upper="{upper:.9f}" effort="10" velocity="1"/>')
+                       f'<axis xyz="0 0 1"/><limit lower="{lower:.9f}" upper="{upper:.9f}" effort="{EFFORTS[j]}" velocity="1"/>')
             if j == 3:
                 out.append(f'<mimic joint="{finger}_j2" multiplier="1" offset="0"/>')
             out.append("</joint>\n")

@@ -12,6 +12,22 @@ use crate::io::write_atomically;
 use crate::output::StoredRow;
 use crate::pipeline::Catalogue;
 
+/// What "holds in simulation" means, for the report.
+const PHYSICS: &str = "\
+A grasp holds when, simulated in rapier with an actuated hand, the object stays with it: the \
+object is a free body with its exact mesh (500 kg/m^3, mu 0.5); the hand is a multibody on the \
+fixed palm whose joints are position-controlled with torques bounded by their efforts (DLR/HIT \
+II: 1 N m at J0 and J1, 0.5 N m at J2, from its 10 N fingertip force), mimic joints coupled. \
+From the grasp the closing joints squeeze with half their effort; then the object's weight \
+pulls it along each axis of the hand frame in turn, for up to 1 s. It holds when neither the \
+squeeze nor any load moves it more than 2 cm or turns it more than 15 degrees; a grasp that \
+starts more than 1 mm inside the object fails. Like DexGraspBench (BODex) the joints are \
+position-controlled and squeeze past the grasp and the load acts on the object along six axes \
+(DexGraspBench: 10 x the weight, 5 cm); DexGraspNet rotates gravity instead and judges by \
+remaining contact. The selected grasp is the best-scored valid candidate that holds, simulating \
+best first (at most 12 per transfer and method), else the best-scored one.
+";
+
 /// The judge radii of the sensitivity table (m).
 pub const SENSITIVITY_RADII: [f64; 4] = [0.010, 0.015, 0.020, 0.025];
 
@@ -164,8 +180,8 @@ fn markdown(
          - The paper's four categories: **{pw}/{ptotal} ({}) with warps**, {pn}/{ptotal} ({}) \
            naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\
          - With warps, some valid candidate is functional in {g}/{total} transfers ({pg}/{ptotal} \
-           on the paper's four categories): the selection (lowest f_g) picks one in {w} \
-           ({pw}).\n\n",
+           on the paper's four categories): the selection (the best-scored that holds in \
+           simulation, else the best-scored) picks one in {w} ({pw}).\n\n",
         manifest.display(),
         evaluation.rows,
         total,
@@ -190,7 +206,9 @@ fn markdown(
     failed.rows.retain(|r| r[4] == "no");
     failed.title = "Transfers that did not succeed, and why".into();
     out += &failed.markdown();
-    out += "\nEvery transfer is in `transfers.csv`.\n\n## The paper\n\n";
+    out += "\nEvery transfer is in `transfers.csv`.\n\n## The physics test\n\n";
+    out += PHYSICS;
+    out += "\n## The paper\n\n";
     out += PAPER;
     out
 }

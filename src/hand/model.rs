@@ -43,6 +43,10 @@ pub struct HandJoint {
     pub mimic: Option<(usize, f64, f64)>,
     /// For an actuated joint: its index into the joint vector q.
     pub dof: Option<usize>,
+    /// The URDF's `effort` limit: the largest torque (N m) or force (N) the joint's actuator
+    /// exerts; `None` where the URDF gives none (or 0) and for fixed joints. The physics
+    /// validation drives each joint with at most this.
+    pub effort: Option<f64>,
 }
 
 impl HandJoint {
@@ -303,6 +307,8 @@ fn load_hand_at(path: &Path) -> Result<HandModel> {
             limits,
             mimic,
             dof: actuated.iter().position(|&a| a == j),
+            effort: (kind != JointKind::Fixed && joint.limit.effort > 0.0)
+                .then_some(joint.limit.effort),
         });
     }
     // q's layout follows URDF order; map each dof to its position in `joints`.

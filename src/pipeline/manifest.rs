@@ -91,8 +91,14 @@ pub struct Parameters {
     /// `replan::Pregrasp`. Default `"preshaped"`.
     pub pregrasp: Pregrasp,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
-    /// Default `"selected"`: the winner of each (grasp, target, method).
+    /// Default `"selected"`: the valid candidates of each (grasp, target, method) best first by
+    /// the selection score until one holds (at most `validate_limit`), and the selected grasp is
+    /// the best that holds (else the best, with `sim_pass` false); `"fc"` simulates every valid
+    /// candidate and selects the same way; `"none"` selects by the score alone.
     pub validate: ValidateMode,
+    /// The most candidates `validate = "selected"` simulates per (grasp, target, method).
+    /// Default 12.
+    pub validate_limit: usize,
     /// Early termination (`[parameters.early_stop]`, or `--early-stop` for the defaults).
     /// Default: off, the exhaustive database.
     pub early_stop: Option<EarlyStop>,
@@ -115,10 +121,11 @@ pub struct Parameters {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ValidateMode {
-    /// The selected grasp of each (grasp, target, method).
+    /// Best first until one holds: the selected grasp of each (grasp, target, method) holds
+    /// where any of the first `validate_limit` valid candidates does.
     #[default]
     Selected,
-    /// Every valid (collision-free, force-closure) candidate.
+    /// Every valid (collision-free, force-closure) candidate; the selection as for `Selected`.
     Fc,
     /// None: the simulation columns stay null.
     None,
@@ -181,6 +188,7 @@ impl Default for Parameters {
             selection: Selection::Contacts,
             pregrasp: Pregrasp::Preshaped,
             validate: ValidateMode::Selected,
+            validate_limit: 12,
             early_stop: None,
             max_candidates: 100_000_000,
             units: Units::Metres,

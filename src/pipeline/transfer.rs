@@ -243,36 +243,60 @@ pub(crate) fn transfer_unit(
             }
         }
     }
-    if let Some(best) = best_candidate(rows.iter().map(|r| &r.candidate)) {
-        rows[best].selected = true;
-    }
-    let simulate = |r: &CandidateRow| match manifest.parameters.validate {
-        ValidateMode::Selected => r.selected,
-        ValidateMode::Fc => r.candidate.status == Status::Ok,
-        ValidateMode::None => false,
+    select_and_validate(&mut rows, unit, manifest, hand, caches, target);
+    Transfer { rows, runs, source_contacts: grasp.contacts.clone() }
+}
+
+/// Marks the selected row: without validation the valid candidate with the lowest selection
+/// score; with it, the best-scored valid candidate that holds in the physics test, simulating
+/// best first until one does (`validate = "selected"`, at most `validate_limit`) or every valid
+/// candidate (`"fc"`), and the best-scored one where none holds.
+fn select_and_validate(
+    rows: &mut [CandidateRow],
+    unit: &Unit,
+    manifest: &GenerateManifest,
+    hand: &Hand,
+    caches: &Caches,
+    target: &super::prepare::Prepared,
+) {
+    let Some(best) = best_candidate(rows.iter().map(|r| &r.candidate)) else { return };
+    rows[best].selected = true;
+    let p = &manifest.parameters;
+    let limit = match p.validate {
+        ValidateMode::None => return,
+        ValidateMode::Selected => p.validate_limit,
+        ValidateMode::Fc => usize::MAX,
     };
-    if rows.iter().any(simulate) {
-        match caches.sim_object(unit.target) {
-            Ok(object) => {
-                let config =
-                    ValidateConfig { friction: manifest.parameters.friction, ..Default::default() };
-                for row in rows.iter_mut().filter(|r| simulate(r)) {
-                    let c = &row.candidate;
-                    row.validation = Some(validate_grasp(
-                        hand,
-                        caches.shapes(),
-                        object,
-                        &target.collider,
-                        &c.pose,
-                        &c.q,
-                        &config,
-                    ));
-                }
+    let object = match caches.sim_object(unit.target) {
+        Ok(object) => object,
+        Err(e) => {
+            tracing::warn!("{}: not validated: {e}", unit.key(manifest));
+            return;
+        }
+    };
+    // The valid candidates in the selection's order: lowest score first, ties to the earlier.
+    let mut order: Vec<usize> =
+        (0..rows.len()).filter(|&i| rows[i].candidate.status == Status::Ok).collect();
+    order.sort_by(|&i, &j| rows[i].candidate.f_g.total_cmp(&rows[j].candidate.f_g).then(i.cmp(&j)));
+    let config = ValidateConfig { friction: p.friction, ..Default::default() };
+    let mut held = None;
+    for &i in order.iter().take(limit) {
+        let c = &rows[i].candidate;
+        let validation =
+            validate_grasp(hand, caches.shapes(), object, &target.collider, &c.pose, &c.q, &config);
+        let pass = validation.pass;
+        rows[i].validation = Some(validation);
+        if pass && held.is_none() {
+            held = Some(i);
+            if p.validate == ValidateMode::Selected {
+                break;
             }
-            Err(e) => tracing::warn!("{}: not validated: {e}", unit.key(manifest)),
         }
     }
-    Transfer { rows, runs, source_contacts: grasp.contacts.clone() }
+    if let Some(i) = held {
+        rows[best].selected = false;
+        rows[i].selected = true;
+    }
 }
 
 /// A row standing for a unit that could not run.

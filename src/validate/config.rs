@@ -1,4 +1,5 @@
-//! Settings of the physics validation, with the values the anchors' tests use where they apply.
+//! Settings of the physics validation, with the values the anchors' tests use where they apply
+//! (see the README's physics section for how they compare with DexGraspNet's and BODex's).
 
 use serde::Serialize;
 
@@ -6,36 +7,82 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ValidateConfig {
     /// The object's density (kg/m^3); its mass is this times its volume. Default 500 (a
-    /// hollow plastic tool or a wooden handle: 0.2 to 0.6 kg for the default dataset).
+    /// hollow plastic tool or a wooden handle: 0.2 to 0.6 kg for the default dataset;
+    /// DexGraspNet's value).
     pub density: f64,
     /// Coulomb friction between hand and object. Default 0.5 (the quality model's mu).
     pub friction: f64,
-    /// How far (rad) every finger joint that closes is driven past the grasp's closed
-    /// configuration, along its closing direction, to squeeze the object. Default 0.05.
+    /// The share of its effort each closing joint squeezes with: its motor's target lies past
+    /// the grasp, along the closing direction, by this times its compliance, so that at the
+    /// grasp it pushes with this share of its torque limit and, as a position controller, pushes
+    /// harder when the object moves away and less when it pushes back (a finger follows the
+    /// object). Default 0.5. (At 1, full effort, 14 of 31 sampled warped bottle candidates held
+    /// against 6, but the squeeze alone then rolls the authored bottle wrap by 18 degrees and
+    /// closes a free pad onto a one-sided pinch; not the default until that is understood.)
+    /// Joints that do not close hold the grasp's value.
     pub squeeze: f64,
-    /// The constant acceleration applied to the object in each of the six axis directions of
-    /// the hand frame (m/s^2). Default 9.81 (gravity).
-    pub acceleration: f64,
-    /// The simulation step (s). Default 1/60, with `substeps` solver substeps (collision
-    /// detection runs once per step, the solver per substep).
+    /// How far a revolute joint's motor is from its target when it exerts its full effort
+    /// (rad): each motor's stiffness is its effort over this. Default 0.5.
+    pub compliance: f64,
+    /// The same for prismatic joints (m). Default 0.01.
+    pub linear_compliance: f64,
+    /// The motors' damping, as seconds times their stiffness (N m s/rad per N m/rad). Default
+    /// 0.02.
+    pub damping_time: f64,
+    /// The torque limit (N m) of a joint whose URDF gives no `effort`. Default 1.
+    pub default_effort: f64,
+    /// The density of the hand's collision shapes (kg/m^3), for the links' masses. Default
+    /// 1000.
+    pub link_density: f64,
+    /// Mass (kg) added to every link, so that links without shapes (knuckles) have some.
+    /// Default 0.005.
+    pub link_mass: f64,
+    /// The load, as a multiple of the object's weight (m g, g = 9.81 m/s^2), applied to the
+    /// object in each of the six axis directions of the hand frame in turn. Default 1.
+    pub load_factor: f64,
+    /// The simulation step (s). Default 1/60, with `substeps` solver substeps (halving it
+    /// changes no verdict of the calibration grasps; see the tests).
     pub dt: f64,
-    /// Solver substeps per step. Default 8 (substeps of 2 ms).
+    /// Solver substeps per step. Default 4.
     pub substeps: usize,
-    /// Time to drive the fingers into the squeeze, without load (s); the six loads start from
-    /// the squeezed state. Default 0.1.
+    /// Time the motors squeeze before any load (s): their targets move from the grasp to the
+    /// squeeze over the first half, then hold; each load starts from this squeezed state.
+    /// Default 0.2.
     pub squeeze_time: f64,
-    /// Time the acceleration acts (s). Default 0.3 (an object that is not held falls 44 cm).
+    /// Time each load acts (s), at most. Default 1 (an object that is not held falls 4.9 m).
     pub load_time: f64,
+    /// A load's run ends early once the object has come to rest: after this long (s), when it
+    /// moved less than `settled_motion` over the last `settle_window`. Default 0.4.
+    pub settle_after: f64,
+    /// See `settle_after` (s). Default 0.2.
+    pub settle_window: f64,
+    /// See `settle_after` (m). Default 0.0005: creeping slower than 2.5 mm/s would not leave
+    /// the 2 cm bound within the rest of the load time.
+    pub settled_motion: f64,
     /// The largest displacement of the object's centre of mass relative to the hand for a pass
     /// (m). Default 0.02.
     pub max_displacement: f64,
     /// The largest rotation of the object relative to the hand for a pass (rad). Default 15
     /// degrees.
     pub max_rotation: f64,
-    /// Voxel resolution of the object's convex decomposition (V-HACD). Default 32.
-    pub decomposition_resolution: u32,
-    /// The most convex pieces of the decomposition. Default 16.
-    pub max_convex_hulls: u32,
+    /// A load's run stops once the object moved this far (m), so stored displacements are
+    /// exact up to it: re-judging at DexGraspBench's 5 cm works. Default 0.1.
+    pub stop_displacement: f64,
+    /// A load's run stops once the object turned this far (rad). Default 90 degrees.
+    pub stop_rotation: f64,
+    /// The deepest start penetration of the hand into the object for a grasp to be simulated
+    /// (m); deeper ones fail without simulation. Default 0.001.
+    pub max_penetration: f64,
+}
+
+impl ValidateConfig {
+    /// The compliance of a joint of `kind` (rad or m).
+    pub fn compliance_of(&self, kind: crate::hand::JointKind) -> f64 {
+        match kind {
+            crate::hand::JointKind::Prismatic => self.linear_compliance,
+            _ => self.compliance,
+        }
+    }
 }
 
 impl Default for ValidateConfig {
@@ -43,16 +90,26 @@ impl Default for ValidateConfig {
         Self {
             density: 500.0,
             friction: 0.5,
-            squeeze: 0.05,
-            acceleration: 9.81,
+            squeeze: 0.5,
+            compliance: 0.5,
+            linear_compliance: 0.01,
+            damping_time: 0.02,
+            default_effort: 1.0,
+            link_density: 1000.0,
+            link_mass: 0.005,
+            load_factor: 1.0,
             dt: 1.0 / 60.0,
-            substeps: 8,
-            squeeze_time: 0.1,
-            load_time: 0.3,
+            substeps: 4,
+            squeeze_time: 0.2,
+            load_time: 1.0,
+            settle_after: 0.4,
+            settle_window: 0.2,
+            settled_motion: 0.0005,
             max_displacement: 0.02,
             max_rotation: 15f64.to_radians(),
-            decomposition_resolution: 32,
-            max_convex_hulls: 16,
+            stop_displacement: 0.1,
+            stop_rotation: 90f64.to_radians(),
+            max_penetration: 0.001,
         }
     }
 }

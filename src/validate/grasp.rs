@@ -1,14 +1,16 @@
-//! The six-direction test of one grasp: squeeze, then pull the object along each axis of the
-//! hand frame in turn; it passes if the object stays with the hand in every direction.
+//! The six-direction test of one grasp: the actuated hand squeezes, then the object's weight
+//! pulls it along each axis of the hand frame in turn; it passes if the object stays with the
+//! hand in every direction.
 
 use nalgebra::{Isometry3, Vector3};
 use serde::Serialize;
 
 use super::config::ValidateConfig;
-use super::simulate::{SimObject, simulate};
+use super::simulate::{Drive, Motion, SimObject, simulate};
 use crate::hand::{Exactness, Hand, HandShapes, Kinematics, ObjectCollider, object_penetrations};
 
-/// The outcome of validating one grasp.
+/// The outcome of validating one grasp. A grasp that starts too deep in the object has no
+/// directions and NaN motions (null in the database).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Validation {
     /// The object stayed in every direction.
@@ -16,10 +18,15 @@ pub struct Validation {
     /// Per direction (hand frame +x, -x, +y, -y, +z, -z): whether it stayed, and how far it
     /// moved (m) and turned (rad).
     pub directions: Vec<(bool, f64, f64)>,
-    /// The largest displacement over the directions (m).
+    /// The largest displacement over the squeeze and the directions (m).
     pub max_displacement: f64,
-    /// The largest rotation over the directions (rad).
+    /// The largest rotation over the squeeze and the directions (rad).
     pub max_rotation: f64,
+    /// How far the squeeze alone moved the object from the grasp (m); the directions' motions
+    /// are measured from where it left the object. A pass needs it within the bounds too.
+    pub squeeze_displacement: f64,
+    /// How far the squeeze alone turned the object (rad).
+    pub squeeze_rotation: f64,
     /// The deepest penetration of a hand shape into the object at the grasp, before the
     /// squeeze (m; 0 when none).
     pub penetration: f64,
@@ -42,7 +49,10 @@ pub fn squeezed(hand: &Hand, q: &[f64], amount: f64) -> Vec<f64> {
 }
 
 /// Validates the grasp (`pose`: hand frame to object frame, `q`: closed joints) on `object`
-/// (its simulation body) and `collider` (for the start penetration).
+/// (its simulation body) and `collider` (for the start penetration): a grasp that starts more
+/// than `config.max_penetration` inside the object fails unsimulated; else the hand squeezes
+/// ([`squeezed`] by `config.squeeze` is the motors' target) and the object's weight times
+/// `config.load_factor` pulls it along each axis of the hand frame in turn.
 pub fn validate_grasp(
     hand: &Hand,
     shapes: &HandShapes,
@@ -57,27 +67,51 @@ pub fn validate_grasp(
     let mut penetrations = Vec::new();
     object_penetrations(shapes, &kinematics, collider, 0.0, Exactness::Sampled, &mut penetrations);
     let penetration = penetrations.iter().map(|p| p.depth).fold(0.0, f64::max);
-    let target = squeezed(hand, q, config.squeeze);
-    let trajectory =
-        |s: f64| -> Vec<f64> { q.iter().zip(&target).map(|(a, b)| a + s * (b - a)).collect() };
+    if penetration > config.max_penetration {
+        return Validation {
+            pass: false,
+            directions: Vec::new(),
+            max_displacement: f64::NAN,
+            max_rotation: f64::NAN,
+            squeeze_displacement: f64::NAN,
+            squeeze_rotation: f64::NAN,
+            penetration,
+        };
+    }
+    let drive = Drive { grasp: q.to_vec(), target: squeeze_targets(hand, q, config) };
+    let weight = object.mass() * 9.81 * config.load_factor;
     let axes =
         [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y(), Vector3::z(), -Vector3::z()];
-    let accelerations: Vec<Vector3<f64>> =
-        axes.iter().map(|axis| pose.rotation * axis * config.acceleration).collect();
+    let loads: Vec<Vector3<f64>> = axes.iter().map(|axis| pose.rotation * axis * weight).collect();
+    let outcome = simulate(object, hand, shapes, pose, &drive, &loads, config);
+    let stayed =
+        |m: &Motion| m.displacement <= config.max_displacement && m.rotation <= config.max_rotation;
     let directions: Vec<(bool, f64, f64)> =
-        simulate(object, shapes, &hand.model, pose, &trajectory, &accelerations, config)
-            .into_iter()
-            .map(|motion| {
-                let stayed = motion.displacement <= config.max_displacement
-                    && motion.rotation <= config.max_rotation;
-                (stayed, motion.displacement, motion.rotation)
-            })
-            .collect();
+        outcome.loads.iter().map(|m| (stayed(m), m.displacement, m.rotation)).collect();
+    let squeeze = outcome.squeeze;
     Validation {
-        pass: directions.iter().all(|d| d.0),
-        max_displacement: directions.iter().map(|d| d.1).fold(0.0, f64::max),
-        max_rotation: directions.iter().map(|d| d.2).fold(0.0, f64::max),
+        pass: stayed(&squeeze) && directions.iter().all(|d| d.0),
+        max_displacement: directions.iter().map(|d| d.1).fold(squeeze.displacement, f64::max),
+        max_rotation: directions.iter().map(|d| d.2).fold(squeeze.rotation, f64::max),
         directions,
+        squeeze_displacement: squeeze.displacement,
+        squeeze_rotation: squeeze.rotation,
         penetration,
     }
+}
+
+/// The motors' targets: `q` with every closing joint advanced along its closing direction by
+/// `config.squeeze` times its compliance, not clamped to the limits (a target past a limit
+/// keeps pushing against it).
+pub(super) fn squeeze_targets(hand: &Hand, q: &[f64], config: &ValidateConfig) -> Vec<f64> {
+    let mut out = q.to_vec();
+    for finger in &hand.fingers {
+        for (&joint, &direction) in finger.joints.iter().zip(&finger.closing) {
+            let joint = &hand.model.joints[joint];
+            if let Some(dof) = joint.dof {
+                out[dof] += config.squeeze * config.compliance_of(joint.kind) * direction;
+            }
+        }
+    }
+    out
 }

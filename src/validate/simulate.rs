@@ -1,34 +1,42 @@
 //! The rapier world of one validation run (the only module that uses rapier): the object as a
-//! free rigid body, the hand links as kinematic bodies that follow a joint trajectory, a
-//! constant acceleration on the object.
+//! free rigid body with its exact triangle mesh, the hand as a multibody rooted at the fixed
+//! palm whose joints are driven by position motors with bounded torques, and a constant force
+//! on the object.
+//!
+//! Every link of the hand is a dynamic body of one multibody (reduced coordinates). Each joint's
+//! frames are chosen so that its coordinate is 0 at the grasp: the simulation starts exactly at
+//! the planned configuration, and a motor's target is the joint's change from the grasp. A mimic
+//! joint is coupled to its leader (a DoF coupling, as the tendons or linkages of a real hand
+//! couple them), so only the leader's motor drives the pair.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::dynamics::{
-    CCDSolver, FrictionModel, ImpulseJointSet, IntegrationParameters, IslandManager,
+    CCDSolver, FrictionModel, GenericJointBuilder, ImpulseJointSet, IntegrationParameters,
+    IslandManager, JointAxesMask, JointAxis, MassProperties, MotorModel, MultibodyDofCoupling,
     MultibodyJointSet, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
 use rapier3d_f64::geometry::{
     BroadPhaseBvh, ColliderBuilder, ColliderSet, Group, InteractionGroups, InteractionTestMode,
-    NarrowPhase, SharedShape,
+    NarrowPhase, SharedShape, TriMeshFlags,
 };
 use rapier3d_f64::math::{Pose, Vector};
-use rapier3d_f64::parry::transformation::vhacd::VHACDParameters;
 use rapier3d_f64::pipeline::PhysicsPipeline;
 
 use super::config::ValidateConfig;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
-use crate::hand::{HandShapes, Kinematics};
+use crate::hand::{Hand, HandShapes, JointKind, Kinematics};
 
-/// The object as the simulation sees it, built once per object and shared.
+/// The object as the simulation sees it, built once per object and shared: its triangle mesh
+/// (the shape grasps are planned against) and its mass properties as a solid of uniform density.
 pub struct SimObject {
     shape: SharedShape,
-    mass: f64,
+    mass: MassProperties,
 }
 
 impl std::fmt::Debug for SimObject {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SimObject").field("mass", &self.mass).finish()
+        f.debug_struct("SimObject").field("mass", &self.mass.mass()).finish()
     }
 }
 
@@ -37,149 +45,332 @@ impl SimObject {
     pub fn new(mesh: &Mesh, config: &ValidateConfig) -> Result<Self> {
         let vertices: Vec<Vector> =
             mesh.vertices().iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-        // A convex decomposition, not the triangle mesh: a mesh has no inside, so fingers
-        // pressed a millimetre into it catch on its triangles instead of pushing it.
-        let parameters = VHACDParameters {
-            resolution: config.decomposition_resolution,
-            max_convex_hulls: config.max_convex_hulls,
-            ..VHACDParameters::default()
-        };
-        let triangles = mesh.triangles();
-        let shape = std::panic::catch_unwind(|| {
-            SharedShape::convex_decomposition_with_params(&vertices, triangles, &parameters)
-        })
-        .map_err(|_| Error::InvalidParameter {
-            name: "object mesh",
-            detail: "its convex decomposition came out empty; is the mesh closed?".into(),
-        })?;
-        let mass = config.density * mesh.mass_properties().volume.abs();
+        let triangles: Vec<[u32; 3]> = mesh.triangles().to_vec();
+        let mass = MassProperties::from_trimesh(config.density, &vertices, &triangles);
+        if !(mass.mass() > 0.0 && mass.mass().is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "object mesh",
+                detail: "it encloses no volume, so it has no mass to simulate; is it closed and \
+                         oriented outward?"
+                    .into(),
+            });
+        }
+        let shape =
+            SharedShape::trimesh_with_flags(vertices, triangles, TriMeshFlags::FIX_INTERNAL_EDGES)
+                .map_err(|e| Error::InvalidParameter {
+                    name: "object mesh",
+                    detail: format!("rapier refuses it as a triangle mesh: {e}"),
+                })?;
         Ok(Self { shape, mass })
     }
 
     /// The object's mass (kg).
     pub fn mass(&self) -> f64 {
-        self.mass
+        self.mass.mass()
     }
 }
 
-/// Where the object went, relative to the (fixed) hand, by the end of a run.
+/// Where the object went, relative to the (fixed) hand, under one load.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
-    /// Displacement of the object's centre of mass (m).
+    /// The largest displacement of the object's centre of mass from where it started (m), at
+    /// most about `config.stop_displacement` (a run stops once the object is that far).
     pub displacement: f64,
-    /// Rotation of the object (rad).
+    /// The largest rotation of the object from where it started (rad).
     pub rotation: f64,
 }
 
-/// Runs one validation: the hand links follow `trajectory(s)` (joint vectors for s from 0 to 1
-/// over the squeeze time, then held), with `hand_pose` fixed; from the squeezed state the
-/// object is accelerated by each of `accelerations` in turn (object frame, m/s^2), and where it
-/// went is measured from where it started.
-pub fn simulate(
-    object: &SimObject,
-    shapes: &HandShapes,
-    model: &crate::hand::HandModel,
-    hand_pose: &Isometry3<f64>,
-    trajectory: &dyn Fn(f64) -> Vec<f64>,
-    accelerations: &[Vector3<f64>],
-    config: &ValidateConfig,
-) -> Vec<Motion> {
-    let mut bodies = RigidBodySet::new();
-    let mut colliders = ColliderSet::new();
-    let object_groups =
-        InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
-    let hand_groups =
-        InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
-    let body = bodies.insert(RigidBodyBuilder::dynamic().can_sleep(false));
-    colliders.insert_with_parent(
-        ColliderBuilder::new(object.shape.clone())
-            .mass(object.mass)
-            .friction(config.friction)
-            .collision_groups(object_groups),
-        body,
-        &mut bodies,
-    );
-    let start_centre = bodies[body].center_of_mass();
-    let start_rotation = *bodies[body].rotation();
+/// What drives the hand: the joint vector the motors aim for (the grasp's joints pushed past
+/// the grasp along the closing directions), in q order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// The grasp's joints (rad), where the simulation starts.
+    pub grasp: Vec<f64>,
+    /// The motors' targets (rad).
+    pub target: Vec<f64>,
+}
 
-    let mut kinematics = Kinematics::new(model);
-    kinematics.update(model, hand_pose, &trajectory(0.0));
-    let mut links: Vec<(usize, RigidBodyHandle)> = Vec::new();
-    for (link, range) in shapes.by_link.iter().enumerate() {
-        if range.is_empty() {
-            continue;
-        }
-        let handle = bodies.insert(
-            RigidBodyBuilder::kinematic_position_based()
-                .pose(Pose::from(*kinematics.link_pose(link))),
-        );
-        for shape in &shapes.shapes[range.clone()] {
-            colliders.insert_with_parent(
-                ColliderBuilder::new(shape.shape.clone())
-                    .position(Pose::from(shape.origin))
+/// The built world of one validation and the handles into it.
+struct Sim {
+    world: World,
+    pipeline: PhysicsPipeline,
+    parameters: IntegrationParameters,
+    /// The object's body, if there is an object.
+    object: Option<RigidBodyHandle>,
+    /// One body per link of the hand model.
+    links: Vec<RigidBodyHandle>,
+    /// The motors: joint index, axis, stiffness.
+    motors: Vec<(usize, JointAxis, f64)>,
+}
+
+impl Sim {
+    /// The world with the hand at the grasp (`hand_pose`, `grasp` joints) and, if given, the
+    /// object at rest in its own frame; the motors aim at the grasp.
+    fn new(
+        object: Option<&SimObject>,
+        hand: &Hand,
+        shapes: &HandShapes,
+        hand_pose: &Isometry3<f64>,
+        grasp: &[f64],
+        config: &ValidateConfig,
+    ) -> Self {
+        let mut world = World::default();
+        let object_groups =
+            InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
+        let hand_groups =
+            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        let object = object.map(|object| {
+            let body = world.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .can_sleep(false)
+                    .additional_mass_properties(object.mass),
+            );
+            world.colliders.insert_with_parent(
+                ColliderBuilder::new(object.shape.clone())
+                    .density(0.0)
                     .friction(config.friction)
-                    .collision_groups(hand_groups),
-                handle,
-                &mut bodies,
+                    .collision_groups(object_groups),
+                body,
+                &mut world.bodies,
+            );
+            body
+        });
+        let model = &hand.model;
+        let mut kinematics = Kinematics::new(model);
+        kinematics.update(model, hand_pose, grasp);
+        // One body per link, at the grasp; the root (the hand frame) fixed.
+        let links: Vec<RigidBodyHandle> = (0..model.links.len())
+            .map(|link| {
+                let builder = if link == 0 {
+                    RigidBodyBuilder::fixed()
+                } else {
+                    RigidBodyBuilder::dynamic().can_sleep(false)
+                };
+                // Links without shapes (knuckles, bases) still need a little mass in the chain.
+                let builder = builder
+                    .pose(Pose::from(*kinematics.link_pose(link)))
+                    .additional_mass_properties(MassProperties::new(
+                        Vector::ZERO,
+                        config.link_mass,
+                        Vector::splat(config.link_mass * 1e-4),
+                    ));
+                let handle = world.bodies.insert(builder);
+                for shape in &shapes.shapes[shapes.by_link[link].clone()] {
+                    world.colliders.insert_with_parent(
+                        ColliderBuilder::new(shape.shape.clone())
+                            .position(Pose::from(shape.origin))
+                            .density(config.link_density)
+                            .friction(config.friction)
+                            .collision_groups(hand_groups),
+                        handle,
+                        &mut world.bodies,
+                    );
+                }
+                handle
+            })
+            .collect();
+        // The joints, each with its coordinate 0 at the grasp.
+        let mut motors = Vec::new();
+        for (j, joint) in model.joints.iter().enumerate() {
+            let g = joint.value(grasp);
+            let axis_frame = UnitQuaternion::rotation_between(&Vector3::x(), &joint.axis)
+                .unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+                });
+            let axis_frame = Isometry3::from_parts(Translation3::identity(), axis_frame);
+            let frame1 = joint.origin * joint.motion(g) * axis_frame;
+            let (mask, axis) = match joint.kind {
+                JointKind::Revolute | JointKind::Continuous => {
+                    (JointAxesMask::LOCKED_REVOLUTE_AXES, Some(JointAxis::AngX))
+                }
+                JointKind::Prismatic => {
+                    (JointAxesMask::LOCKED_PRISMATIC_AXES, Some(JointAxis::LinX))
+                }
+                JointKind::Fixed => (JointAxesMask::LOCKED_FIXED_AXES, None),
+            };
+            let mut builder = GenericJointBuilder::new(mask)
+                .local_frame1(Pose::from(frame1))
+                .local_frame2(Pose::from(axis_frame))
+                .contacts_enabled(false);
+            if let Some(axis) = axis {
+                let (lo, hi) = joint.limits;
+                if lo.is_finite() && hi.is_finite() {
+                    builder = builder.limits(axis, [lo - g, hi - g]);
+                }
+                if let (Some(_), None) = (joint.dof, joint.mimic) {
+                    let effort = joint.effort.unwrap_or(config.default_effort);
+                    let stiffness = effort / config.compliance_of(joint.kind);
+                    builder = builder
+                        .motor_model(axis, MotorModel::ForceBased)
+                        .motor_position(axis, 0.0, stiffness, stiffness * config.damping_time)
+                        .motor_max_force(axis, effort);
+                    motors.push((j, axis, stiffness));
+                }
+            }
+            world.multibody_joints.insert(
+                links[joint.parent],
+                links[joint.child],
+                builder.build(),
+                true,
             );
         }
-        links.push((link, handle));
+        // Mimic joints follow their leaders: q_child = m q_leader + o, in coordinates from the
+        // grasp.
+        for joint in &model.joints {
+            let Some((leader, multiplier, offset)) = joint.mimic else { continue };
+            let leader_joint = &model.joints[model.dofs[leader]];
+            let link_id =
+                |link: usize| world.multibody_joints.rigid_body_link(links[link]).copied();
+            let (Some(follower), Some(driver)) =
+                (link_id(joint.child), link_id(leader_joint.child))
+            else {
+                continue;
+            };
+            let axis = if joint.kind == JointKind::Prismatic { 0 } else { 3 };
+            let coupling = MultibodyDofCoupling {
+                link1: driver.id,
+                dof1: 0,
+                axis1: axis,
+                link2: follower.id,
+                dof2: 0,
+                axis2: axis,
+                coeff: multiplier,
+                offset: multiplier * grasp[leader] + offset - joint.value(grasp),
+            };
+            if let Some(multibody) = world.multibody_joints.get_multibody_mut(driver.multibody) {
+                multibody.add_dof_coupling(coupling);
+            }
+        }
+        let parameters = IntegrationParameters {
+            dt: config.dt,
+            num_solver_iterations: config.substeps.max(1),
+            friction_model: FrictionModel::Coulomb,
+            length_unit: 0.1,
+            ..IntegrationParameters::default()
+        };
+        Self { world, pipeline: PhysicsPipeline::new(), parameters, object, links, motors }
     }
 
-    // Coulomb friction cones as in the quality model; no contact recycling and tolerances at
-    // the 10 cm scale of hand-held objects.
-    let parameters = IntegrationParameters {
-        dt: config.dt,
-        num_solver_iterations: config.substeps.max(1),
-        friction_model: FrictionModel::Coulomb,
-        contact_recycling: false,
-        length_unit: 0.1,
-        ..IntegrationParameters::default()
-    };
-    let mut world = World {
-        islands: IslandManager::new(),
-        broad_phase: BroadPhaseBvh::new(),
-        narrow_phase: NarrowPhase::new(),
-        bodies,
-        colliders,
-        impulse_joints: ImpulseJointSet::new(),
-        multibody_joints: MultibodyJointSet::new(),
-        soft_bodies: SoftBodySet::new(),
-        ccd: CCDSolver::new(),
-    };
-    let mut pipeline = PhysicsPipeline::new();
-    let squeeze_steps = (config.squeeze_time / config.dt).ceil().max(1.0) as usize;
-    let load_steps = (config.load_time / config.dt).ceil() as usize;
-    for step in 0..squeeze_steps {
-        let s = (step + 1) as f64 / squeeze_steps as f64;
-        kinematics.update(model, hand_pose, &trajectory(s));
-        for &(link, handle) in &links {
-            world.bodies[handle]
-                .set_next_kinematic_position(Pose::from(*kinematics.link_pose(link)));
+    /// Sets every motor's target to `target` (q order; the grasp's joints `grasp`).
+    fn aim(&mut self, hand: &Hand, grasp: &[f64], target: &[f64], config: &ValidateConfig) {
+        let model = &hand.model;
+        for &(j, axis, stiffness) in &self.motors {
+            let joint = &model.joints[j];
+            let dof = joint.dof.expect("motors drive actuated joints");
+            let Some(link) =
+                self.world.multibody_joints.rigid_body_link(self.links[joint.child]).copied()
+            else {
+                continue;
+            };
+            if let Some(multibody) = self.world.multibody_joints.get_multibody_mut(link.multibody)
+                && let Some(link) = multibody.link_mut(link.id)
+            {
+                let damping = stiffness * config.damping_time;
+                link.joint.data.set_motor_position(
+                    axis,
+                    target[dof] - grasp[dof],
+                    stiffness,
+                    damping,
+                );
+            }
         }
-        world.step(&mut pipeline, Vector3::zeros(), &parameters);
     }
+
+    fn step(&mut self) {
+        self.world.step(&mut self.pipeline, &self.parameters);
+    }
+}
+
+/// What a validation run measured: the squeeze's motion from the grasp, then each load's from
+/// the squeezed state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Where the squeeze alone took the object (a grasp whose squeeze pushes the object out,
+    /// as a wedge outside the friction cone, fails on this).
+    pub squeeze: Motion,
+    /// Per load, in order.
+    pub loads: Vec<Motion>,
+}
+
+/// Runs one validation: the hand (palm fixed at `hand_pose`, object frame) starts at the
+/// grasp, its motors' targets move to `drive.target` over the first half of the squeeze time
+/// and hold there; then from that squeezed state each of `loads` (forces on the object's centre
+/// of mass, object frame, N) acts in turn for the load time; each gives where the object went.
+pub fn simulate(
+    object: &SimObject,
+    hand: &Hand,
+    shapes: &HandShapes,
+    hand_pose: &Isometry3<f64>,
+    drive: &Drive,
+    loads: &[Vector3<f64>],
+    config: &ValidateConfig,
+) -> Outcome {
+    let mut sim = Sim::new(Some(object), hand, shapes, hand_pose, &drive.grasp, config);
+    let body = sim.object.expect("the object was added");
+    // The body's world centre of mass is only set by a step: measure through the local one.
+    let local = object.mass.local_com;
+    let local = Point3::new(local.x, local.y, local.z);
+    let grasped = Isometry3::from(*sim.world.bodies[body].position());
+    let steps = |time: f64| (time / config.dt).ceil().max(1.0) as usize;
+    let ramp = steps(config.squeeze_time / 2.0);
+    for step in 0..steps(config.squeeze_time) {
+        if step < ramp {
+            let s = (step + 1) as f64 / ramp as f64;
+            let target: Vec<f64> =
+                drive.grasp.iter().zip(&drive.target).map(|(g, t)| g + s * (t - g)).collect();
+            sim.aim(hand, &drive.grasp, &target, config);
+        }
+        sim.step();
+    }
+    let motion_from = |start: &Isometry3<f64>, world: &World| {
+        let moved = Isometry3::from(*world.bodies[body].position());
+        let displacement = (moved * local - start * local).norm();
+        let rotation = moved.rotation.angle_to(&start.rotation);
+        Motion {
+            displacement: if displacement.is_finite() { displacement } else { f64::INFINITY },
+            rotation: if rotation.is_finite() { rotation } else { f64::INFINITY },
+        }
+    };
+    let squeeze = motion_from(&grasped, &sim.world);
+    // Motion under a load is measured from the squeezed state: the squeeze may settle the
+    // object into the grasp first (by `squeeze`).
+    let start = Isometry3::from(*sim.world.bodies[body].position());
+    let motion = |world: &World| motion_from(&start, world);
     // Each load starts from the same squeezed state.
-    accelerations
+    let loads = loads
         .iter()
-        .map(|acceleration| {
-            let mut loaded = world.clone();
-            for _ in 0..load_steps {
-                loaded.step(&mut pipeline, *acceleration, &parameters);
+        .map(|load| {
+            let mut world = sim.world.clone();
+            world.bodies[body].add_force(Vector::new(load.x, load.y, load.z), true);
+            let mut worst = Motion { displacement: 0.0, rotation: 0.0 };
+            // Where the object was, step by step, to tell when it has come to rest.
+            let mut path: Vec<Point3<f64>> = Vec::new();
+            let (settle_after, window) = (steps(config.settle_after), steps(config.settle_window));
+            for step in 0..steps(config.load_time) {
+                world.step(&mut sim.pipeline, &sim.parameters);
+                let now = motion(&world);
+                worst.displacement = worst.displacement.max(now.displacement);
+                worst.rotation = worst.rotation.max(now.rotation);
+                if worst.displacement > config.stop_displacement
+                    || worst.rotation > config.stop_rotation
+                {
+                    break;
+                }
+                path.push(Isometry3::from(*world.bodies[body].position()) * local);
+                let rested = step >= settle_after
+                    && (path[step] - path[step - window]).norm() < config.settled_motion;
+                if rested {
+                    break;
+                }
             }
-            let end = &loaded.bodies[body];
-            let displacement = (end.center_of_mass() - start_centre).length();
-            let rotation = end.rotation().angle_between(start_rotation);
-            Motion {
-                displacement: if displacement.is_finite() { displacement } else { f64::INFINITY },
-                rotation: if rotation.is_finite() { rotation } else { f64::INFINITY },
-            }
+            worst
         })
-        .collect()
+        .collect();
+    Outcome { squeeze, loads }
 }
 
 /// Everything a rapier step needs besides the pipeline, cloneable to branch a simulation.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 struct World {
     islands: IslandManager,
     broad_phase: BroadPhaseBvh,
@@ -193,14 +384,9 @@ struct World {
 }
 
 impl World {
-    fn step(
-        &mut self,
-        pipeline: &mut PhysicsPipeline,
-        gravity: Vector3<f64>,
-        parameters: &IntegrationParameters,
-    ) {
+    fn step(&mut self, pipeline: &mut PhysicsPipeline, parameters: &IntegrationParameters) {
         pipeline.step(
-            Vector::new(gravity.x, gravity.y, gravity.z),
+            Vector::ZERO,
             parameters,
             &mut self.islands,
             &mut self.broad_phase,
@@ -214,5 +400,45 @@ impl World {
             &(),
             &(),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::load_hand_description;
+
+    /// With nothing to touch and the motors aiming at the grasp, the simulated hand starts at
+    /// the grasp and stays there: the joint frames and couplings reproduce the kinematics.
+    #[test]
+    fn the_simulated_hand_starts_and_stays_at_the_grasp() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let hand =
+            load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+        let shapes = HandShapes::new(&hand).unwrap();
+        let pose = Isometry3::from_parts(
+            Translation3::new(0.1, -0.05, 0.2),
+            UnitQuaternion::from_euler_angles(0.3, -0.2, 0.9),
+        );
+        // A closed-ish configuration, mimics consistent.
+        let q: Vec<f64> = (0..hand.model.dof()).map(|i| 0.1 + 0.05 * (i % 3) as f64).collect();
+        let config = ValidateConfig::default();
+        let mut sim = Sim::new(None, &hand, &shapes, &pose, &q, &config);
+        let mut kinematics = Kinematics::new(&hand.model);
+        kinematics.update(&hand.model, &pose, &q);
+        for _ in 0..60 {
+            sim.step();
+        }
+        for (link, &handle) in sim.links.iter().enumerate() {
+            let simulated = Isometry3::from(*sim.world.bodies[handle].position());
+            let planned = kinematics.link_pose(link);
+            let offset = (simulated.translation.vector - planned.translation.vector).norm();
+            let turn = simulated.rotation.angle_to(&planned.rotation);
+            assert!(
+                offset < 1e-4 && turn < 1e-3,
+                "{}: {offset} m, {turn} rad",
+                hand.model.links[link]
+            );
+        }
     }
 }

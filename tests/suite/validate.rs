@@ -57,8 +57,9 @@ fn a_cube_between_two_pads_stays_with_friction_and_slips_without() {
     // Pads touching the cube's faces: the inner face at 0.065 - 0.005 - q = 0.02.
     let q = [0.04, 0.04];
     let pose = Isometry3::identity();
-    // Prismatic joints: squeeze 0.3 mm past the faces on each side.
-    let config = ValidateConfig { squeeze: 0.0003, ..ValidateConfig::default() };
+    // Each pad's motor pushes with half its effort, 0.5 N (the default squeeze): up to 0.5 N of
+    // friction at mu 0.5 against the cube's 0.31 N weight.
+    let config = ValidateConfig::default();
     let object = SimObject::new(&cube, &config).unwrap();
     let held = validate_grasp(&hand, &shapes, &object, &collider, &pose, &q, &config);
     assert!(held.pass, "{held:?}");
@@ -104,4 +105,141 @@ fn an_authored_power_grasp_holds_and_the_open_hand_at_its_pose_does_not() {
     let open = validate_grasp(&hand, &shapes, &object, &collider, &grasp.pose, &hand.open, &config);
     eprintln!("open hand: {open:?}");
     assert!(!open.pass, "{open:?}");
+}
+
+/// A wedge 4 cm wide at its middle, 2 cm deep in y and 4 cm tall, its two side faces' normals
+/// at `angle` to the x axis (the squeeze direction), narrowing towards +y.
+fn wedge(angle: f64) -> warpgrasp::geometry::Mesh {
+    let cube = cuboid([0.04, 0.02, 0.04]);
+    let raw = warpgrasp::geometry::RawMesh {
+        positions: cube
+            .vertices()
+            .iter()
+            .map(|p| [p.x.signum() * (0.02 - p.y * angle.tan()), p.y, p.z])
+            .collect(),
+        faces: cube.triangles().iter().map(|t| t.map(i64::from)).collect(),
+        ..Default::default()
+    };
+    raw.into_mesh().unwrap()
+}
+
+/// The friction cone's edge, atan(0.5) = 26.6 degrees at mu 0.5: a wedge whose faces are 20
+/// degrees off the squeeze direction is held, one at 35 degrees is squeezed out.
+#[test]
+fn a_wedge_inside_the_friction_cone_holds_and_one_outside_is_squeezed_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let hand = gripper(dir.path());
+    let shapes = HandShapes::new(&hand).unwrap();
+    let config = ValidateConfig::default();
+    for (degrees, holds) in [(20.0f64, true), (35.0, false)] {
+        let angle = degrees.to_radians();
+        let mesh = wedge(angle);
+        let collider = ObjectCollider::new(&mesh).unwrap();
+        let object = SimObject::new(&mesh, &config).unwrap();
+        // Each pad's inner face (at 0.06 - q) touches the wedge where it is widest under the
+        // pad, at y = -1 cm.
+        let q = 0.06 - (0.02 + 0.01 * angle.tan()) + 1e-4;
+        // The cone edge is the squeeze's alone: without loads, which would add the wedge's
+        // pivoting on the pads' edges.
+        let config = ValidateConfig { load_factor: 0.0, ..config };
+        let v = validate_grasp(
+            &hand,
+            &shapes,
+            &object,
+            &collider,
+            &Isometry3::identity(),
+            &[q, q],
+            &config,
+        );
+        assert_eq!(v.pass, holds, "{degrees} degrees: {v:?}");
+    }
+}
+
+/// What must not hold: one pad pushing alone (the object has nothing on its other side), and
+/// both pads 5 mm away from the cube (the squeeze only just brings them to its faces).
+#[test]
+fn one_sided_and_distant_grasps_do_not_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let hand = gripper(dir.path());
+    let shapes = HandShapes::new(&hand).unwrap();
+    let cube = cuboid([0.04, 0.04, 0.04]);
+    let collider = ObjectCollider::new(&cube).unwrap();
+    let config = ValidateConfig::default();
+    let object = SimObject::new(&cube, &config).unwrap();
+    let pose = Isometry3::identity();
+    let one_sided =
+        validate_grasp(&hand, &shapes, &object, &collider, &pose, &[0.04, 0.0], &config);
+    assert!(!one_sided.pass, "{one_sided:?}");
+    let away = validate_grasp(&hand, &shapes, &object, &collider, &pose, &[0.035, 0.035], &config);
+    assert!(!away.pass && away.max_displacement > 0.02, "{away:?}");
+}
+
+/// Verdicts that physics says should not change do not: the cube pinch and the authored power
+/// grasp hold, and the one-sided pinch fails, at densities from 100 to 700 kg/m^3 and with the
+/// solver's substeps doubled. (Within the torque limits: at 800 kg/m^3 the 4 cm cube weighs
+/// 0.5 N, all the friction the pads' 0.5 N squeezes give at mu 0.5, and it rightly slips.)
+#[test]
+fn verdicts_do_not_depend_on_density_or_solver_substeps() {
+    let dir = tempfile::tempdir().unwrap();
+    let gripper = gripper(dir.path());
+    let gripper_shapes = HandShapes::new(&gripper).unwrap();
+    let cube = cuboid([0.04, 0.04, 0.04]);
+    let cube_collider = ObjectCollider::new(&cube).unwrap();
+    let dlr = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let dlr_shapes = HandShapes::new(&dlr).unwrap();
+    let bottle = load_mesh(repo("datasets/default/bottle_00.ply"), &Default::default()).unwrap();
+    let bottle_collider = ObjectCollider::new(&bottle).unwrap();
+    let grasp = load_source_grasp(repo("datasets/grasps/bottle_00_body.toml")).unwrap();
+    let q = grasp.joint_vector(&dlr).unwrap();
+    let closed = warpgrasp::hand::close_fingers(
+        &dlr,
+        &dlr_shapes,
+        &bottle_collider,
+        &grasp.pose,
+        &q,
+        &ClosingConfig::default(),
+        &mut warpgrasp::hand::Kinematics::new(&dlr.model),
+    );
+    let base = ValidateConfig::default();
+    let configs = [
+        ValidateConfig { density: 100.0, ..base },
+        ValidateConfig { density: 700.0, ..base },
+        ValidateConfig { substeps: 2 * base.substeps, ..base },
+    ];
+    for config in &configs {
+        let object = SimObject::new(&cube, config).unwrap();
+        let pose = Isometry3::identity();
+        let pinch = validate_grasp(
+            &gripper,
+            &gripper_shapes,
+            &object,
+            &cube_collider,
+            &pose,
+            &[0.04, 0.04],
+            config,
+        );
+        assert!(pinch.pass, "{config:?}: {pinch:?}");
+        let one_sided = validate_grasp(
+            &gripper,
+            &gripper_shapes,
+            &object,
+            &cube_collider,
+            &pose,
+            &[0.04, 0.0],
+            config,
+        );
+        assert!(!one_sided.pass, "{config:?}: {one_sided:?}");
+        let object = SimObject::new(&bottle, config).unwrap();
+        let wrap = validate_grasp(
+            &dlr,
+            &dlr_shapes,
+            &object,
+            &bottle_collider,
+            &grasp.pose,
+            &closed.q,
+            config,
+        );
+        eprintln!("density {} substeps {}: wrap {wrap:?}", config.density, config.substeps);
+        assert!(wrap.pass, "{config:?}: {wrap:?}");
+    }
 }
