@@ -76,3 +76,51 @@ fn sampled_normals_agree_with_the_scanned_vertex_normals() {
         );
     }
 }
+
+/// `datasets/ycb.toml` (the default set's source grasps onto the YCB scans, every target a
+/// `nontextured.ply` in its own folder) loads with the targets named by their folders, and a
+/// reduced run of its mug and bottle transfers gives rows for every target, none failed, the
+/// two bottles' rows their own.
+#[test]
+fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
+    if ycb_dir().is_none() {
+        return;
+    }
+    use warpgrasp::pipeline::{GenerateOptions, Shard, ValidateMode, generate, load_manifest};
+    let mut manifest = load_manifest(crate::common::repo("datasets/ycb.toml")).unwrap();
+    let names: Vec<&str> = manifest.targets.iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "025_mug",
+            "035_power_drill",
+            "006_mustard_bottle",
+            "021_bleach_cleanser",
+            "048_hammer",
+            "022_windex_bottle"
+        ]
+    );
+    let keep = |category: &str| category == "mug" || category == "bottle";
+    manifest.sources.retain(|s| keep(&s.category));
+    manifest.targets.retain(|t| keep(&t.category));
+    manifest.parameters.variants = 1;
+    manifest.parameters.pose_samples = 3;
+    manifest.parameters.realignments = 1;
+    manifest.parameters.validate = ValidateMode::None;
+    let dir = tempfile::tempdir().unwrap();
+    let options =
+        GenerateOptions { out: dir.path().into(), shard: Shard::ALL, resume: false, threads: None };
+    let summary = generate(&manifest, &options, &|_| {}).unwrap();
+    assert_eq!(summary.failed, 0, "{summary:?}");
+    let rows = warpgrasp::output::read_rows(dir.path()).unwrap();
+    for target in ["025_mug", "006_mustard_bottle", "021_bleach_cleanser"] {
+        assert!(rows.iter().any(|r| r.target_object == target), "{target}");
+    }
+    let poses = |target: &str| -> Vec<[u64; 7]> {
+        rows.iter()
+            .filter(|r| r.target_object == target)
+            .map(|r| r.hand_pose.map(f64::to_bits))
+            .collect()
+    };
+    assert_ne!(poses("006_mustard_bottle"), poses("021_bleach_cleanser"));
+}
