@@ -1,5 +1,6 @@
 //! Physics validation: the six-direction test of the committed bottle body grasp on its 20k-face
-//! source object (DLR/HIT II), and the object's convex decomposition, built once per object.
+//! source object (the actuated DLR/HIT II), and the object's simulation body (its triangle mesh
+//! and mass properties), built once per object.
 //! Run: `cargo bench --bench stages -- validate/`.
 
 use std::hint::black_box;
@@ -32,7 +33,7 @@ fn validation(c: &mut Criterion) {
     let config = ValidateConfig::default();
     let mut group = c.benchmark_group("validate");
     group.sample_size(10);
-    group.bench_function("bottle_decomposition", |b| {
+    group.bench_function("bottle_sim_object", |b| {
         b.iter(|| SimObject::new(black_box(&mesh), &config).unwrap())
     });
     let object = SimObject::new(&mesh, &config).unwrap();

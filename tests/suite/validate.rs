@@ -75,8 +75,10 @@ fn a_cube_between_two_pads_stays_with_friction_and_slips_without() {
     assert!(!open.pass && open.max_displacement > 0.02, "{open:?}");
 }
 
-#[test]
-fn an_authored_power_grasp_holds_and_the_open_hand_at_its_pose_does_not() {
+/// The DLR/HIT hand, bottle_00 and its authored body grasp (a power wrap), the fingers closed
+/// onto it: hand, shapes, mesh, collider, hand pose, closed joints.
+fn bottle_wrap()
+-> (Hand, HandShapes, warpgrasp::geometry::Mesh, ObjectCollider, Isometry3<f64>, Vec<f64>) {
     let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
     let shapes = HandShapes::new(&hand).unwrap();
     let mesh = load_mesh(repo("datasets/default/bottle_00.ply"), &Default::default()).unwrap();
@@ -92,17 +94,21 @@ fn an_authored_power_grasp_holds_and_the_open_hand_at_its_pose_does_not() {
         &ClosingConfig::default(),
         &mut warpgrasp::hand::Kinematics::new(&hand.model),
     );
+    (hand, shapes, mesh, collider, grasp.pose, closed.q)
+}
+
+#[test]
+fn an_authored_power_grasp_holds_and_the_open_hand_at_its_pose_does_not() {
+    let (hand, shapes, mesh, collider, pose, q) = bottle_wrap();
     let config = ValidateConfig::default();
-    let clock = std::time::Instant::now();
     let object = SimObject::new(&mesh, &config).unwrap();
-    eprintln!("decomposition {:?}", clock.elapsed());
     let clock = std::time::Instant::now();
-    let held = validate_grasp(&hand, &shapes, &object, &collider, &grasp.pose, &closed.q, &config);
+    let held = validate_grasp(&hand, &shapes, &object, &collider, &pose, &q, &config);
     eprintln!("bottle body grasp: {held:?} in {:?}", clock.elapsed());
     assert!(held.pass, "{held:?}");
 
     // The hand open at the same pose: what touches is on one side of the bottle only.
-    let open = validate_grasp(&hand, &shapes, &object, &collider, &grasp.pose, &hand.open, &config);
+    let open = validate_grasp(&hand, &shapes, &object, &collider, &pose, &hand.open, &config);
     eprintln!("open hand: {open:?}");
     assert!(!open.pass, "{open:?}");
 }
@@ -185,21 +191,7 @@ fn verdicts_do_not_depend_on_density_or_solver_substeps() {
     let gripper_shapes = HandShapes::new(&gripper).unwrap();
     let cube = cuboid([0.04, 0.04, 0.04]);
     let cube_collider = ObjectCollider::new(&cube).unwrap();
-    let dlr = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
-    let dlr_shapes = HandShapes::new(&dlr).unwrap();
-    let bottle = load_mesh(repo("datasets/default/bottle_00.ply"), &Default::default()).unwrap();
-    let bottle_collider = ObjectCollider::new(&bottle).unwrap();
-    let grasp = load_source_grasp(repo("datasets/grasps/bottle_00_body.toml")).unwrap();
-    let q = grasp.joint_vector(&dlr).unwrap();
-    let closed = warpgrasp::hand::close_fingers(
-        &dlr,
-        &dlr_shapes,
-        &bottle_collider,
-        &grasp.pose,
-        &q,
-        &ClosingConfig::default(),
-        &mut warpgrasp::hand::Kinematics::new(&dlr.model),
-    );
+    let (dlr, dlr_shapes, bottle, bottle_collider, pose, q) = bottle_wrap();
     let base = ValidateConfig::default();
     let configs = [
         ValidateConfig { density: 100.0, ..base },
@@ -208,13 +200,13 @@ fn verdicts_do_not_depend_on_density_or_solver_substeps() {
     ];
     for config in &configs {
         let object = SimObject::new(&cube, config).unwrap();
-        let pose = Isometry3::identity();
+        let identity = Isometry3::identity();
         let pinch = validate_grasp(
             &gripper,
             &gripper_shapes,
             &object,
             &cube_collider,
-            &pose,
+            &identity,
             &[0.04, 0.04],
             config,
         );
@@ -224,21 +216,13 @@ fn verdicts_do_not_depend_on_density_or_solver_substeps() {
             &gripper_shapes,
             &object,
             &cube_collider,
-            &pose,
+            &identity,
             &[0.04, 0.0],
             config,
         );
         assert!(!one_sided.pass, "{config:?}: {one_sided:?}");
         let object = SimObject::new(&bottle, config).unwrap();
-        let wrap = validate_grasp(
-            &dlr,
-            &dlr_shapes,
-            &object,
-            &bottle_collider,
-            &grasp.pose,
-            &closed.q,
-            config,
-        );
+        let wrap = validate_grasp(&dlr, &dlr_shapes, &object, &bottle_collider, &pose, &q, config);
         eprintln!("density {} substeps {}: wrap {wrap:?}", config.density, config.substeps);
         assert!(wrap.pass, "{config:?}: {wrap:?}");
     }
