@@ -1,9 +1,10 @@
 //! The rapier world of one validation run (the only module that uses rapier): the object as a
-//! free rigid body with its exact triangle mesh, the hand as a multibody rooted at the fixed
+//! free rigid body with its exact triangle mesh, the hand as multibodies rooted at the fixed
 //! palm whose joints are driven by position motors with bounded torques, and a constant force
 //! on the object.
 //!
-//! Every link of the hand is a dynamic body of one multibody (reduced coordinates). Each joint's
+//! Every link of the hand is a dynamic body of a multibody (reduced coordinates), one per chain
+//! hung from the palm (a finger), each on a fixed anchor at the palm. Each joint's
 //! frames are chosen so that its coordinate is 0 at the grasp: the simulation starts exactly at
 //! the planned configuration, and a motor's target is the joint's change from the grasp. A mimic
 //! joint is coupled to its leader (a DoF coupling, as the tendons or linkages of a real hand
@@ -207,12 +208,15 @@ impl Sim {
                     motors.push((j, axis, stiffness));
                 }
             }
-            world.multibody_joints.insert(
-                links[joint.parent],
-                links[joint.child],
-                builder.build(),
-                true,
-            );
+            // A chain hung from the palm gets a fixed anchor of its own at the palm: each
+            // finger is then its own small multibody (a 4-DoF mass matrix instead of the whole
+            // hand's), which changes nothing physically since the palm does not move.
+            let parent = if joint.parent == 0 {
+                world.bodies.insert(RigidBodyBuilder::fixed().pose(Pose::from(*hand_pose)))
+            } else {
+                links[joint.parent]
+            };
+            world.multibody_joints.insert(parent, links[joint.child], builder.build(), true);
         }
         // Mimic joints follow their leaders: q_child = m q_leader + o, in coordinates from the
         // grasp.
