@@ -11,7 +11,7 @@ use warpgrasp::io::Units;
 use warpgrasp::output::write_candidates;
 use warpgrasp::pipeline::{
     GenerateManifest, Parameters, Shard, SourceObject, TargetObject, Unit, ValidateMode,
-    VariantRun, run_metadata, transfer_one,
+    run_metadata, transfer_one,
 };
 use warpgrasp::replan::{Method, Pregrasp, Selection, Stage, Status, load_source_grasp};
 
@@ -119,9 +119,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     // Found a valid grasp: 0; ran but found none: 3 (2 is a bad command line).
     let status = if best.is_some() { ExitCode::SUCCESS } else { ExitCode::from(3) };
     let total_ms = clock.elapsed().as_secs_f64() * 1e3;
-    let name = |run: &VariantRun| match method {
+    let name = |variant: u32| match method {
         Method::Naive => "naive".to_string(),
-        Method::Warped => format!("variant {}", run.variant),
+        Method::Warped => format!("variant {variant}"),
     };
     let of_run = |variant: u32| transfer.rows.iter().filter(move |r| r.ids.variant == variant);
     let overlap = transfer.rows[0].overlap;
@@ -133,7 +133,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
                 let candidates: Vec<_> = of_run(run.variant).map(|r| &r.candidate).collect();
                 let best = of_run(run.variant).position(|r| r.selected);
                 serde_json::json!({
-                    "name": name(run),
+                    "name": name(run.variant),
                     "replan": {
                         "reach": run.reach,
                         "candidates": candidates,
@@ -181,7 +181,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         let t = &run.times;
         outln!(
             "  {}: {reach}feasibility {}, sampling {}, realignment {}; {:.0} ms (reach {:.1}, feasibility {:.1}, sampling {:.0}, realignment {:.0})",
-            name(run),
+            name(run.variant),
             count(Stage::Feasibility),
             count(Stage::Sampling),
             count(Stage::Realignment),
@@ -204,10 +204,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             };
             outln!(
                 "best: {} {} #{} score {:.4}, epsilon {}, {} contacts{held}",
-                match method {
-                    Method::Naive => "naive".to_string(),
-                    Method::Warped => format!("variant {}", row.ids.variant),
-                },
+                name(row.ids.variant),
                 c.stage.name(),
                 c.sample,
                 c.f_g,

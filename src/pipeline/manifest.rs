@@ -2,6 +2,7 @@
 //! category, stage parameters. Paths are relative to the manifest. Validation reports every
 //! problem at once, with the key, before any work starts.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -438,8 +439,10 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
 /// a shared one would silently merge two objects.
 fn name_clashes(targets: &[TargetObject], keys: &[String]) -> Vec<String> {
     let mut problems = Vec::new();
+    // The first target of each name.
+    let mut first: HashMap<&str, usize> = HashMap::new();
     for (i, a) in targets.iter().enumerate() {
-        if let Some(j) = targets[..i].iter().position(|b| b.name == a.name) {
+        if let Some(&j) = first.get(a.name.as_str()) {
             let same = targets[j].mesh == a.mesh;
             problems.push(format!(
                 "{} and {}: two targets named {:?} ({} and {}){}",
@@ -454,6 +457,8 @@ fn name_clashes(targets: &[TargetObject], keys: &[String]) -> Vec<String> {
                     "; give each a name: { name = \"...\", mesh = \"...\" }"
                 }
             ));
+        } else {
+            first.insert(&a.name, i);
         }
     }
     problems

@@ -3,6 +3,7 @@
 //! file stem alone would give every such object the same name, and with it the same ids, seeds
 //! and checkpoints.
 
+use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
 
 /// The name of each mesh in the database: the given name where there is one; else the file stem
@@ -19,13 +20,14 @@ pub fn unique_names(meshes: &[(PathBuf, Option<String>)]) -> Vec<String> {
     let stem = |p: &Path| p.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
     let mut names: Vec<String> =
         meshes.iter().map(|(path, name)| name.clone().unwrap_or_else(|| stem(path))).collect();
-    let unnamed: Vec<usize> = (0..meshes.len()).filter(|&i| meshes[i].1.is_none()).collect();
-    for &i in &unnamed {
-        let group: Vec<usize> =
-            unnamed.iter().copied().filter(|&j| stem(&meshes[j].0) == stem(&meshes[i].0)).collect();
-        if group.len() < 2 || group[0] != i {
-            continue;
+    // The unnamed meshes grouped by stem, in one pass (manifests may list thousands).
+    let mut groups: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+    for (i, (path, name)) in meshes.iter().enumerate() {
+        if name.is_none() {
+            groups.entry(stem(path)).or_default().push(i);
         }
+    }
+    for group in groups.values().filter(|g| g.len() > 1) {
         // The folders of each path, innermost first.
         let folders: Vec<Vec<String>> = group.iter().map(|&j| folders(&meshes[j].0)).collect();
         let depth = folders.iter().map(Vec::len).max().unwrap_or(0);

@@ -15,8 +15,8 @@ use crate::hand::{Hand, HandShapes, load_hand_description};
 use crate::output::{CandidateRow, RowIds, Truth};
 use crate::quality::{QualityConfig, QualityMeasures, WrenchFrame};
 use crate::replan::{
-    Candidate, Method, Reach, ReplanConfig, Scene, Stage, StageTimes, Status, best_candidate,
-    replan, replan_naive, variant_targets,
+    Candidate, Method, Reach, ReplanConfig, Scene, Stage, StageTimes, Status, replan, replan_naive,
+    selection_order, variant_targets,
 };
 use crate::validate::{ValidateConfig, validate_grasp};
 use crate::warp::{SourceContact, Variant, WarpConfig, warp_contacts};
@@ -259,7 +259,9 @@ fn select_and_validate(
     caches: &Caches,
     target: &super::prepare::Prepared,
 ) {
-    let Some(best) = best_candidate(rows.iter().map(|r| &r.candidate)) else { return };
+    // The valid candidates in the selection's order: lowest score first, ties to the earlier.
+    let order = selection_order(rows.iter().map(|r| &r.candidate));
+    let Some(&best) = order.first() else { return };
     rows[best].selected = true;
     let p = &manifest.parameters;
     let limit = match p.validate {
@@ -274,10 +276,6 @@ fn select_and_validate(
             return;
         }
     };
-    // The valid candidates in the selection's order: lowest score first, ties to the earlier.
-    let mut order: Vec<usize> =
-        (0..rows.len()).filter(|&i| rows[i].candidate.status == Status::Ok).collect();
-    order.sort_by(|&i, &j| rows[i].candidate.f_g.total_cmp(&rows[j].candidate.f_g).then(i.cmp(&j)));
     let config = ValidateConfig { friction: p.friction, ..Default::default() };
     let mut held = None;
     for &i in order.iter().take(limit) {

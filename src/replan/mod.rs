@@ -19,6 +19,6 @@ pub use candidate::{Candidate, CandidateContact, Method, Stage, Status};
 pub use config::{Pregrasp, ReachConfig, ReplanConfig};
 pub use grasp::{SourceGrasp, load_source_grasp};
 pub use reach::{Reach, ReachProblem, optimise_reach};
-pub use select::{CONTACT_RADIUS, Selection, best_candidate, functional_distance};
+pub use select::{CONTACT_RADIUS, Selection, best_candidate, functional_distance, selection_order};
 pub use stages::{Replan, Scene, StageTimes, replan, replan_naive, sample_rotation_within};
 pub use target::{ReachTarget, variant_targets};

@@ -97,12 +97,27 @@ pub fn functional_distance(
         .sum()
 }
 
+/// The selection's order of two candidates at indices `i` and `j`: lower f_g first, ties to the
+/// earlier one.
+fn by_selection((i, a): (usize, &Candidate), (j, b): (usize, &Candidate)) -> std::cmp::Ordering {
+    a.f_g.total_cmp(&b.f_g).then(i.cmp(&j))
+}
+
 /// The index of the valid (status ok) candidate with the lowest f_g; ties go to the earlier one.
 pub fn best_candidate<'a>(candidates: impl IntoIterator<Item = &'a Candidate>) -> Option<usize> {
     candidates
         .into_iter()
         .enumerate()
         .filter(|(_, c)| c.status == Status::Ok)
-        .min_by(|(i, a), (j, b)| a.f_g.total_cmp(&b.f_g).then(i.cmp(j)))
+        .min_by(|&a, &b| by_selection(a, b))
         .map(|(i, _)| i)
+}
+
+/// The indices of the valid (status ok) candidates in the selection's order, best first (the
+/// first is [`best_candidate`]).
+pub fn selection_order<'a>(candidates: impl IntoIterator<Item = &'a Candidate>) -> Vec<usize> {
+    let mut valid: Vec<(usize, &Candidate)> =
+        candidates.into_iter().enumerate().filter(|(_, c)| c.status == Status::Ok).collect();
+    valid.sort_by(|&a, &b| by_selection(a, b));
+    valid.into_iter().map(|(i, _)| i).collect()
 }

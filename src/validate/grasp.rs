@@ -32,26 +32,10 @@ pub struct Validation {
     pub penetration: f64,
 }
 
-/// The joint vector of `q` with every closing joint advanced by `amount` (rad) along its
-/// closing direction, within its limits.
-pub fn squeezed(hand: &Hand, q: &[f64], amount: f64) -> Vec<f64> {
-    let mut out = q.to_vec();
-    for finger in &hand.fingers {
-        for (&joint, &direction) in finger.joints.iter().zip(&finger.closing) {
-            let joint = &hand.model.joints[joint];
-            if let (Some(dof), true) = (joint.dof, direction != 0.0) {
-                let (lo, hi) = joint.limits;
-                out[dof] = (out[dof] + amount * direction).clamp(lo, hi);
-            }
-        }
-    }
-    out
-}
-
 /// Validates the grasp (`pose`: hand frame to object frame, `q`: closed joints) on `object`
 /// (its simulation body) and `collider` (for the start penetration): a grasp that starts more
 /// than `config.max_penetration` inside the object fails unsimulated; else the hand squeezes
-/// ([`squeezed`] by `config.squeeze` is the motors' target) and the object's weight times
+/// (the motors' targets past the grasp by `config.squeeze`) and the object's weight times
 /// `config.load_factor` pulls it along each axis of the hand frame in turn.
 pub fn validate_grasp(
     hand: &Hand,
@@ -103,7 +87,7 @@ pub fn validate_grasp(
 /// The motors' targets: `q` with every closing joint advanced along its closing direction by
 /// `config.squeeze` times its compliance, not clamped to the limits (a target past a limit
 /// keeps pushing against it).
-pub(super) fn squeeze_targets(hand: &Hand, q: &[f64], config: &ValidateConfig) -> Vec<f64> {
+fn squeeze_targets(hand: &Hand, q: &[f64], config: &ValidateConfig) -> Vec<f64> {
     let mut out = q.to_vec();
     for finger in &hand.fingers {
         for (&joint, &direction) in finger.joints.iter().zip(&finger.closing) {

@@ -14,5 +14,5 @@ mod grasp;
 mod simulate;
 
 pub use config::ValidateConfig;
-pub use grasp::{Validation, squeezed, validate_grasp};
+pub use grasp::{Validation, validate_grasp};
 pub use simulate::{Drive, Motion, Outcome, SimObject, simulate};
