@@ -35,4 +35,5 @@ pub use force_closure::{
     FC_MARGIN_TOLERANCE, FC_RANK_TOLERANCE, ForceClosure, ForceClosureSolver, force_closure,
 };
 pub use hull::{HullQuality, hull_quality};
+pub(crate) use simplex::{LpOutcome, Simplex};
 pub use wrench::{Wrench, WrenchFrame, primitive_wrenches};

@@ -21,7 +21,7 @@ const MAX_PIVOTS: usize = 10_000;
 
 /// A reusable tableau. `solve` overwrites it completely.
 #[derive(Debug, Clone, Default)]
-pub(super) struct Simplex {
+pub(crate) struct Simplex {
     rows: usize,
     /// Columns: the structural variables, then one artificial per row, then the right-hand side.
     width: usize,
@@ -32,7 +32,7 @@ pub(super) struct Simplex {
 
 /// How an LP ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum LpOutcome {
+pub(crate) enum LpOutcome {
     /// An optimal solution with this objective value and this value of the watched variable.
     Optimal { objective: f64, watched: f64 },
     /// No `x >= 0` satisfies `A x = b`.
@@ -44,7 +44,7 @@ pub(super) enum LpOutcome {
 impl Simplex {
     /// Solves `max c . x, A x = b, x >= 0`, with `a` row-major `rows x c.len()` and `b >= 0`,
     /// and reports the optimal value of variable `watch`.
-    pub(super) fn solve(&mut self, a: &[f64], b: &[f64], c: &[f64], watch: usize) -> LpOutcome {
+    pub(crate) fn solve(&mut self, a: &[f64], b: &[f64], c: &[f64], watch: usize) -> LpOutcome {
         let (rows, vars) = (b.len(), c.len());
         debug_assert_eq!(a.len(), rows * vars);
         debug_assert!(b.iter().all(|&v| v >= 0.0));
@@ -102,6 +102,14 @@ impl Simplex {
         };
         let objective = (0..vars).map(|j| c[j] * value_of(j)).sum();
         LpOutcome::Optimal { objective, watched: value_of(watch) }
+    }
+
+    /// The value of structural variable `var` in the last optimal solution (0 where it is not
+    /// basic).
+    pub(crate) fn value(&self, var: usize) -> f64 {
+        (0..self.rows)
+            .find(|&r| self.basis[r] == var)
+            .map_or(0.0, |r| self.tableau[r * self.width + self.width - 1])
     }
 
     /// Pivots until no column below `enter_limit` has a positive reduced cost. False if the

@@ -3,6 +3,8 @@
 
 use serde::Serialize;
 
+use super::squeeze::Squeeze;
+
 /// Settings of [`validate_grasp`](super::validate_grasp).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ValidateConfig {
@@ -21,6 +23,22 @@ pub struct ValidateConfig {
     /// closes a free pad onto a one-sided pinch; not the default until that is understood.)
     /// Joints that do not close hold the grasp's value.
     pub squeeze: f64,
+    /// How the motors squeeze: [`Squeeze::Uniform`] (the default) or [`Squeeze::Balanced`].
+    /// Measured on every valid candidate of `datasets/generate.toml` (620): 92 hold with the
+    /// uniform squeeze, 76 with the balanced one, although the balanced squeeze alone moves far
+    /// fewer objects (26 of 30 sampled evaluation candidates stay within 2 cm under no load,
+    /// against 7 of 30): the uniform squeeze's wrap settles objects into a cage that resists
+    /// loads better than balanced internal forces on few contacts do.
+    pub squeeze_rule: Squeeze,
+    /// The balanced squeeze's contacts: every link within this distance of the object at the
+    /// grasp (m). Default 0.001 (twice the closing's contact distance).
+    pub touch_distance: f64,
+    /// The balanced squeeze's friction cones, as a share of `friction`, so that its forces lie
+    /// well inside the simulated cones. Default 0.8.
+    pub squeeze_cone: f64,
+    /// The balanced squeeze's largest normal force at one contact (N), which bounds what the
+    /// fixed palm may push with. Default 10 (the DLR/HIT hand II's fingertip force).
+    pub max_touch_force: f64,
     /// How far a revolute joint's motor is from its target when it exerts its full effort
     /// (rad): each motor's stiffness is its effort over this. Default 0.5.
     pub compliance: f64,
@@ -91,6 +109,10 @@ impl Default for ValidateConfig {
             density: 500.0,
             friction: 0.5,
             squeeze: 0.5,
+            squeeze_rule: Squeeze::Uniform,
+            touch_distance: 0.001,
+            squeeze_cone: 0.8,
+            max_touch_force: 10.0,
             compliance: 0.5,
             linear_compliance: 0.01,
             damping_time: 0.02,

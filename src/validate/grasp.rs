@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::config::ValidateConfig;
 use super::simulate::{Drive, Motion, SimObject, simulate};
+use super::squeeze::squeeze_targets;
 use crate::hand::{Exactness, Hand, HandShapes, Kinematics, ObjectCollider, object_penetrations};
 
 /// The outcome of validating one grasp. A grasp that starts too deep in the object has no
@@ -16,7 +17,9 @@ pub struct Validation {
     /// The object stayed in every direction.
     pub pass: bool,
     /// Per direction (hand frame +x, -x, +y, -y, +z, -z): whether it stayed, and how far it
-    /// moved (m) and turned (rad).
+    /// moved (m) and turned (rad). It ends at the first direction that takes the object past
+    /// the stop bounds (`stop_displacement`, `stop_rotation`): the grasp fails at every
+    /// threshold below them, and the later directions are not simulated.
     pub directions: Vec<(bool, f64, f64)>,
     /// The largest displacement over the squeeze and the directions (m).
     pub max_displacement: f64,
@@ -62,7 +65,10 @@ pub fn validate_grasp(
             penetration,
         };
     }
-    let drive = Drive { grasp: q.to_vec(), target: squeeze_targets(hand, q, config) };
+    let drive = Drive {
+        grasp: q.to_vec(),
+        target: squeeze_targets(hand, shapes, collider, &kinematics, q, config),
+    };
     let weight = object.mass() * 9.81 * config.load_factor;
     let axes =
         [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y(), Vector3::z(), -Vector3::z()];
@@ -82,20 +88,4 @@ pub fn validate_grasp(
         squeeze_rotation: squeeze.rotation,
         penetration,
     }
-}
-
-/// The motors' targets: `q` with every closing joint advanced along its closing direction by
-/// `config.squeeze` times its compliance, not clamped to the limits (a target past a limit
-/// keeps pushing against it).
-fn squeeze_targets(hand: &Hand, q: &[f64], config: &ValidateConfig) -> Vec<f64> {
-    let mut out = q.to_vec();
-    for finger in &hand.fingers {
-        for (&joint, &direction) in finger.joints.iter().zip(&finger.closing) {
-            let joint = &hand.model.joints[joint];
-            if let Some(dof) = joint.dof {
-                out[dof] += config.squeeze * config.compliance_of(joint.kind) * direction;
-            }
-        }
-    }
-    out
 }

@@ -12,7 +12,9 @@
 mod config;
 mod grasp;
 mod simulate;
+mod squeeze;
 
 pub use config::ValidateConfig;
 pub use grasp::{Validation, validate_grasp};
 pub use simulate::{Drive, Motion, Outcome, SimObject, simulate};
+pub use squeeze::Squeeze;

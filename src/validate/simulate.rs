@@ -292,7 +292,9 @@ pub struct Outcome {
     /// Where the squeeze alone took the object (a grasp whose squeeze pushes the object out,
     /// as a wedge outside the friction cone, fails on this).
     pub squeeze: Motion,
-    /// Per load, in order.
+    /// Per load, in order, up to the first that took the object past
+    /// `config.stop_displacement` or `config.stop_rotation` (none if the squeeze did): the
+    /// grasp fails at every threshold below those, so later loads are not simulated.
     pub loads: Vec<Motion>,
 }
 
@@ -340,37 +342,40 @@ pub fn simulate(
     // object into the grasp first (by `squeeze`).
     let start = Isometry3::from(*sim.world.bodies[body].position());
     let motion = |world: &World| motion_from(&start, world);
-    // Each load starts from the same squeezed state.
-    let loads = loads
-        .iter()
-        .map(|load| {
-            let mut world = sim.world.clone();
-            world.bodies[body].add_force(Vector::new(load.x, load.y, load.z), true);
-            let mut worst = Motion { displacement: 0.0, rotation: 0.0 };
-            // Where the object was, step by step, to tell when it has come to rest.
-            let mut path: Vec<Point3<f64>> = Vec::new();
-            let (settle_after, window) = (steps(config.settle_after), steps(config.settle_window));
-            for step in 0..steps(config.load_time) {
-                world.step(&mut sim.pipeline, &sim.parameters);
-                let now = motion(&world);
-                worst.displacement = worst.displacement.max(now.displacement);
-                worst.rotation = worst.rotation.max(now.rotation);
-                if worst.displacement > config.stop_displacement
-                    || worst.rotation > config.stop_rotation
-                {
-                    break;
-                }
-                path.push(Isometry3::from(*world.bodies[body].position()) * local);
-                let rested = step >= settle_after
-                    && (path[step] - path[step - window]).norm() < config.settled_motion;
-                if rested {
-                    break;
-                }
+    // Each load starts from the same squeezed state. Once the object is past the stop bounds
+    // (after the squeeze or under a load), the grasp fails at every threshold below them: the
+    // later loads are not simulated.
+    let lost =
+        |m: &Motion| m.displacement > config.stop_displacement || m.rotation > config.stop_rotation;
+    let mut motions = Vec::with_capacity(loads.len());
+    for load in loads {
+        if lost(&squeeze) || motions.last().is_some_and(lost) {
+            break;
+        }
+        let mut world = sim.world.clone();
+        world.bodies[body].add_force(Vector::new(load.x, load.y, load.z), true);
+        let mut worst = Motion { displacement: 0.0, rotation: 0.0 };
+        // Where the object was, step by step, to tell when it has come to rest.
+        let mut path: Vec<Point3<f64>> = Vec::new();
+        let (settle_after, window) = (steps(config.settle_after), steps(config.settle_window));
+        for step in 0..steps(config.load_time) {
+            world.step(&mut sim.pipeline, &sim.parameters);
+            let now = motion(&world);
+            worst.displacement = worst.displacement.max(now.displacement);
+            worst.rotation = worst.rotation.max(now.rotation);
+            if lost(&worst) {
+                break;
             }
-            worst
-        })
-        .collect();
-    Outcome { squeeze, loads }
+            path.push(Isometry3::from(*world.bodies[body].position()) * local);
+            let rested = step >= settle_after
+                && (path[step] - path[step - window]).norm() < config.settled_motion;
+            if rested {
+                break;
+            }
+        }
+        motions.push(worst);
+    }
+    Outcome { squeeze, loads: motions }
 }
 
 /// Everything a rapier step needs besides the pipeline, cloneable to branch a simulation.

@@ -9,7 +9,7 @@ use warpgrasp::geometry::primitives::cuboid;
 use warpgrasp::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider, load_hand_description};
 use warpgrasp::io::load_mesh;
 use warpgrasp::replan::load_source_grasp;
-use warpgrasp::validate::{SimObject, ValidateConfig, validate_grasp};
+use warpgrasp::validate::{SimObject, Squeeze, ValidateConfig, validate_grasp};
 
 use crate::common::repo;
 
@@ -68,8 +68,10 @@ fn a_cube_between_two_pads_stays_with_friction_and_slips_without() {
     let slippery = ValidateConfig { friction: 0.0, ..config };
     let slipped = validate_grasp(&hand, &shapes, &object, &collider, &pose, &q, &slippery);
     assert!(!slipped.pass, "{slipped:?}");
-    // Pulled along the pads' faces (y and z) it slides out.
-    assert!(slipped.directions[2..].iter().all(|d| !d.0), "{slipped:?}");
+    // Pulled along the pads' faces it slides out: +x and -x push it onto a pad and it stays,
+    // +y pulls it out (the run then stops: the later directions cannot save it).
+    assert!(slipped.directions[..2].iter().all(|d| d.0), "{slipped:?}");
+    assert!(!slipped.directions[2].0 && slipped.directions.len() == 3, "{slipped:?}");
 
     let open = validate_grasp(&hand, &shapes, &object, &collider, &pose, &[0.0, 0.0], &config);
     assert!(!open.pass && open.max_displacement > 0.02, "{open:?}");
@@ -226,4 +228,48 @@ fn verdicts_do_not_depend_on_density_or_solver_substeps() {
         eprintln!("density {} substeps {}: wrap {wrap:?}", config.density, config.substeps);
         assert!(wrap.pass, "{config:?}: {wrap:?}");
     }
+}
+
+/// The balanced squeeze (internal forces in equilibrium) keeps the calibration verdicts: the
+/// cube pinch and the authored power wrap hold, the one-sided pinch does not, and the friction
+/// cone's edge lies between the 20 and the 35 degree wedge.
+#[test]
+fn the_balanced_squeeze_keeps_the_calibration_verdicts() {
+    let dir = tempfile::tempdir().unwrap();
+    let gripper = gripper(dir.path());
+    let gripper_shapes = HandShapes::new(&gripper).unwrap();
+    let config = ValidateConfig { squeeze_rule: Squeeze::Balanced, ..ValidateConfig::default() };
+    let identity = Isometry3::identity();
+    let cube = cuboid([0.04, 0.04, 0.04]);
+    let cube_collider = ObjectCollider::new(&cube).unwrap();
+    let object = SimObject::new(&cube, &config).unwrap();
+    let pinch = |q: &[f64]| {
+        validate_grasp(&gripper, &gripper_shapes, &object, &cube_collider, &identity, q, &config)
+    };
+    let held = pinch(&[0.04, 0.04]);
+    assert!(held.pass && held.squeeze_displacement < 1e-3, "{held:?}");
+    let one_sided = pinch(&[0.04, 0.0]);
+    assert!(!one_sided.pass, "{one_sided:?}");
+    for (degrees, holds) in [(20.0f64, true), (35.0, false)] {
+        let angle = degrees.to_radians();
+        let mesh = wedge(angle);
+        let collider = ObjectCollider::new(&mesh).unwrap();
+        let object = SimObject::new(&mesh, &config).unwrap();
+        let q = 0.06 - (0.02 + 0.01 * angle.tan()) + 1e-4;
+        let config = ValidateConfig { load_factor: 0.0, ..config };
+        let v = validate_grasp(
+            &gripper,
+            &gripper_shapes,
+            &object,
+            &collider,
+            &identity,
+            &[q, q],
+            &config,
+        );
+        assert_eq!(v.pass, holds, "{degrees} degrees: {v:?}");
+    }
+    let (dlr, dlr_shapes, bottle, bottle_collider, pose, q) = bottle_wrap();
+    let object = SimObject::new(&bottle, &config).unwrap();
+    let wrap = validate_grasp(&dlr, &dlr_shapes, &object, &bottle_collider, &pose, &q, &config);
+    assert!(wrap.pass, "{wrap:?}");
 }
