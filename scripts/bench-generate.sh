@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Throughput of the generator: the default manifest (or MANIFEST) end to end on 1 and 2 threads,
-# with wall time, candidates/s, variants/s, the parallel efficiency and the peak memory.
+# with wall time, candidates/s, the parallel efficiency and the peak memory; then a profiled run
+# on one thread (`generate --profile`): per stage and per query, calls and time per candidate.
 # Usage: bash scripts/bench-generate.sh [MANIFEST]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,3 +27,6 @@ print(f"{threads} thread(s): {summary['candidates']} candidates in {wall:.1f} s 
 PY
 done
 python3 -c "print(f'parallel efficiency (2 threads vs 1): {${wall[1]} / (2 * ${wall[2]}) * 100:.0f} %')"
+echo "profile (1 thread; timing every call makes this run slower than the ones above):"
+./target/release/warpgrasp generate "$manifest" --out "$out/db-profile" --threads 1 --profile \
+    2> /dev/null | sed -n '/operation/,/^  open it/p' | grep -v '^  open it'

@@ -59,6 +59,7 @@ pub mod judge;
 mod named;
 pub mod output;
 pub mod pipeline;
+pub mod profile;
 pub mod quality;
 pub mod render;
 pub mod replan;

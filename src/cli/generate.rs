@@ -12,6 +12,7 @@ use warpgrasp::pipeline::{
     EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Shard, UnitReport, ValidateMode,
     all_units, generate, load_manifest,
 };
+use warpgrasp::profile::{self, Measured};
 use warpgrasp::replan::{Pregrasp, Selection};
 
 use super::Output;
@@ -35,6 +36,10 @@ pub struct Args {
     /// Skip the units an interrupted run already finished.
     #[arg(long)]
     resume: bool,
+    /// Count and time the stages and the queries inside them, and print where the time went
+    /// (with --json: a `profile` list in the summary). Profiled runs are slower.
+    #[arg(long)]
+    profile: bool,
 }
 
 /// The manifest parameters `generate` and `eval` let the command line override.
@@ -120,7 +125,11 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             None => {}
         }
     };
+    if args.profile {
+        profile::enable();
+    }
     let summary = generate(&manifest, &options, &progress)?;
+    let measured = if args.profile { profile::report() } else { Vec::new() };
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
@@ -129,7 +138,20 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         _ => ExitCode::from(super::status::UNITS_FAILED),
     };
     if output.json {
-        outln!("{}", serde_json::to_string(&summary)?);
+        if args.profile {
+            #[derive(serde::Serialize)]
+            struct Profiled<'a> {
+                #[serde(flatten)]
+                summary: &'a warpgrasp::pipeline::Summary,
+                profile: &'a [Measured],
+            }
+            outln!(
+                "{}",
+                serde_json::to_string(&Profiled { summary: &summary, profile: &measured })?
+            );
+        } else {
+            outln!("{}", serde_json::to_string(&summary)?);
+        }
         return Ok(exit);
     }
     if output.quiet {
@@ -163,9 +185,43 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         summary.wall_s,
         summary.threads
     );
+    if args.profile {
+        print_profile(&measured, summary.candidates)?;
+    }
     outln!(
         "  open it with: python3 -c \"import pandas as pd; df = pd.read_parquet('{}'); print(df)\"",
         args.out.display()
     );
     Ok(exit)
+}
+
+/// The profile as a table: per operation its calls, calls per candidate, total time over all
+/// threads, time per call and per candidate.
+fn print_profile(measured: &[Measured], candidates: usize) -> std::io::Result<()> {
+    let per = candidates.max(1) as f64;
+    outln!(
+        "  {:<26} {:>11} {:>10} {:>9} {:>10} {:>14}",
+        "operation",
+        "calls",
+        "calls/cand",
+        "total s",
+        "us/call",
+        "us/candidate"
+    );
+    for m in measured {
+        let timed = m.seconds > 0.0;
+        let cell = |x: f64, digits: usize| {
+            if timed { format!("{x:.digits$}") } else { "-".to_string() }
+        };
+        outln!(
+            "  {:<26} {:>11} {:>10.2} {:>9} {:>10} {:>14}",
+            m.operation.name(),
+            m.calls,
+            m.calls as f64 / per,
+            cell(m.seconds, 2),
+            cell(m.seconds * 1e6 / m.calls as f64, 1),
+            cell(m.seconds * 1e6 / per, 1),
+        );
+    }
+    Ok(())
 }

@@ -40,6 +40,12 @@ impl Kinematics {
     /// whose parent and joint value are bit for bit as in the last update keep their pose (the
     /// one this would compute again), so closing one finger recomputes only that finger.
     pub fn update(&mut self, model: &HandModel, pose: &Isometry3<f64>, q: &[f64]) {
+        crate::profile::measure(crate::profile::Operation::Kinematics, || {
+            self.update_poses(model, pose, q)
+        })
+    }
+
+    fn update_poses(&mut self, model: &HandModel, pose: &Isometry3<f64>, q: &[f64]) {
         debug_assert_eq!(q.len(), model.dof());
         self.moved[0] = !(self.updated && same_bits(&self.poses[0], pose));
         self.poses[0] = *pose;

@@ -2,6 +2,7 @@
 //! surflet clouds and colliders, alignments, and source grasps' contacts. Each is computed
 //! lazily by whichever thread asks first; a failure is kept as its message.
 
+use crate::profile::{Operation, measure};
 use std::sync::OnceLock;
 
 use nalgebra::{Isometry3, Rotation3};
@@ -115,7 +116,8 @@ impl<'a> Caches<'a> {
             .get_or_init(|| {
                 let (source, target) = (self.source(s)?, self.target(t)?);
                 let config = AlignConfig { seed: self.manifest.seed, ..Default::default() };
-                align(&source.cloud, &target.cloud, &config).map_err(|e| e.to_string())
+                measure(Operation::Alignment, || align(&source.cloud, &target.cloud, &config))
+                    .map_err(|e| e.to_string())
             })
             .as_ref()
             .map_err(Clone::clone)

@@ -2,6 +2,7 @@
 //! replan each contact variant, early stop, select, validate, ground truth), as rows. `generate`
 //! runs it for every unit of a manifest, `warpgrasp transfer` for one.
 
+use crate::profile::{self, Operation, measure};
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -150,13 +151,15 @@ pub(crate) fn transfer_unit(
             }));
         }
         Method::Warped => {
-            let warp = match warp_contacts(
-                &source.cloud,
-                &target.cloud,
-                &alignment.transform,
-                &grasp.contacts,
-                &WarpConfig::default(),
-            ) {
+            let warp = match measure(Operation::Warp, || {
+                warp_contacts(
+                    &source.cloud,
+                    &target.cloud,
+                    &alignment.transform,
+                    &grasp.contacts,
+                    &WarpConfig::default(),
+                )
+            }) {
                 Ok(w) => w,
                 Err(e) => return failed(format!("warping failed: {e}")),
             };
@@ -172,6 +175,7 @@ pub(crate) fn transfer_unit(
                 let warp_error = warp_error(source, target, grasp, &warp, variant);
                 let config = replan_config(manifest, unit.seed(manifest, k), true);
                 let result = replan(&scene, &targets, &start, &config);
+                profile::flush();
                 let run =
                     VariantRun { variant: k as u32, reach: result.reach, times: result.times };
                 let warped: Vec<_> = targets
@@ -244,6 +248,7 @@ pub(crate) fn transfer_unit(
         }
     }
     select_and_validate(&mut rows, unit, manifest, hand, caches, target);
+    profile::flush();
     Transfer { rows, runs, source_contacts: grasp.contacts.clone() }
 }
 
@@ -280,8 +285,9 @@ fn select_and_validate(
     let mut held = None;
     for &i in order.iter().take(limit) {
         let c = &rows[i].candidate;
-        let validation =
-            validate_grasp(hand, caches.shapes(), object, &target.collider, &c.pose, &c.q, &config);
+        let validation = measure(Operation::Validation, || {
+            validate_grasp(hand, caches.shapes(), object, &target.collider, &c.pose, &c.q, &config)
+        });
         let pass = validation.pass;
         rows[i].validation = Some(validation);
         if pass && held.is_none() {

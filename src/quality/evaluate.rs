@@ -102,12 +102,14 @@ impl QualityEvaluator {
             return quality;
         }
         quality.fc = true;
-        let measured = match self.config.measures {
-            QualityMeasures::Epsilon => epsilon(&self.wrenches).map(|e| (e, None)),
-            QualityMeasures::EpsilonAndVolume => {
-                hull_quality(&self.wrenches).map(|h| (h.epsilon, Some(h.volume)))
+        let measured = crate::profile::measure(crate::profile::Operation::Epsilon, || {
+            match self.config.measures {
+                QualityMeasures::Epsilon => epsilon(&self.wrenches).map(|e| (e, None)),
+                QualityMeasures::EpsilonAndVolume => {
+                    hull_quality(&self.wrenches).map(|h| (h.epsilon, Some(h.volume)))
+                }
             }
-        };
+        });
         match measured {
             Ok((epsilon, volume)) => {
                 quality.status = QualityStatus::Ok;

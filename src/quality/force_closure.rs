@@ -59,7 +59,9 @@ impl ForceClosureSolver {
         if wrenches.len() < 7 || rank_ratio.is_nan() || rank_ratio <= FC_RANK_TOLERANCE {
             return ForceClosure { fc: false, margin: 0.0, rank_ratio };
         }
-        let margin = self.positive_combination_margin(wrenches);
+        let margin = crate::profile::measure(crate::profile::Operation::ForceClosureLp, || {
+            self.positive_combination_margin(wrenches)
+        });
         ForceClosure { fc: margin > FC_MARGIN_TOLERANCE, margin, rank_ratio }
     }
 

@@ -1,6 +1,7 @@
 //! Algorithm 1: feasibility, pose sampling, sampled realignment and functional selection, for
 //! one contact variant; and the naive baseline of the paper's Sec. IV-D.
 
+use crate::profile::{self, Operation, measure};
 use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -82,7 +83,9 @@ pub fn replan(
     config: &ReplanConfig,
 ) -> Replan {
     let clock = Instant::now();
-    let reach = optimise_reach(scene.hand, targets, start, &scene.hand.open, config);
+    let reach = measure(Operation::Reach, || {
+        optimise_reach(scene.hand, targets, start, &scene.hand.open, config)
+    });
     let reach_us = clock.elapsed().as_micros() as u64;
     let problem = ReachProblem::new(scene.hand, targets, start, config);
     // f_c of any configuration, re-expressed in the problem's variables.
@@ -188,16 +191,18 @@ fn run_stages(
         let f_c = f_c_at(&pose, optimised_q);
         // The hand must reach the pose in its pre-grasp (open) configuration without collision;
         // the fingers then close from there (paper Sec. III-A, "feasibility of the hand motion").
-        let removal = remove_collisions(
-            hand,
-            scene.shapes,
-            scene.object,
-            &pose,
-            pregrasp,
-            &push,
-            &config.removal,
-            &mut kinematics,
-        );
+        let removal = measure(Operation::Removal, || {
+            remove_collisions(
+                hand,
+                scene.shapes,
+                scene.object,
+                &pose,
+                pregrasp,
+                &push,
+                &config.removal,
+                &mut kinematics,
+            )
+        });
         let mut candidate = Candidate {
             stage,
             sample,
@@ -218,35 +223,39 @@ fn run_stages(
             let preshaped;
             let start = match config.pregrasp {
                 Pregrasp::Preshaped => {
-                    preshaped = preshape_fingers(
-                        hand,
-                        scene.shapes,
-                        scene.object,
-                        &removal.pose,
-                        &removal.q,
-                        optimised_q,
-                        &config.closing,
-                        &mut kinematics,
-                    );
+                    preshaped = measure(Operation::Preshape, || {
+                        preshape_fingers(
+                            hand,
+                            scene.shapes,
+                            scene.object,
+                            &removal.pose,
+                            &removal.q,
+                            optimised_q,
+                            &config.closing,
+                            &mut kinematics,
+                        )
+                    });
                     &preshaped
                 }
                 Pregrasp::Open | Pregrasp::Optimised => &removal.q,
             };
-            let closing = close_fingers(
-                hand,
-                scene.shapes,
-                scene.object,
-                &removal.pose,
-                start,
-                &config.closing,
-                &mut kinematics,
-            );
+            let closing = measure(Operation::Closing, || {
+                close_fingers(
+                    hand,
+                    scene.shapes,
+                    scene.object,
+                    &removal.pose,
+                    start,
+                    &config.closing,
+                    &mut kinematics,
+                )
+            });
             let contacts: Vec<Contact> = closing
                 .contacts
                 .iter()
                 .map(|c| Contact::new(c.point, c.normal.into_inner()))
                 .collect();
-            let quality = evaluator.evaluate(&contacts);
+            let quality = measure(Operation::Quality, || evaluator.evaluate(&contacts));
             kinematics.update(&hand.model, &removal.pose, &closing.q);
             candidate.f_g = match scoring {
                 Scoring::Functional(targets) => functional_distance(
@@ -271,6 +280,7 @@ fn run_stages(
             candidate.status = Status::OptimiserFailed;
         }
         candidate.time_us = clock.elapsed().as_micros() as u64;
+        profile::count(Operation::Candidate);
         candidate
     };
     let stop = |c: &Candidate| {

@@ -84,9 +84,12 @@ pub struct ValidateConfig {
     /// degrees.
     pub max_rotation: f64,
     /// A load's run stops once the object moved this far (m), so stored displacements are
-    /// exact up to it: re-judging at DexGraspBench's 5 cm works. Default 0.1.
+    /// exact up to it: re-judging at any bound up to DexGraspBench's 5 cm works. Default 0.05
+    /// (at 0.1 a validation took 264 ms on average on `datasets/generate.toml`, at 0.05 163 ms,
+    /// every verdict the same).
     pub stop_displacement: f64,
-    /// A load's run stops once the object turned this far (rad). Default 90 degrees.
+    /// A load's run stops once the object turned this far (rad). Default 30 degrees (twice
+    /// the pass bound).
     pub stop_rotation: f64,
     /// The deepest start penetration of the hand into the object for a grasp to be simulated
     /// (m); deeper ones fail without simulation. Default 0.001.
@@ -129,8 +132,8 @@ impl Default for ValidateConfig {
             settled_motion: 0.0005,
             max_displacement: 0.02,
             max_rotation: 15f64.to_radians(),
-            stop_displacement: 0.1,
-            stop_rotation: 90f64.to_radians(),
+            stop_displacement: 0.05,
+            stop_rotation: 30f64.to_radians(),
             max_penetration: 0.001,
         }
     }

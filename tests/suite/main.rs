@@ -18,6 +18,7 @@ mod nasty_geometry;
 mod object_names;
 mod output;
 mod pipeline;
+mod profile;
 mod quality;
 mod quality_scipy;
 mod reliability;

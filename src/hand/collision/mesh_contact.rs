@@ -27,6 +27,17 @@ pub(crate) fn shape_mesh_contact(
     object: &ObjectCollider,
     prediction: f64,
 ) -> Option<Contact> {
+    crate::profile::measure(crate::profile::Operation::ContactQuery, || {
+        mesh_contact(shape, frame, object, prediction)
+    })
+}
+
+fn mesh_contact(
+    shape: &LinkShape,
+    frame: &Isometry3<f64>,
+    object: &ObjectCollider,
+    prediction: f64,
+) -> Option<Contact> {
     let pose = to_pose(frame);
     let Some(half_extents) = shape.half_extents else {
         return contact(

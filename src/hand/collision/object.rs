@@ -14,6 +14,7 @@ use super::grid::DistanceGrid;
 use super::lazy_grid::LazyGrid;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
+use crate::profile::{Operation, count, measure};
 
 /// Nodes of the exact grid closer to the surface than this hold their exact distance (m).
 const EXACT_NODES: f64 = 0.02;
@@ -134,13 +135,14 @@ impl ObjectCollider {
 
     /// [`contains`](Self::contains) by parry's query alone.
     fn contains_by_query(&self, point: &Point3<f64>) -> bool {
-        self.mesh.contains_local_point(to_vector(point))
+        measure(Operation::PointProjection, || self.mesh.contains_local_point(to_vector(point)))
     }
 
     /// The surface point nearest to `point`, its normal, and whether `point` is inside.
     pub fn nearest(&self, point: &Point3<f64>) -> SurfacePoint {
-        let (projection, (triangle, _)) =
-            self.mesh.project_local_point_and_get_location(to_vector(point), false);
+        let (projection, (triangle, _)) = measure(Operation::PointProjection, || {
+            self.mesh.project_local_point_and_get_location(to_vector(point), false)
+        });
         self.surface_point(projection.point, triangle, projection.is_inside)
     }
 
@@ -150,8 +152,9 @@ impl ObjectCollider {
             return None;
         }
         let p = to_vector(point);
-        let (projection, (triangle, _)) =
-            self.mesh.project_local_point_and_get_location_with_max_dist(p, false, max)?;
+        let (projection, (triangle, _)) = measure(Operation::PointProjection, || {
+            self.mesh.project_local_point_and_get_location_with_max_dist(p, false, max)
+        })?;
         Some(self.surface_point(projection.point, triangle, projection.is_inside))
     }
 
@@ -173,7 +176,9 @@ impl ObjectCollider {
             return None;
         }
         let p = to_vector(point);
-        let projection = self.mesh.project_local_point_with_max_dist(p, false, max)?;
+        let projection = measure(Operation::PointProjection, || {
+            self.mesh.project_local_point_with_max_dist(p, false, max)
+        })?;
         Some(((projection.point - p).length(), projection.is_inside))
     }
 
@@ -185,7 +190,12 @@ impl ObjectCollider {
         if self.grid.get().is_none() {
             return false;
         }
-        self.exact_grid().proves_farther(point, max + 1e-9, |p| self.node_distance(p))
+        let farther =
+            self.exact_grid().proves_farther(point, max + 1e-9, |p| self.node_distance(p));
+        if farther {
+            count(Operation::PointProjectionSkipped);
+        }
+        farther
     }
 
     /// The fine grid of exact distances, made (with no node computed) on first use.
@@ -250,9 +260,10 @@ impl ObjectCollider {
             return coarse;
         }
         let p = to_vector(point);
-        self.mesh
-            .project_local_point_with_max_dist(p, false, EXACT_NODES)
-            .map_or(EXACT_NODES, |projection| (projection.point - p).length())
+        measure(Operation::PointProjection, || {
+            self.mesh.project_local_point_with_max_dist(p, false, EXACT_NODES)
+        })
+        .map_or(EXACT_NODES, |projection| (projection.point - p).length())
     }
 
     /// A lower bound of the distance (m) from `point` to the surface from the nearest surface

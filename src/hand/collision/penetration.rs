@@ -10,6 +10,7 @@ use super::mesh_contact::shape_mesh_contact;
 use super::object::ObjectCollider;
 use super::shapes::{HandShapes, LinkShape};
 use crate::hand::Kinematics;
+use crate::profile::{Operation, measure};
 
 /// One penetration of a link shape into the object or into another link (object frame, m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,13 +57,15 @@ pub fn object_penetrations(
     exactness: Exactness,
     out: &mut Vec<Penetration>,
 ) {
-    for shape in &shapes.shapes {
-        if let Some(p) = shape_penetration(shape, kinematics, object, exactness)
-            && p.depth > tolerance
-        {
-            out.push(p);
+    measure(Operation::ObjectPenetrations, || {
+        for shape in &shapes.shapes {
+            if let Some(p) = shape_penetration(shape, kinematics, object, exactness)
+                && p.depth > tolerance
+            {
+                out.push(p);
+            }
         }
-    }
+    })
 }
 
 /// The penetration of one shape into the object, if any (see [`object_penetrations`]).
@@ -191,38 +194,40 @@ pub fn self_penetrations(
     tolerance: f64,
     out: &mut Vec<Penetration>,
 ) {
-    for &(a, b) in &shapes.self_pairs {
-        for sa in shapes.of_link(a) {
-            let (frame_a, centre_a) = placed(kinematics, sa);
-            for sb in shapes.of_link(b) {
-                let (frame_b, centre_b) = placed(kinematics, sb);
-                if (centre_a - centre_b).norm() > sa.radius + sb.radius
-                    || capsules_apart(sa, &frame_a, sb, &frame_b)
-                {
-                    continue;
-                }
-                let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
-                let Ok(Some(found)) =
-                    contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
-                else {
-                    continue;
-                };
-                let Some(direction) = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)
-                else {
-                    continue;
-                };
-                if -found.dist > tolerance {
-                    out.push(Penetration {
-                        link: a,
-                        point: to_point(found.point1),
-                        other: Some((b, to_point(found.point2))),
-                        direction,
-                        depth: -found.dist,
-                    });
+    measure(Operation::SelfPenetrations, || {
+        for &(a, b) in &shapes.self_pairs {
+            for sa in shapes.of_link(a) {
+                let (frame_a, centre_a) = placed(kinematics, sa);
+                for sb in shapes.of_link(b) {
+                    let (frame_b, centre_b) = placed(kinematics, sb);
+                    if (centre_a - centre_b).norm() > sa.radius + sb.radius
+                        || capsules_apart(sa, &frame_a, sb, &frame_b)
+                    {
+                        continue;
+                    }
+                    let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
+                    let Ok(Some(found)) =
+                        contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
+                    else {
+                        continue;
+                    };
+                    let Some(direction) = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)
+                    else {
+                        continue;
+                    };
+                    if -found.dist > tolerance {
+                        out.push(Penetration {
+                            link: a,
+                            point: to_point(found.point1),
+                            other: Some((b, to_point(found.point2))),
+                            direction,
+                            depth: -found.dist,
+                        });
+                    }
                 }
             }
         }
-    }
+    })
 }
 
 /// The smallest distance (m) between link `link`'s shapes and the object, as of the last
