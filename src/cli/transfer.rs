@@ -32,6 +32,10 @@ pub struct Args {
     /// The target object's mesh.
     #[arg(long)]
     target: PathBuf,
+    /// Part labels of the target mesh (JSON sidecar: a part per vertex; see the README): the
+    /// rows' keys_ok then says whether the key contacts lie on their parts.
+    #[arg(long)]
+    target_parts: Option<PathBuf>,
     /// Run the paper's naive baseline (only the hand pose is transferred) instead.
     #[arg(long)]
     naive: bool,
@@ -91,6 +95,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         name: stem(&args.target),
         category: category.clone(),
         mesh: resolve(&args.target),
+        parts: args.target_parts.as_deref().map(resolve),
     };
     let method = if args.naive { Method::Naive } else { Method::Warped };
     let parameters = Parameters {

@@ -30,6 +30,9 @@ pub struct Outcome {
     pub failure: Option<String>,
     /// Whether the selected grasp held in the physics validation (null where not simulated).
     pub sim_pass: Option<bool>,
+    /// On a target with part labels but no ground truth (a labelled scan): whether the selected
+    /// valid grasp's key contacts lie on their parts. `None` elsewhere.
+    pub keys_on_parts: Option<bool>,
     /// The valid candidates of the transfer by this method, and how many of them the judge
     /// finds functional: what any selection rule could have chosen from.
     pub candidates: Candidates,
@@ -56,6 +59,8 @@ pub struct Candidates {
     pub valid: usize,
     /// Of those, the ones the judge finds functional.
     pub functional: usize,
+    /// Of those, on a labelled scan, the ones whose key contacts lie on their parts.
+    pub keys_on_parts: usize,
     /// Where the best of those ranks among the valid candidates under the selection's score
     /// (f_g; naive: the joint distance), ties in row order as the selection breaks them: 1
     /// when the selected grasp is functional. `None` when none is functional.
@@ -166,6 +171,12 @@ fn judged_functional(row: &StoredRow, judge: &JudgeConfig) -> Option<bool> {
     )
 }
 
+/// The key-contact check of a row judged by part labels alone (no ground truth); `None` where
+/// the row has a full verdict or none.
+fn keys_only(row: &StoredRow) -> Option<bool> {
+    if row.functional.is_some() { None } else { row.keys_ok }
+}
+
 fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
     let valid: Vec<&StoredRow> = rows.iter().copied().filter(|r| r.status == Status::Ok).collect();
     // The valid candidates in the selection's order: lowest score first, ties to the earlier.
@@ -178,6 +189,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
     let candidates = Candidates {
         valid: valid.len(),
         functional: valid.iter().filter(|r| is_functional(r)).count(),
+        keys_on_parts: valid.iter().filter(|r| keys_only(r) == Some(true)).count(),
         functional_rank: ranked.iter().position(|(_, r)| is_functional(r)).map(|k| k + 1),
     };
     let Some(selected) = rows.iter().find(|r| r.selected && r.status == Status::Ok) else {
@@ -201,6 +213,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
             share: None,
             failure: Some(failure),
             sim_pass: None,
+            keys_on_parts: None,
             candidates,
             judged: None,
         };
@@ -226,7 +239,11 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         None => format!("{choice} functional"),
     };
     let failure = match (share, functional) {
-        (None, _) => Some("not judged: no ground truth".to_string()),
+        (None, _) => Some(match keys_only(selected) {
+            Some(true) => "not judged: no ground truth (key contacts on their parts)".to_string(),
+            Some(false) => "not judged: no ground truth (a key contact off its part)".to_string(),
+            None => "not judged: no ground truth".to_string(),
+        }),
         (Some(_), true) => None,
         (Some(s), false) if !keys => {
             Some(format!("not functional: a key contact is off its part (share {s:.2}); {choice}"))
@@ -248,6 +265,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         share,
         failure,
         sim_pass: selected.sim_pass,
+        keys_on_parts: keys_only(selected),
         candidates,
         judged,
     }

@@ -166,6 +166,36 @@ pub fn selection(evaluation: &Evaluation) -> Table {
     }
 }
 
+/// On labelled scans (part labels, no ground truth): transfers whose selected grasp, or some
+/// valid candidate, has every key contact on its part, per method. `None` when no transfer was
+/// judged that way.
+pub fn key_contacts(evaluation: &Evaluation) -> Option<Table> {
+    let judged = |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.keys_on_parts.is_some());
+    if !evaluation.transfers.iter().any(|t| judged(&t.warped) || judged(&t.naive)) {
+        return None;
+    }
+    let row = |label, method, test| count_row(evaluation, label, method, test);
+    let selected: Test = |o| o.keys_on_parts == Some(true);
+    let generated: Test = |o| o.candidates.keys_on_parts > 0;
+    let holds: Test = |o| o.keys_on_parts == Some(true) && o.sim_pass == Some(true);
+    Some(Table {
+        name: "keys",
+        title: "Key contacts on their parts (targets with part labels and no ground truth: the \
+                judge checks only that each key contact of the source grasp, such as the index \
+                fingertip on the trigger, lies on its part)"
+            .into(),
+        header: header("method", evaluation),
+        rows: vec![
+            row("with warps, selected grasp", warped, selected),
+            row("naive, selected grasp", naive, selected),
+            row("with warps, some valid candidate", warped, generated),
+            row("naive, some valid candidate", naive, generated),
+            row("with warps, selected, keys on parts and holds", warped, holds),
+            row("naive, selected, keys on parts and holds", naive, holds),
+        ],
+    })
+}
+
 /// Success rates with the judge's radius varied.
 pub fn sensitivity(evaluation: &Evaluation, radii: &[f64]) -> Table {
     let min_share = evaluation.judge.min_share;

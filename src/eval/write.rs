@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use super::report::{Evaluation, Outcome, Transfer};
 use super::sheet::write_sheets;
 use super::tables::{
-    Table, selection, sensitivity, stages, table_one, table_three, table_two, transfers,
+    Table, key_contacts, selection, sensitivity, stages, table_one, table_three, table_two,
+    transfers,
 };
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
@@ -79,7 +80,7 @@ pub fn write_report(
     sheets: Option<Sheets>,
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
-    let tables = [
+    let mut tables = vec![
         table_one(evaluation),
         table_two(evaluation),
         table_three(evaluation),
@@ -88,6 +89,7 @@ pub fn write_report(
         stages(evaluation),
         transfers(evaluation),
     ];
+    tables.extend(key_contacts(evaluation));
     let mut written = Vec::new();
     for table in &tables {
         let path = dir.join(format!("{}.csv", table.name));
@@ -193,6 +195,14 @@ fn markdown(
         percent(pw, ptotal),
         percent(pn, ptotal),
     );
+    let unjudged = evaluation.transfers.iter().all(|t| {
+        [&t.warped, &t.naive].iter().all(|o| o.as_ref().is_none_or(|o| o.share.is_none()))
+    });
+    if unjudged {
+        out += "No target has ground truth, so no transfer is judged functional and the \
+                functional counts below are all 0; see the key-contact table where the targets \
+                have part labels.\n\n";
+    }
     for table in tables {
         if table.name == "transfers" {
             continue;

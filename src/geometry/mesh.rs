@@ -202,6 +202,12 @@ impl Mesh {
         self.attributes.get(name).map(Vec::as_slice)
     }
 
+    /// Replaces (or adds) the attribute `name`, one value per vertex.
+    pub(crate) fn set_attribute(&mut self, name: &str, values: Vec<f64>) {
+        assert_eq!(values.len(), self.vertices.len(), "one value per vertex");
+        self.attributes.insert(name.into(), values);
+    }
+
     /// What construction and orientation changed relative to the input.
     pub fn repairs(&self) -> MeshRepairs {
         self.repairs

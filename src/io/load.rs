@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::geometry::Mesh;
+use crate::geometry::{Mesh, RawMesh};
 
 use super::format::MeshFormat;
 use super::options::{LoadOptions, Orientation};
@@ -37,6 +37,22 @@ pub fn load_mesh_from_bytes(
     name: &Path,
     options: &LoadOptions,
 ) -> Result<Mesh> {
+    finish_mesh(parse_bytes(bytes, format, name, options)?, name, options)
+}
+
+/// Reads and parses the file at `path` into its raw data, scaled to metres.
+pub(super) fn parse_mesh(path: &Path, options: &LoadOptions) -> Result<RawMesh> {
+    let format = MeshFormat::from_path(path)?;
+    let bytes = std::fs::read(path).map_err(|source| Error::Io { path: path.into(), source })?;
+    parse_bytes(&bytes, format, path, options)
+}
+
+fn parse_bytes(
+    bytes: &[u8],
+    format: MeshFormat,
+    name: &Path,
+    options: &LoadOptions,
+) -> Result<RawMesh> {
     let parsed = match format {
         MeshFormat::Obj => obj::read(bytes),
         MeshFormat::Stl => stl::read(bytes),
@@ -50,6 +66,11 @@ pub fn load_mesh_from_bytes(
             *p = p.map(|c| c * scale);
         }
     }
+    Ok(raw)
+}
+
+/// Validates raw data into a mesh and orients it as `options` say.
+pub(super) fn finish_mesh(raw: RawMesh, name: &Path, options: &LoadOptions) -> Result<Mesh> {
     let mut mesh =
         raw.into_mesh().map_err(|problem| Error::InvalidMesh { path: name.into(), problem })?;
     let degenerate = mesh.repairs().degenerate_faces;

@@ -53,12 +53,23 @@ struct TargetFile {
     glob: Option<String>,
 }
 
-/// One entry of a target's `meshes`: a path, or a path with the name it gets in the database.
+/// One entry of a target's `meshes`: a path, or a table with the path, the name it gets in the
+/// database and a part-label sidecar (each optional but the path).
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
 enum MeshEntry {
     Path(String),
-    Named { name: String, mesh: String },
+    Table(MeshTable),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshTable {
+    mesh: String,
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    parts: Option<String>,
 }
 
 /// Stage parameters of a run, with defaults.
@@ -223,6 +234,10 @@ pub struct TargetObject {
     pub category: String,
     /// Its mesh, resolved (links and `..` followed) where it exists.
     pub mesh: PathBuf,
+    /// Its part-label sidecar ([`load_part_labels`](crate::io::load_part_labels)), resolved,
+    /// if the manifest gives one: the judge then checks the key contacts on its parts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parts: Option<PathBuf>,
 }
 
 /// A validated manifest.
@@ -317,21 +332,31 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
     let mut targets = Vec::new();
     let mut given: Vec<(PathBuf, Option<String>)> = Vec::new();
     let mut keys = Vec::new();
-    let mut list = |category: &str, mesh: PathBuf, name: Option<String>, key: String| {
+    let mut list = |category: &str,
+                    mesh: PathBuf,
+                    name: Option<String>,
+                    parts: Option<PathBuf>,
+                    key: String| {
         let mesh = resolve(mesh);
-        targets.push(TargetObject { name: String::new(), category: category.into(), mesh });
+        let parts = parts.map(resolve);
+        targets.push(TargetObject { name: String::new(), category: category.into(), mesh, parts });
         given.push((targets.last().expect("just pushed").mesh.clone(), name));
         keys.push(key);
     };
     for (i, t) in file.target.iter().enumerate() {
         for (j, m) in t.meshes.iter().enumerate() {
             let key = format!("target[{i}].meshes[{j}]");
-            let (mesh, name) = match m {
-                MeshEntry::Path(mesh) => (folder.join(mesh), None),
-                MeshEntry::Named { name, mesh } => (folder.join(mesh), Some(name.clone())),
+            let (mesh, name, parts) = match m {
+                MeshEntry::Path(mesh) => (folder.join(mesh), None, None),
+                MeshEntry::Table(t) => {
+                    (folder.join(&t.mesh), t.name.clone(), t.parts.as_ref().map(|p| folder.join(p)))
+                }
             };
             exists(&mut problems, key.clone(), &mesh);
-            list(&t.category, mesh, name, key);
+            if let Some(parts) = &parts {
+                exists(&mut problems, format!("{key}.parts"), parts);
+            }
+            list(&t.category, mesh, name, parts, key);
         }
         if let Some(pattern) = &t.glob {
             let matched = glob(folder, pattern);
@@ -339,7 +364,7 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
                 problems.push(format!("target[{i}].glob: {pattern:?} matches no file"));
             }
             for mesh in matched {
-                list(&t.category, mesh, None, format!("target[{i}].glob"));
+                list(&t.category, mesh, None, None, format!("target[{i}].glob"));
             }
         }
     }
@@ -347,6 +372,7 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
         target.name = name;
     }
     problems.extend(name_clashes(&targets, &keys));
+    problems.extend(targets.iter().zip(&keys).filter_map(|(t, key)| part_problem(t, key)));
     let mut names: Vec<&str> = sources.iter().map(|s| s.name.as_str()).collect();
     names.sort_unstable();
     for pair in names.windows(2).filter(|p| p[0] == p[1]) {
@@ -486,4 +512,26 @@ fn glob(folder: &Path, pattern: &str) -> Vec<PathBuf> {
         .collect();
     found.sort();
     found
+}
+
+/// What is wrong with a target's part-label sidecar that can be told without its mesh: it does
+/// not parse, or names a part its category lacks. (Whether it labels every vertex is checked
+/// when the mesh is loaded.)
+fn part_problem(target: &TargetObject, key: &str) -> Option<String> {
+    let parts = target.parts.as_ref().filter(|p| p.exists())?;
+    let labels = match crate::io::load_part_labels(parts) {
+        Ok(labels) => labels,
+        Err(e) => return Some(format!("{key}.parts: {e}")),
+    };
+    let category = crate::datasets::category(&target.category).ok()?;
+    let unknown: Vec<&String> =
+        labels.parts.iter().filter(|name| category.part(name).is_none()).collect();
+    (!unknown.is_empty()).then(|| {
+        format!(
+            "{key}.parts: {} names {unknown:?}, not parts of {} (its parts: {:?})",
+            parts.display(),
+            category.name,
+            category.parts
+        )
+    })
 }

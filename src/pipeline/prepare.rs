@@ -2,6 +2,8 @@
 //! surflet clouds and colliders, alignments, and source grasps' contacts. Each is computed
 //! lazily by whichever thread asks first; a failure is kept as its message.
 
+use crate::io::load_labelled_mesh;
+use crate::judge::PartMap;
 use crate::profile::{Operation, measure};
 use std::sync::OnceLock;
 
@@ -27,6 +29,8 @@ pub(crate) struct Prepared {
     pub(crate) collider: ObjectCollider,
     /// The ground truth, where the mesh is a dataset instance.
     pub(crate) truth: Option<GroundTruth>,
+    /// Part labels (a sidecar's or the mesh's `part` attribute), where there is no ground truth.
+    pub(crate) labels: Option<PartMap>,
 }
 
 /// A source grasp's pose, closed joints and contacts on its source object.
@@ -84,16 +88,18 @@ impl<'a> Caches<'a> {
     pub(crate) fn source(&self, s: usize) -> Result<&Prepared, String> {
         let path = &self.manifest.sources[s].mesh;
         self.sources[s]
-            .get_or_init(|| prepare(path, self.manifest.seed, &self.manifest.parameters))
+            .get_or_init(|| prepare(path, None, self.manifest.seed, &self.manifest.parameters))
             .as_ref()
             .map_err(Clone::clone)
     }
 
     pub(crate) fn target(&self, t: usize) -> Result<&Prepared, String> {
-        let path = &self.manifest.targets[t].mesh;
+        let target = &self.manifest.targets[t];
         self.targets[t]
             .get_or_init(|| {
-                prepare(path, self.manifest.seed.wrapping_add(1), &self.manifest.parameters)
+                let parts = target.parts.as_deref().map(|file| (file, target.category.as_str()));
+                let seed = self.manifest.seed.wrapping_add(1);
+                prepare(&target.mesh, parts, seed, &self.manifest.parameters)
             })
             .as_ref()
             .map_err(Clone::clone)
@@ -197,9 +203,45 @@ fn slots<T>(n: usize) -> Vec<Slot<T>> {
 /// Fewer surflets than this cannot be aligned meaningfully (a patch alone holds 100).
 const MIN_SURFLETS: f64 = 100.0;
 
-fn prepare(path: &std::path::Path, seed: u64, limits: &Parameters) -> Result<Prepared, String> {
+/// Loads and indexes one object; `parts` (a label sidecar and the object's category) gives it
+/// part labels as indices into the category's parts.
+fn prepare(
+    path: &std::path::Path,
+    parts: Option<(&std::path::Path, &str)>,
+    seed: u64,
+    limits: &Parameters,
+) -> Result<Prepared, String> {
     let options = LoadOptions { units: limits.units, ..Default::default() };
-    let mesh = load_mesh(path, &options).map_err(|e| e.to_string())?;
+    let mesh = match parts {
+        None => load_mesh(path, &options).map_err(|e| e.to_string())?,
+        Some((file, category)) => {
+            let (mut mesh, labels) =
+                load_labelled_mesh(path, file, &options).map_err(|e| e.to_string())?;
+            let category = crate::datasets::category(category).map_err(|e| e.to_string())?;
+            let index: Vec<f64> = labels
+                .parts
+                .iter()
+                .map(|name| {
+                    category.part(name).map(|p| p as f64).ok_or_else(|| {
+                        format!(
+                            "{}: part {name:?} is not a part of {} (its parts: {:?})",
+                            file.display(),
+                            category.name,
+                            category.parts
+                        )
+                    })
+                })
+                .collect::<Result<_, String>>()?;
+            let part: Vec<f64> = mesh
+                .attribute("part")
+                .expect("labelled")
+                .iter()
+                .map(|&p| index[p as usize])
+                .collect();
+            mesh.set_attribute("part", part);
+            mesh
+        }
+    };
     let area = mesh.area();
     let extent = mesh.bounds().size().max();
     let needed = PAPER_DENSITY * area;
@@ -226,5 +268,7 @@ fn prepare(path: &std::path::Path, seed: u64, limits: &Parameters) -> Result<Pre
         .map_err(|e| format!("{}: {e}", path.display()))?;
     let collider = ObjectCollider::new(&mesh).map_err(|e| format!("{}: {e}", path.display()))?;
     let truth = GroundTruth::new(&mesh).ok();
-    Ok(Prepared { cloud: SurfletCloud::new(samples.surflets), mesh, collider, truth })
+    // Part labels without ground truth: the key-contact judge.
+    let labels = if truth.is_none() { PartMap::new(&mesh) } else { None };
+    Ok(Prepared { cloud: SurfletCloud::new(samples.surflets), mesh, collider, truth, labels })
 }

@@ -22,12 +22,24 @@ pub(crate) fn judge_candidate(
     grasp: &PreparedGrasp,
     candidate: &Candidate,
 ) -> Truth {
-    let (Some(truth), Some(reference)) = (&target.truth, &grasp.reference) else {
-        return Truth::default();
-    };
     if candidate.q.is_empty() {
         return Truth::default();
     }
+    let (Some(truth), Some(reference)) = (&target.truth, &grasp.reference) else {
+        // A labelled scan: the key contacts on their parts, and nothing that needs
+        // correspondence.
+        return match &target.labels {
+            Some(labels) if !grasp.keys.is_empty() => {
+                let contacts =
+                    candidate.contacts.iter().map(|c| (hand.model.links[c.link].as_str(), c.point));
+                Truth {
+                    keys_ok: Some(labels.keys_on_parts(&grasp.keys, contacts)),
+                    ..Truth::default()
+                }
+            }
+            _ => Truth::default(),
+        };
+    };
     let contacts = canonical_contacts(hand, truth, &candidate.contacts);
     let verdict =
         judge_up_to(reference, &grasp.keys, &contacts, &JudgeConfig::default(), &grasp.symmetries);

@@ -109,3 +109,33 @@ fn targets_that_would_share_a_name_are_refused_naming_both_files() {
         load_manifest(manifest(dir.path(), "ok.toml", &[path(&mustard), path(&bleach)])).is_ok()
     );
 }
+
+/// A part-label sidecar that names a part its category lacks (or is no sidecar) is refused at
+/// load, naming the entry and the file; one that fits is accepted.
+#[test]
+fn part_labels_naming_an_unknown_part_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = repo_str("datasets/default/bottle_01.ply");
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let good = write("good.json", r#"{"parts": ["body", "cap"], "vertex_parts": [0, 1]}"#);
+    let lid = write("lid.json", r#"{"parts": ["body", "lid"], "vertex_parts": [0, 1]}"#);
+    let broken = write("broken.json", r#"{"parts": ["body"]}"#);
+    let entry = |parts: &Path| format!("{{ mesh = {target:?}, parts = {:?} }}", parts);
+    let accepted = manifest(dir.path(), "good.toml", &[entry(&good)]);
+    let loaded = load_manifest(&accepted).unwrap();
+    assert_eq!(loaded.targets[0].parts.as_deref(), Some(good.canonicalize().unwrap().as_path()));
+    for (file, parts, says) in [
+        ("lid.toml", &lid, "[\"lid\"], not parts of bottle"),
+        ("broken.toml", &broken, "vertex_parts"),
+    ] {
+        let refused = manifest(dir.path(), file, &[entry(parts)]);
+        let message = load_manifest(&refused).unwrap_err().to_string();
+        assert!(message.contains("target[0].meshes[0].parts"), "{message}");
+        let name = parts.file_name().unwrap().to_str().unwrap();
+        assert!(message.contains(name) && message.contains(says), "{message}");
+    }
+}

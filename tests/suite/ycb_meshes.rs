@@ -123,4 +123,62 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
             .collect()
     };
     assert_ne!(poses("006_mustard_bottle"), poses("021_bleach_cleanser"));
+
+    // The labelled scans' key-contact verdicts, against a brute-force reference: a key holds
+    // when a contact on its link has, as its nearest vertex of the scan, one its sidecar labels
+    // with the key's part (the source grasps' keys: body grasps the middle fingertip on the
+    // body, the mug's handle grasp the index fingertip on the handle, the neck grasp the index
+    // fingertip on the neck).
+    let mut judged = 0;
+    for target in &manifest.targets {
+        let parts = target.parts.as_ref().expect("every YCB target is labelled");
+        let labels = warpgrasp::io::load_part_labels(parts).unwrap();
+        let raw_vertices = load_mesh(&target.mesh, &LoadOptions::default()).unwrap();
+        let vertices = raw_vertices.vertices();
+        assert_eq!(vertices.len(), labels.vertex_parts.len(), "no vertex of the scans is dropped");
+        for r in rows.iter().filter(|r| r.target_object == target.name) {
+            assert_eq!(r.functional, None, "{target:?}: no ground truth, no functional verdict");
+            if r.joints.is_empty() || r.contact_links.is_empty() {
+                continue;
+            }
+            let (link, part) = match r.source_grasp.as_str() {
+                "handle" => ("index_distal", "handle"),
+                "neck" => ("index_distal", "neck"),
+                _ => ("middle_distal", "body"),
+            };
+            let expected = r.contact_links.iter().zip(&r.contact_points).any(|(l, p)| {
+                let p = nalgebra::Point3::from(*p);
+                let nearest = (0..vertices.len())
+                    .min_by(|&a, &b| {
+                        (vertices[a] - p)
+                            .norm_squared()
+                            .total_cmp(&(vertices[b] - p).norm_squared())
+                    })
+                    .unwrap();
+                l == link && labels.parts[labels.vertex_parts[nearest] as usize] == part
+            });
+            assert_eq!(r.keys_ok, Some(expected), "{} {}: {r:?}", target.name, r.source_grasp);
+            judged += 1;
+        }
+    }
+    assert!(judged > 20, "{judged} rows judged");
+}
+
+/// A part-label sidecar that does not fit its mesh (too few vertices, a part index without a
+/// name) is a clear error naming the file.
+#[test]
+fn a_sidecar_that_does_not_fit_is_refused_naming_it() {
+    let Some(dir) = ycb_dir() else { return };
+    let mug = dir.join("025_mug/nontextured.ply");
+    let tmp = tempfile::tempdir().unwrap();
+    let short = tmp.path().join("short.json");
+    std::fs::write(&short, r#"{"parts": ["body"], "vertex_parts": [0, 0, 0]}"#).unwrap();
+    let error =
+        warpgrasp::io::load_labelled_mesh(&mug, &short, &LoadOptions::default()).unwrap_err();
+    let message = error.to_string();
+    assert!(message.contains("short.json") && message.contains("labels 3 vertices"), "{message}");
+    let bad = tmp.path().join("bad.json");
+    std::fs::write(&bad, r#"{"parts": ["body"], "vertex_parts": [0, 1]}"#).unwrap();
+    let message = warpgrasp::io::load_part_labels(&bad).unwrap_err().to_string();
+    assert!(message.contains("bad.json") && message.contains("vertex 1 has part 1"), "{message}");
 }
