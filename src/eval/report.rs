@@ -344,7 +344,7 @@ mod tests {
         let warped = transfer.warped.as_ref().unwrap();
         assert_eq!(
             warped.candidates,
-            Candidates { valid: 3, functional: 1, functional_rank: Some(3) }
+            Candidates { valid: 3, functional: 1, functional_rank: Some(3), keys_on_parts: 0 }
         );
         assert!(!warped.functional);
         let failure = warped.failure.as_deref().unwrap();
@@ -356,7 +356,7 @@ mod tests {
         let naive = transfer.naive.as_ref().unwrap();
         assert_eq!(
             naive.candidates,
-            Candidates { valid: 1, functional: 1, functional_rank: Some(1) }
+            Candidates { valid: 1, functional: 1, functional_rank: Some(1), keys_on_parts: 0 }
         );
         assert!(naive.functional && naive.failure.is_none());
 
@@ -365,7 +365,7 @@ mod tests {
         let warped = strict.transfers[0].warped.as_ref().unwrap();
         assert_eq!(
             warped.candidates,
-            Candidates { valid: 3, functional: 0, functional_rank: None }
+            Candidates { valid: 3, functional: 0, functional_rank: None, keys_on_parts: 0 }
         );
         assert!(
             warped

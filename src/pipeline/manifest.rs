@@ -111,6 +111,11 @@ pub struct Parameters {
     /// The most candidates `validate = "selected"` simulates per (grasp, target, method).
     /// Default 12.
     pub validate_limit: usize,
+    /// Simulate first, best first, the valid candidates whose epsilon is at least this, then
+    /// the others (a pre-selection by epsilon: among the valid candidates of
+    /// `datasets/generate.toml`, 36 % of those with epsilon >= 0.03 hold, 15 % of all).
+    /// Default 0: the selection score's order alone.
+    pub validate_min_epsilon: f64,
     /// Early termination (`[parameters.early_stop]`, or `--early-stop` for the defaults).
     /// Default: off, the exhaustive database.
     pub early_stop: Option<EarlyStop>,
@@ -201,6 +206,7 @@ impl Default for Parameters {
             pregrasp: Pregrasp::Preshaped,
             validate: ValidateMode::Selected,
             validate_limit: 12,
+            validate_min_epsilon: 0.0,
             early_stop: None,
             max_candidates: 100_000_000,
             units: Units::Metres,

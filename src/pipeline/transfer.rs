@@ -282,8 +282,14 @@ fn select_and_validate(
         }
     };
     let config = ValidateConfig { friction: p.friction, ..Default::default() };
+    // Best first, those with epsilon >= validate_min_epsilon before the others.
+    let (mut simulate, rest): (Vec<usize>, Vec<usize>) = order
+        .iter()
+        .copied()
+        .partition(|&i| rows[i].candidate.epsilon.unwrap_or(0.0) >= p.validate_min_epsilon);
+    simulate.extend(rest);
     let mut held = None;
-    for &i in order.iter().take(limit) {
+    for &i in simulate.iter().take(limit) {
         let c = &rows[i].candidate;
         let validation = measure(Operation::Validation, || {
             validate_grasp(hand, caches.shapes(), object, &target.collider, &c.pose, &c.q, &config)
