@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context as _, bail};
+use warpgrasp::hand::load_hand_description;
 use warpgrasp::io::Units;
 use warpgrasp::output::write_candidates;
 use warpgrasp::pipeline::{
@@ -118,7 +119,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         bail!("{}", row.message.as_deref().unwrap_or("the transfer failed"));
     }
     if let Some(out) = &args.out {
-        write_candidates(out, &transfer.rows, &run_metadata(&manifest, Shard::ALL))?;
+        let hand = load_hand_description(&manifest.hand)?;
+        write_candidates(out, &transfer.rows, &run_metadata(&manifest, &hand, Shard::ALL))?;
     }
     let best = transfer.rows.iter().position(|r| r.selected);
     // Found a valid grasp: 0; ran but found none: 3 (2 is a bad command line).

@@ -9,11 +9,34 @@ use serde::{Deserialize, Serialize};
 use super::manifest::{GenerateManifest, SourceObject, TargetObject};
 use super::units::Shard;
 use crate::error::{Error, Result};
+use crate::hand::Hand;
 use crate::io::Units;
 use crate::output::{part_files, read_metadata};
 
 /// The metadata key of the catalogue (JSON).
 const CATALOGUE: &str = "objects";
+
+/// The metadata key of the actuated joints' URDF names, in the order of the `joints` column
+/// (JSON list).
+pub const JOINT_NAMES: &str = "joint_names";
+
+/// What the `hand_pose` and `joints` columns mean, stored with every database.
+const HAND_FRAME: &str = "hand_pose: the pose of the hand model's root link (the URDF's root, \
+    the frame the URDF's joint origins start from) in the target object's frame, as x, y, z (m) \
+    then the unit quaternion w, x, y, z; joints: the actuated joints' values (rad, or m for \
+    prismatic joints) in the order of the joint_names metadata; mimic joints follow their \
+    leaders as the URDF's <mimic> says";
+
+/// The URDF names of `hand`'s actuated joints, in the order of its joint vector.
+pub fn joint_names(hand: &Hand) -> Vec<String> {
+    let mut names = vec![String::new(); hand.model.dof()];
+    for joint in &hand.model.joints {
+        if let (Some(dof), None) = (joint.dof, joint.mimic) {
+            names[dof] = joint.name.clone();
+        }
+    }
+    names
+}
 
 /// The files behind a database's names: the hand, and each source and target object's mesh
 /// (and each source grasp's file), as the run read them.
@@ -62,7 +85,11 @@ impl GenerateManifest {
 
 /// The metadata `generate` and `transfer` write into every file of a database (`shard` is
 /// [`Shard::ALL`] for a transfer).
-pub fn run_metadata(manifest: &GenerateManifest, shard: Shard) -> Vec<(String, String)> {
+pub fn run_metadata(
+    manifest: &GenerateManifest,
+    hand: &Hand,
+    shard: Shard,
+) -> Vec<(String, String)> {
     let catalogue =
         serde_json::to_string(&manifest.catalogue()).expect("paths and names serialise");
     let p = &manifest.parameters;
@@ -78,6 +105,9 @@ pub fn run_metadata(manifest: &GenerateManifest, shard: Shard) -> Vec<(String, S
         ("selection", p.selection.name().to_string()),
         ("pregrasp", p.pregrasp.name().to_string()),
         ("hand", manifest.hand.display().to_string()),
+        ("hand_name", hand.model.name.clone()),
+        (JOINT_NAMES, serde_json::to_string(&joint_names(hand)).expect("names serialise")),
+        ("hand_frame", HAND_FRAME.to_string()),
         (CATALOGUE, catalogue),
     ]);
     metadata.into_iter().map(|(k, v)| (k.to_string(), v)).collect()

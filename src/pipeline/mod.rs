@@ -16,7 +16,7 @@ pub use manifest::{
     EarlyStop, GenerateManifest, Parameters, SourceObject, TargetObject, ValidateMode,
     load_manifest,
 };
-pub use metadata::{Catalogue, read_catalogue, run_metadata};
+pub use metadata::{Catalogue, JOINT_NAMES, joint_names, read_catalogue, run_metadata};
 pub use names::unique_names;
 pub use run::{GenerateOptions, PerMethod, Summary, UnitReport, generate};
 pub use transfer::{Transfer, VariantRun, transfer_one};

@@ -126,7 +126,7 @@ pub fn generate(
     }
     std::fs::create_dir_all(&checkpoints).map_err(io(&checkpoints))?;
     let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.key(manifest)));
-    let metadata = run_metadata(manifest, shard);
+    let metadata = run_metadata(manifest, &hand, shard);
     let threads = options
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

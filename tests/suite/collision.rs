@@ -161,6 +161,89 @@ fn closes_around_a_cylinder(hand: &Hand, x: f64, z: f64) {
     }
 }
 
+/// The LEAP hand, or `None` where ../shared/hands is absent.
+fn leap() -> Option<Hand> {
+    let urdf = repo("../shared/hands/leap_hand/leap_hand_right.urdf");
+    if !urdf.exists() {
+        eprintln!("skipped: {} not found", urdf.display());
+        return None;
+    }
+    Some(load_hand_description(repo("datasets/hands/leap/leap_hand_right.toml")).unwrap())
+}
+
+/// Closing the open hand onto a 5 x 25 x 5 cm box (long along y) centred at `(x, 0, z)`: every
+/// finger touches it, every contact lies on a face with that face's outward normal, and no
+/// hand surface point ends up inside it.
+fn closes_around_a_box(hand: &Hand, x: f64, z: f64) {
+    let half = Vector3::new(0.025, 0.125, 0.025);
+    let centre = Point3::new(x, 0.0, z);
+    let mesh =
+        primitives::cuboid([0.05, 0.25, 0.05]).transformed(&Isometry3::translation(x, 0.0, z));
+    let shapes = HandShapes::new(hand).unwrap();
+    let object = ObjectCollider::new(&mesh).unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let config = ClosingConfig::default();
+    let closing = close_fingers(
+        hand,
+        &shapes,
+        &object,
+        &Isometry3::identity(),
+        &hand.open,
+        &config,
+        &mut kinematics,
+    );
+    for finger in &hand.fingers {
+        let links: Vec<usize> = finger.joints.iter().map(|&j| hand.model.joints[j].child).collect();
+        let touched = closing.contacts.iter().any(|c| {
+            links.contains(&c.link)
+                || hand.model.joints.iter().any(|j| links.contains(&j.parent) && j.child == c.link)
+        });
+        assert!(touched, "{}: finger {} misses the box", hand.model.name, finger.name);
+    }
+    for c in &closing.contacts {
+        let d = c.point - centre;
+        let faces: Vec<Vector3<f64>> = (0..3)
+            .filter(|&k| (d[k].abs() - half[k]).abs() < 1e-6)
+            .map(|k| Vector3::ith(k, d[k].signum()))
+            .collect();
+        assert!(!faces.is_empty(), "{}: contact off the box at {d:?}", hand.model.name);
+        assert!(
+            faces.iter().any(|n| c.normal.dot(n) > 0.99),
+            "{}: normal {:?} at {d:?}",
+            hand.model.name,
+            c.normal
+        );
+    }
+    kinematics.update(&hand.model, &Isometry3::identity(), &closing.q);
+    for (link, p) in surface_points(hand, &kinematics) {
+        let d = p - centre;
+        let depth = (0..3).map(|k| half[k] - d[k].abs()).fold(f64::INFINITY, f64::min);
+        assert!(
+            depth < config.contact_distance,
+            "{}: {} is {depth:.5} m inside the box",
+            hand.model.name,
+            hand.model.links[link]
+        );
+    }
+}
+
+#[test]
+fn every_finger_of_each_hand_closes_onto_a_box() {
+    closes_around_a_box(&dlr(), 0.05, 0.15);
+    if let Some(hand) = allegro() {
+        closes_around_a_box(&hand, 0.045, 0.0);
+    }
+    if let Some(hand) = leap() {
+        closes_around_a_box(&hand, 0.06, 0.10);
+    }
+}
+
+#[test]
+fn every_leap_finger_closes_onto_a_cylinder_held_in_the_palm() {
+    let Some(hand) = leap() else { return };
+    closes_around_a_cylinder(&hand, 0.065, 0.10);
+}
+
 #[test]
 fn every_dlr_finger_closes_onto_a_cylinder_held_in_the_palm() {
     closes_around_a_cylinder(&dlr(), 0.05, 0.15);

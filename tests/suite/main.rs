@@ -13,6 +13,7 @@ mod collision;
 mod datasets;
 mod eval;
 mod hand;
+mod joint_names;
 mod mesh_loading;
 mod nasty_geometry;
 mod object_names;
