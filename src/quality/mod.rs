@@ -36,4 +36,5 @@ pub use force_closure::{
 };
 pub use hull::{HullQuality, hull_quality};
 pub(crate) use simplex::{LpOutcome, Simplex};
+pub(crate) use wrench::any_tangent_basis;
 pub use wrench::{Wrench, WrenchFrame, primitive_wrenches};

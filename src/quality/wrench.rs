@@ -63,19 +63,26 @@ pub fn primitive_wrenches(
 /// aligned with `n`, and the quality depends slightly on the pyramid's turn about the normal.
 fn tangent_basis(n: &Vector3<f64>, arm: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let tangential = arm - n * arm.dot(n);
-    let t1 = if tangential.norm() > 1e-6 * arm.norm() && tangential.norm() > 1e-12 {
-        tangential.normalize()
+    if tangential.norm() > 1e-6 * arm.norm() && tangential.norm() > 1e-12 {
+        let t1 = tangential.normalize();
+        (t1, n.cross(&t1))
     } else {
-        let a = n.abs();
-        let axis = if a.x <= a.y && a.x <= a.z {
-            Vector3::x()
-        } else if a.y <= a.z {
-            Vector3::y()
-        } else {
-            Vector3::z()
-        };
-        axis.cross(n).normalize()
+        any_tangent_basis(n)
+    }
+}
+
+/// An orthonormal tangent basis `(t1, t2)` of a unit normal, with `t1 x t2 = n`, `t1` from the
+/// world axis least aligned with `n`.
+pub(crate) fn any_tangent_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let a = n.abs();
+    let axis = if a.x <= a.y && a.x <= a.z {
+        Vector3::x()
+    } else if a.y <= a.z {
+        Vector3::y()
+    } else {
+        Vector3::z()
     };
+    let t1 = axis.cross(n).normalize();
     (t1, n.cross(&t1))
 }
 

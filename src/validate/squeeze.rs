@@ -23,7 +23,7 @@ use serde::Serialize;
 
 use super::config::ValidateConfig;
 use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider, point_jacobian, surface_contact};
-use crate::quality::{LpOutcome, Simplex};
+use crate::quality::{LpOutcome, Simplex, any_tangent_basis};
 
 /// How the motors squeeze once the grasp is reached (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -134,7 +134,7 @@ fn balanced_torques(
     for (t, touch) in touches.iter().enumerate() {
         let local = kinematics.link_pose(touch.link).inverse() * touch.point;
         point_jacobian(model, kinematics, touch.link, &local, &mut jacobian);
-        let (t1, t2) = tangents(&touch.normal);
+        let (t1, t2) = any_tangent_basis(&touch.normal);
         for k in 0..CONE_EDGES {
             let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
             let f = -touch.normal + (t1 * phi.cos() + t2 * phi.sin()) * mu;
@@ -197,18 +197,4 @@ fn balanced_torques(
         }
     }
     torques
-}
-
-/// An orthonormal pair spanning the plane normal to the unit vector `n`.
-fn tangents(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let a = n.abs();
-    let axis = if a.x <= a.y && a.x <= a.z {
-        Vector3::x()
-    } else if a.y <= a.z {
-        Vector3::y()
-    } else {
-        Vector3::z()
-    };
-    let t1 = axis.cross(n).normalize();
-    (t1, n.cross(&t1))
 }

@@ -101,22 +101,28 @@ fn fibonacci(k: usize, n: usize) -> Vector3<f64> {
     Vector3::new(r * a.cos(), r * a.sin(), z)
 }
 
-/// Closes `hand` at the identity pose around a cylinder through (x, 0, z) and checks every
-/// finger touches it, nothing penetrates it and the contacts lie on it.
-fn closes_around_a_cylinder(hand: &Hand, x: f64, z: f64) {
+/// The open hand at the identity pose closed onto `object`, with the kinematics it left.
+fn close_onto(hand: &Hand, object: &Mesh) -> (Closing, Kinematics) {
     let shapes = HandShapes::new(hand).unwrap();
-    let object = ObjectCollider::new(&cylinder(x, z, 0.25)).unwrap();
+    let object = ObjectCollider::new(object).unwrap();
     let mut kinematics = Kinematics::new(&hand.model);
-    let config = ClosingConfig::default();
     let closing = close_fingers(
         hand,
         &shapes,
         &object,
         &Isometry3::identity(),
         &hand.open,
-        &config,
+        &ClosingConfig::default(),
         &mut kinematics,
     );
+    (closing, kinematics)
+}
+
+/// Closes `hand` at the identity pose around a cylinder through (x, 0, z) and checks every
+/// finger touches it, nothing penetrates it and the contacts lie on it.
+fn closes_around_a_cylinder(hand: &Hand, x: f64, z: f64) {
+    let config = ClosingConfig::default();
+    let (closing, mut kinematics) = close_onto(hand, &cylinder(x, z, 0.25));
     let axis_distance = |p: &Point3<f64>| ((p.x - x).powi(2) + (p.z - z).powi(2)).sqrt();
     // The 64-gon's flat sides lie between these radii.
     let (inscribed, outer) = (0.03 * (std::f64::consts::PI / 64.0).cos(), 0.03);
@@ -179,19 +185,8 @@ fn closes_around_a_box(hand: &Hand, x: f64, z: f64) {
     let centre = Point3::new(x, 0.0, z);
     let mesh =
         primitives::cuboid([0.05, 0.25, 0.05]).transformed(&Isometry3::translation(x, 0.0, z));
-    let shapes = HandShapes::new(hand).unwrap();
-    let object = ObjectCollider::new(&mesh).unwrap();
-    let mut kinematics = Kinematics::new(&hand.model);
     let config = ClosingConfig::default();
-    let closing = close_fingers(
-        hand,
-        &shapes,
-        &object,
-        &Isometry3::identity(),
-        &hand.open,
-        &config,
-        &mut kinematics,
-    );
+    let (closing, mut kinematics) = close_onto(hand, &mesh);
     for finger in &hand.fingers {
         let links: Vec<usize> = finger.joints.iter().map(|&j| hand.model.joints[j].child).collect();
         let touched = closing.contacts.iter().any(|c| {

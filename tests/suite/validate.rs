@@ -131,6 +131,24 @@ fn wedge(angle: f64) -> warpgrasp::geometry::Mesh {
     raw.into_mesh().unwrap()
 }
 
+/// The gripper's pads squeezing a wedge whose side faces are `degrees` off the squeeze
+/// direction, without loads (the cone edge is the squeeze's alone; loads would add the wedge's
+/// pivoting on the pads' edges): whether it holds under `config`'s squeeze.
+fn wedge_holds(hand: &Hand, shapes: &HandShapes, degrees: f64, config: &ValidateConfig) -> bool {
+    let angle = degrees.to_radians();
+    let mesh = wedge(angle);
+    let collider = ObjectCollider::new(&mesh).unwrap();
+    let object = SimObject::new(&mesh, config).unwrap();
+    // Each pad's inner face (at 0.06 - q) touches the wedge where it is widest under the pad,
+    // at y = -1 cm.
+    let q = 0.06 - (0.02 + 0.01 * angle.tan()) + 1e-4;
+    let config = ValidateConfig { load_factor: 0.0, ..*config };
+    let v =
+        validate_grasp(hand, shapes, &object, &collider, &Isometry3::identity(), &[q, q], &config);
+    eprintln!("wedge at {degrees} degrees: {v:?}");
+    v.pass
+}
+
 /// The friction cone's edge, atan(0.5) = 26.6 degrees at mu 0.5: a wedge whose faces are 20
 /// degrees off the squeeze direction is held, one at 35 degrees is squeezed out.
 #[test]
@@ -139,28 +157,8 @@ fn a_wedge_inside_the_friction_cone_holds_and_one_outside_is_squeezed_out() {
     let hand = gripper(dir.path());
     let shapes = HandShapes::new(&hand).unwrap();
     let config = ValidateConfig::default();
-    for (degrees, holds) in [(20.0f64, true), (35.0, false)] {
-        let angle = degrees.to_radians();
-        let mesh = wedge(angle);
-        let collider = ObjectCollider::new(&mesh).unwrap();
-        let object = SimObject::new(&mesh, &config).unwrap();
-        // Each pad's inner face (at 0.06 - q) touches the wedge where it is widest under the
-        // pad, at y = -1 cm.
-        let q = 0.06 - (0.02 + 0.01 * angle.tan()) + 1e-4;
-        // The cone edge is the squeeze's alone: without loads, which would add the wedge's
-        // pivoting on the pads' edges.
-        let config = ValidateConfig { load_factor: 0.0, ..config };
-        let v = validate_grasp(
-            &hand,
-            &shapes,
-            &object,
-            &collider,
-            &Isometry3::identity(),
-            &[q, q],
-            &config,
-        );
-        assert_eq!(v.pass, holds, "{degrees} degrees: {v:?}");
-    }
+    assert!(wedge_holds(&hand, &shapes, 20.0, &config));
+    assert!(!wedge_holds(&hand, &shapes, 35.0, &config));
 }
 
 /// What must not hold: one pad pushing alone (the object has nothing on its other side), and
@@ -250,24 +248,8 @@ fn the_balanced_squeeze_keeps_the_calibration_verdicts() {
     assert!(held.pass && held.squeeze_displacement < 1e-3, "{held:?}");
     let one_sided = pinch(&[0.04, 0.0]);
     assert!(!one_sided.pass, "{one_sided:?}");
-    for (degrees, holds) in [(20.0f64, true), (35.0, false)] {
-        let angle = degrees.to_radians();
-        let mesh = wedge(angle);
-        let collider = ObjectCollider::new(&mesh).unwrap();
-        let object = SimObject::new(&mesh, &config).unwrap();
-        let q = 0.06 - (0.02 + 0.01 * angle.tan()) + 1e-4;
-        let config = ValidateConfig { load_factor: 0.0, ..config };
-        let v = validate_grasp(
-            &gripper,
-            &gripper_shapes,
-            &object,
-            &collider,
-            &identity,
-            &[q, q],
-            &config,
-        );
-        assert_eq!(v.pass, holds, "{degrees} degrees: {v:?}");
-    }
+    assert!(wedge_holds(&gripper, &gripper_shapes, 20.0, &config));
+    assert!(!wedge_holds(&gripper, &gripper_shapes, 35.0, &config));
     let (dlr, dlr_shapes, bottle, bottle_collider, pose, q) = bottle_wrap();
     let object = SimObject::new(&bottle, &config).unwrap();
     let wrap = validate_grasp(&dlr, &dlr_shapes, &object, &bottle_collider, &pose, &q, &config);
