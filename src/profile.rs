@@ -53,6 +53,9 @@ pub enum Operation {
     ObjectPenetrations,
     /// The hand's self-penetrations (one configuration).
     SelfPenetrations,
+    /// Whether the hand collides with the object or itself (one configuration, stopping at
+    /// the first penetration).
+    Collides,
     /// A nearest-point query against the object's triangles (parry's BVH).
     PointProjection,
     /// A nearest-point query proved empty by the exact grid (no BVH walk).
@@ -67,7 +70,7 @@ pub enum Operation {
 
 impl Operation {
     /// Every operation, in report order.
-    pub const ALL: [Self; 17] = [
+    pub const ALL: [Self; 18] = [
         Self::Alignment,
         Self::Warp,
         Self::Reach,
@@ -80,6 +83,7 @@ impl Operation {
         Self::Epsilon,
         Self::ObjectPenetrations,
         Self::SelfPenetrations,
+        Self::Collides,
         Self::PointProjection,
         Self::PointProjectionSkipped,
         Self::ContactQuery,
@@ -102,6 +106,7 @@ impl Operation {
             Self::Epsilon => "epsilon",
             Self::ObjectPenetrations => "object_penetrations",
             Self::SelfPenetrations => "self_penetrations",
+            Self::Collides => "collides",
             Self::PointProjection => "point_projection",
             Self::PointProjectionSkipped => "point_projection_skipped",
             Self::ContactQuery => "contact_query",

@@ -42,8 +42,8 @@ mod removal;
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
     Exactness, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration, Probe,
-    SurfaceContact, SurfacePoint, link_clearance, link_distance, link_meshes, object_penetrations,
-    self_penetrations, surface_contact,
+    SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
+    object_penetrations, self_penetrations, surface_contact,
 };
 pub use description::{Finger, Hand, ReferencePoint, load_hand_description};
 pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};

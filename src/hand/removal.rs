@@ -7,7 +7,8 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::collision::{
-    Exactness, HandShapes, ObjectCollider, Penetration, object_penetrations, self_penetrations,
+    Exactness, HandShapes, ObjectCollider, Penetration, collides, object_penetrations,
+    self_penetrations,
 };
 use super::{Hand, Kinematics, point_jacobian};
 
@@ -174,11 +175,15 @@ pub fn remove_collisions(
             config.max_travel
         };
         let norm = weighted_norm(hand, direction, config);
-        let mut collides = |s: f64, k: &mut Kinematics, exactness: Exactness| {
+        let trial = |s: f64| apply(hand, &palm, &from, &scaled(direction, s));
+        // Only whether a trial collides matters until the last: stop at its first penetration.
+        let mut hint = 0;
+        let mut collides_at = |s: f64, k: &mut Kinematics, exactness: Exactness| {
             iterations += 1;
-            let trial = apply(hand, &palm, &from, &scaled(direction, s));
-            let d = depth_of(&trial, k, &mut penetrations, exactness);
-            (d > config.tolerance, trial, d)
+            let trial = trial(s);
+            k.update(&hand.model, &trial.0, &trial.1);
+            let tolerance = config.tolerance;
+            collides(shapes, k, object, tolerance, exactness, config.self_collision, &mut hint)
         };
         // March out in 2 mm steps and bisect back to the first free configuration by the fast
         // measure; confirm with the exact one, marching on with it where the fast one was wrong.
@@ -188,20 +193,20 @@ pub fn remove_collisions(
         let mut exactness = Exactness::Sampled;
         while unit > 0.0 && s * norm < travel {
             s += unit;
-            if collides(s, kinematics, exactness).0 {
+            if collides_at(s, kinematics, exactness) {
                 inside = s;
                 continue;
             }
             if exactness == Exactness::Sampled {
                 for _ in 0..8 {
                     let mid = 0.5 * (inside + s);
-                    if collides(mid, kinematics, exactness).0 {
+                    if collides_at(mid, kinematics, exactness) {
                         inside = mid;
                     } else {
                         s = mid;
                     }
                 }
-                if !collides(s, kinematics, Exactness::Exact).0 {
+                if !collides_at(s, kinematics, Exactness::Exact) {
                     outside = Some(s);
                     break;
                 }
@@ -213,7 +218,9 @@ pub fn remove_collisions(
             break;
         }
         if let Some(out) = outside {
-            (_, state, depth) = collides(out, kinematics, Exactness::Exact);
+            iterations += 1;
+            state = trial(out);
+            depth = depth_of(&state, kinematics, &mut penetrations, Exactness::Exact);
         }
     }
     let centre = |p: &Isometry3<f64>| p * palm;

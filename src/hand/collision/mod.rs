@@ -18,7 +18,8 @@ pub use contact::{SurfaceContact, surface_contact};
 pub use meshes::link_meshes;
 pub use object::{ObjectCollider, SurfacePoint};
 pub use penetration::{
-    Exactness, Penetration, link_clearance, link_distance, object_penetrations, self_penetrations,
+    Exactness, Penetration, collides, link_clearance, link_distance, object_penetrations,
+    self_penetrations,
 };
 pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};
 

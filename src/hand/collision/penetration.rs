@@ -59,7 +59,7 @@ pub fn object_penetrations(
 ) {
     measure(Operation::ObjectPenetrations, || {
         for shape in &shapes.shapes {
-            if let Some(p) = shape_penetration(shape, kinematics, object, exactness)
+            if let Some(p) = shape_penetration(shape, kinematics, object, exactness, f64::INFINITY)
                 && p.depth > tolerance
             {
                 out.push(p);
@@ -68,12 +68,46 @@ pub fn object_penetrations(
     })
 }
 
-/// The penetration of one shape into the object, if any (see [`object_penetrations`]).
+/// Whether the hand penetrates the object deeper than `tolerance` (m), or, with
+/// `self_collision`, itself, as of the last `kinematics.update`: whether
+/// [`object_penetrations`] or [`self_penetrations`] would find anything, found by stopping at
+/// the first penetration. The object's shapes are tried from `*hint` on (cyclically), and
+/// `*hint` is left at the one that collided: a sequence of nearby configurations, as collision
+/// removal marches through, usually collides where the last one did.
+pub fn collides(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    tolerance: f64,
+    exactness: Exactness,
+    self_collision: bool,
+    hint: &mut usize,
+) -> bool {
+    measure(Operation::Collides, || {
+        let n = shapes.shapes.len();
+        let found = (0..n).map(|i| (*hint + i) % n).find(|&i| {
+            shape_penetration(&shapes.shapes[i], kinematics, object, exactness, tolerance)
+                .is_some_and(|p| p.depth > tolerance)
+        });
+        if let Some(i) = found {
+            *hint = i;
+            return true;
+        }
+        self_collision
+            && shapes.self_pairs.iter().any(|&(a, b)| {
+                !pair_penetrations(shapes, kinematics, a, b, |p| p.depth <= tolerance)
+            })
+    })
+}
+
+/// The penetration of one shape into the object, if any (see [`object_penetrations`]); a
+/// capsule's or sphere's is its deepest probe's, or the first probe's deeper than `enough` (m).
 pub(crate) fn shape_penetration(
     shape: &LinkShape,
     kinematics: &Kinematics,
     object: &ObjectCollider,
     exactness: Exactness,
+    enough: f64,
 ) -> Option<Penetration> {
     let (frame, centre) = placed(kinematics, shape);
     if object.box_distance(&centre) > shape.radius {
@@ -85,7 +119,7 @@ pub(crate) fn shape_penetration(
         return None;
     }
     if shape.probes_exact
-        && let Some(p) = probe_penetration(shape, kinematics, object)
+        && let Some(p) = probe_penetration(shape, kinematics, object, enough)
     {
         return Some(p);
     }
@@ -160,11 +194,13 @@ fn box_penetration(
 /// The deepest penetration of a capsule or sphere by its probes: a probe ball of radius r whose
 /// centre lies at distance d outside the surface penetrates by r - d, one inside by r + d; the
 /// way out is along the line to the nearest surface point. `None` when no probe is within its
-/// radius of the surface (the shape is clear of it, or its axis is wholly inside).
+/// radius of the surface (the shape is clear of it, or its axis is wholly inside). It stops at
+/// the first probe deeper than `enough` (m).
 fn probe_penetration(
     shape: &LinkShape,
     kinematics: &Kinematics,
     object: &ObjectCollider,
+    enough: f64,
 ) -> Option<Penetration> {
     let link_pose = kinematics.link_pose(shape.link);
     let mut deepest: Option<Penetration> = None;
@@ -181,6 +217,9 @@ fn probe_penetration(
         if deepest.is_none_or(|p| depth > p.depth) {
             let point = c - direction.into_inner() * probe.inner;
             deepest = Some(Penetration { link: shape.link, point, other: None, direction, depth });
+            if depth > enough {
+                break;
+            }
         }
     }
     deepest
@@ -196,38 +235,56 @@ pub fn self_penetrations(
 ) {
     measure(Operation::SelfPenetrations, || {
         for &(a, b) in &shapes.self_pairs {
-            for sa in shapes.of_link(a) {
-                let (frame_a, centre_a) = placed(kinematics, sa);
-                for sb in shapes.of_link(b) {
-                    let (frame_b, centre_b) = placed(kinematics, sb);
-                    if (centre_a - centre_b).norm() > sa.radius + sb.radius
-                        || capsules_apart(sa, &frame_a, sb, &frame_b)
-                    {
-                        continue;
-                    }
-                    let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
-                    let Ok(Some(found)) =
-                        contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
-                    else {
-                        continue;
-                    };
-                    let Some(direction) = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)
-                    else {
-                        continue;
-                    };
-                    if -found.dist > tolerance {
-                        out.push(Penetration {
-                            link: a,
-                            point: to_point(found.point1),
-                            other: Some((b, to_point(found.point2))),
-                            direction,
-                            depth: -found.dist,
-                        });
-                    }
+            pair_penetrations(shapes, kinematics, a, b, |p| {
+                if p.depth > tolerance {
+                    out.push(p);
                 }
-            }
+                true
+            });
         }
     })
+}
+
+/// Calls `visit` with the penetration of each pair of shapes of links `a` and `b` that touch
+/// or overlap, until it returns false; whether it never did.
+fn pair_penetrations(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+    a: usize,
+    b: usize,
+    mut visit: impl FnMut(Penetration) -> bool,
+) -> bool {
+    for sa in shapes.of_link(a) {
+        let (frame_a, centre_a) = placed(kinematics, sa);
+        for sb in shapes.of_link(b) {
+            let (frame_b, centre_b) = placed(kinematics, sb);
+            if (centre_a - centre_b).norm() > sa.radius + sb.radius
+                || capsules_apart(sa, &frame_a, sb, &frame_b)
+            {
+                continue;
+            }
+            let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
+            let Ok(Some(found)) =
+                contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
+            else {
+                continue;
+            };
+            let Some(direction) = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12) else {
+                continue;
+            };
+            let penetration = Penetration {
+                link: a,
+                point: to_point(found.point1),
+                other: Some((b, to_point(found.point2))),
+                direction,
+                depth: -found.dist,
+            };
+            if !visit(penetration) {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// The smallest distance (m) between link `link`'s shapes and the object, as of the last
