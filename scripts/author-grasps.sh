@@ -5,19 +5,38 @@
 # the hand or the replanner; tests/suite/source_grasps.rs checks the committed files still hold.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Usage: bash scripts/author-grasps.sh [HAND]: HAND is dlr_hit2 (the default: the recipes' own
+# hand, grasps in datasets/grasps/), allegro or leap (grasps in datasets/grasps/HAND/; the
+# recipes name roles, which each hand description maps to its links).
+hand=${1:-dlr_hit2}
+case $hand in
+    dlr_hit2) hand_option=(); out=datasets/grasps ;;
+    allegro) hand_option=(--hand datasets/hands/allegro/allegro_hand_right.toml) ;;
+    leap) hand_option=(--hand datasets/hands/leap/leap_hand_right.toml) ;;
+    *) echo "unknown hand $hand: give dlr_hit2, allegro or leap" >&2; exit 2 ;;
+esac
+out=${out:-datasets/grasps/$hand}
+mkdir -p "$out"
 cargo build --release --locked --quiet
 # author RECIPE OBJECT[:SEED]...: the recipe on each object, with the replanner's seed (default
-# 0; a few objects need another start to find a grasp the judge accepts).
+# 0; a few objects need another start to find a grasp the judge accepts); where none is found,
+# the next two seeds are tried.
 author() {
     local recipe=$1
     shift
     for spec in "$@"; do
         local object=${spec%%:*} seed=0
         [[ $spec == *:* ]] && seed=${spec##*:}
-        ./target/release/warpgrasp author "datasets/recipes/$recipe.toml" \
-            --object "datasets/default/$object.ply" --seed "$seed" \
-            --out "datasets/grasps/${object}_${recipe##*_}.toml" \
-            || echo "FAILED: $recipe on $object" >&2
+        local try done=false
+        for try in "$seed" $((seed + 1)) $((seed + 2)); do
+            if ./target/release/warpgrasp author "datasets/recipes/$recipe.toml" "${hand_option[@]}" \
+                --object "datasets/default/$object.ply" --seed "$try" \
+                --out "$out/${object}_${recipe##*_}.toml"; then
+                done=true
+                break
+            fi
+        done
+        $done || echo "FAILED: $recipe on $object" >&2
     done
 }
 author spray_bottle_trigger spray_bottle_00
@@ -33,5 +52,7 @@ author mug_handle mug_00
 author mug_body mug_00
 author bottle_body bottle_00
 author bottle_neck bottle_00
-author hammer_handle hammer_00
+# With the Allegro hand, seed 0 finds a grasp with epsilon 0.0001 that closing from its file does
+# not reproduce as force closure; seed 1 gives epsilon 0.0022.
+if [[ $hand == allegro ]]; then author hammer_handle hammer_00:1; else author hammer_handle hammer_00; fi
 author hammer_choked hammer_00

@@ -18,11 +18,16 @@ use super::Output;
 /// Arguments of `warpgrasp author`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The recipe (RECIPE.toml: hand, object, contacts by link, part and canonical point).
+    /// The recipe (RECIPE.toml: hand, object, contacts by role or link, part and canonical
+    /// point).
     recipe: PathBuf,
     /// The source object (a dataset instance's PLY); overrides the recipe's `object`.
     #[arg(long)]
     object: Option<PathBuf>,
+    /// The hand description (HAND.toml); overrides the recipe's `hand`. A recipe whose
+    /// contacts name roles (finger and segment) authors a grasp for any hand.
+    #[arg(long)]
+    hand: Option<PathBuf>,
     /// Where to write the grasp (GRASP.toml).
     #[arg(long)]
     out: PathBuf,
@@ -46,6 +51,7 @@ struct Report {
     valid: usize,
     functional: usize,
     contacts: Vec<String>,
+    dropped: Vec<String>,
     seconds: f64,
 }
 
@@ -53,7 +59,10 @@ struct Report {
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let clock = Instant::now();
     let recipe = load_recipe(&args.recipe)?;
-    let hand = load_hand_description(&recipe.hand)?;
+    let hand_path = args.hand.clone().or_else(|| recipe.hand.clone()).with_context(|| {
+        format!("{} names no hand; give one with --hand", args.recipe.display())
+    })?;
+    let hand = load_hand_description(&hand_path)?;
     let shapes = HandShapes::new(&hand)?;
     let object = args.object.clone().or_else(|| recipe.object.clone()).with_context(|| {
         format!("{} names no object; give one with --object", args.recipe.display())
@@ -69,23 +78,27 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     };
     let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config)?;
     let folder = args.out.parent().unwrap_or(Path::new("."));
-    let hand_path = relative_path(&recipe.hand, folder)?;
-    let comment = format!(
-        "Authored by `warpgrasp author {}` (warpgrasp {}, seed {}) on {}.\n\
+    let relative_hand = relative_path(&hand_path, folder)?;
+    let option = |name: &str, value: &Option<PathBuf>| {
+        value.as_ref().map(|v| format!(" --{name} {}", v.display())).unwrap_or_default()
+    };
+    let mut comment = format!(
+        "Authored by `warpgrasp author {}{}{}` (warpgrasp {}, seed {}) on {}.\n\
          Force closure with epsilon {:.4}; the judge matches {:.0} % of the recipe's weight.",
-        args.recipe.display().to_string()
-            + &args
-                .object
-                .as_ref()
-                .map(|o| format!(" --object {}", o.display()))
-                .unwrap_or_default(),
+        args.recipe.display(),
+        option("hand", &args.hand),
+        option("object", &args.object),
         env!("CARGO_PKG_VERSION"),
         args.seed,
         object.file_name().unwrap_or_default().to_string_lossy(),
         authored.candidate.epsilon.unwrap_or(f64::NAN),
         100.0 * authored.judgement.share,
     );
-    let text = authored.grasp.to_toml(Some(&hand_path), &comment);
+    if !authored.dropped.is_empty() {
+        comment +=
+            &format!("\nLeft out (the hand has no such finger): {}.", authored.dropped.join(", "));
+    }
+    let text = authored.grasp.to_toml(Some(&relative_hand), &comment);
     std::fs::write(&args.out, text)
         .with_context(|| format!("cannot write {}", args.out.display()))?;
     let report = Report {
@@ -101,6 +114,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             .iter()
             .map(|c| hand.model.links[c.link].clone())
             .collect(),
+        dropped: authored.dropped.clone(),
         seconds: clock.elapsed().as_secs_f64(),
     };
     if output.json {
@@ -117,6 +131,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             report.seconds
         );
         outln!("contacts: {}", report.contacts.join(", "));
+        if !report.dropped.is_empty() {
+            outln!("left out (the hand has no such finger): {}", report.dropped.join(", "));
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

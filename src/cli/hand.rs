@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use nalgebra::Isometry3;
 use warpgrasp::hand::{
-    Hand, HandShapes, Kinematics, load_hand, load_hand_description, self_penetrations,
+    Hand, HandShapes, Kinematics, Segment, load_hand, load_hand_description, self_penetrations,
 };
 
 use super::Output;
@@ -95,6 +95,11 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
                 let joints: Vec<&str> =
                     f.joints.iter().map(|&j| model.joints[j].name.as_str()).collect();
                 outln!("  finger {}: {} (closing {:?})", f.name, joints.join(", "), f.closing);
+                let segments: Vec<String> = Segment::ALL
+                    .iter()
+                    .filter_map(|&s| f.segment_link(s).map(|l| format!("{s} {}", model.links[l])))
+                    .collect();
+                outln!("    segments: {}", segments.join(", "));
             }
             outln!("  reference points: {}", hand.reference_points.len());
             for r in &hand.reference_points {

@@ -15,11 +15,11 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::recipe::Recipe;
+use super::recipe::{ContactLink, Recipe};
 use crate::datasets::{GroundTruth, InstanceInfo};
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
-use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider};
+use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider, RoleLink};
 use crate::judge::{
     CanonicalContact, JudgeConfig, Judgement, KeyContact, canonical_contacts, judge,
 };
@@ -75,13 +75,19 @@ pub struct Authored {
     pub valid: usize,
     /// Of them, accepted by the judge.
     pub functional: usize,
+    /// The recipe's contacts the hand has no finger for, left out.
+    pub dropped: Vec<String>,
 }
 
 /// The recipe's contacts on the source instance: reach targets for the replanner, and the
 /// canonical reference contacts and keys for the judge.
 pub struct RecipeTargets {
-    /// One per recipe contact, in order.
+    /// One per recipe contact the hand has, in order.
     pub targets: Vec<ReachTarget>,
+    /// The hand link of each target (URDF name).
+    pub links: Vec<String>,
+    /// The recipe's contacts the hand has no finger for, left out (see the recipe module).
+    pub dropped: Vec<String>,
     /// The recipe's contacts in the canonical frame, at their located surface points.
     pub reference: Vec<CanonicalContact>,
     /// The key contacts.
@@ -89,8 +95,9 @@ pub struct RecipeTargets {
 }
 
 /// Maps `recipe`'s contacts onto `mesh` (the recipe's object, with ground truth `truth` and
-/// sidecar `info`). Errors name the recipe and the contact: an unknown link or part, a link
-/// without a reference point.
+/// sidecar `info`), each on the link of `hand` that its role or name gives; a role whose finger
+/// the hand lacks is left out. Errors name the recipe and the contact: an unknown link, segment
+/// or part, a link without a reference point, a key contact the hand has no finger for.
 pub fn recipe_targets(
     hand: &Hand,
     mesh: &Mesh,
@@ -100,15 +107,54 @@ pub fn recipe_targets(
 ) -> Result<RecipeTargets> {
     let bad =
         |detail: String| Error::InvalidFile { path: recipe.path.clone(), kind: "recipe", detail };
-    let mut out = RecipeTargets { targets: Vec::new(), reference: Vec::new(), keys: Vec::new() };
+    let mut out = RecipeTargets {
+        targets: Vec::new(),
+        links: Vec::new(),
+        dropped: Vec::new(),
+        reference: Vec::new(),
+        keys: Vec::new(),
+    };
+    let hand_name = &hand.model.name;
     for (i, c) in recipe.contacts.iter().enumerate() {
-        let link = hand.model.link(&c.link).ok_or_else(|| {
-            bad(format!("contact {} names link {:?}, which the hand does not have", i + 1, c.link))
-        })?;
+        let link = match &c.link {
+            ContactLink::Link(name) => hand.model.link(name).ok_or_else(|| {
+                bad(format!(
+                    "contact {} names link {name:?}, which hand {hand_name} does not have",
+                    i + 1
+                ))
+            })?,
+            ContactLink::Role(role) => match hand.role_link(role) {
+                RoleLink::Link(link) => link,
+                RoleLink::NoFinger if !c.key => {
+                    out.dropped.push(role.to_string());
+                    continue;
+                }
+                RoleLink::NoFinger => {
+                    return Err(bad(format!(
+                        "contact {} ({role}) is a key contact, but hand {hand_name} has no \
+                         finger {:?}; its fingers are {:?}",
+                        i + 1,
+                        role.finger,
+                        hand.fingers.iter().map(|f| f.name.as_str()).collect::<Vec<_>>()
+                    )));
+                }
+                RoleLink::NoSegment => {
+                    return Err(bad(format!(
+                        "contact {} ({role}): finger {:?} of hand {hand_name} has no {} \
+                         segment; name its link in the hand description's `segments`",
+                        i + 1,
+                        role.finger,
+                        role.segment
+                    )));
+                }
+            },
+        };
+        let link_name = hand.model.links[link].clone();
         let reference_point =
             hand.reference_points.iter().position(|r| r.link == link).ok_or_else(|| {
                 bad(format!(
-                    "contact {}: link {:?} has no reference point, so nothing can reach for it",
+                    "contact {} ({}): link {link_name:?} has no reference point, so nothing \
+                     can reach for it",
                     i + 1,
                     c.link
                 ))
@@ -135,14 +181,18 @@ pub fn recipe_targets(
             weight: c.weight,
         });
         out.reference.push(CanonicalContact {
-            link: c.link.clone(),
+            link: link_name.clone(),
             canonical,
             part,
             weight: c.weight,
         });
         if c.key {
-            out.keys.push(KeyContact { link: c.link.clone(), part });
+            out.keys.push(KeyContact { link: link_name.clone(), part });
         }
+        out.links.push(link_name);
+    }
+    if out.targets.is_empty() {
+        return Err(bad(format!("hand {hand_name} has none of the recipe's contacts")));
     }
     Ok(out)
 }
@@ -218,15 +268,12 @@ pub fn author_grasp(
         .zip(&candidate.q)
         .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
         .collect();
-    let weights = recipe.contacts.iter().map(|c| (c.link.clone(), c.weight)).collect();
-    let key: BTreeMap<String, String> = recipe
-        .contacts
-        .iter()
-        .filter(|c| c.key)
-        .map(|c| (c.link.clone(), c.part.clone()))
-        .collect();
+    let weights =
+        mapped.links.iter().zip(&mapped.targets).map(|(l, t)| (l.clone(), t.weight)).collect();
+    let key: BTreeMap<String, String> =
+        mapped.keys.iter().map(|k| (k.link.clone(), info.parts[k.part].clone())).collect();
     let grasp = SourceGrasp { hand: None, pose: candidate.pose, joints, weights, key };
-    Ok(Authored { grasp, candidate, judgement, valid, functional })
+    Ok(Authored { grasp, candidate, judgement, valid, functional, dropped: mapped.dropped })
 }
 
 /// Reach-optimised starting poses, lowest f_c first: one per sampled orientation, each placed

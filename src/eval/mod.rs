@@ -13,7 +13,7 @@ mod tables;
 mod write;
 
 pub use author::{AuthorConfig, Authored, RecipeTargets, author_grasp, recipe_targets};
-pub use recipe::{Recipe, RecipeContact, load_recipe};
+pub use recipe::{ContactLink, Recipe, RecipeContact, load_recipe};
 pub use report::{Candidates, Evaluation, Outcome, Transfer, evaluate};
 pub use sheet::{grasp_sheet, load_object, write_sheets};
 pub use tables::{

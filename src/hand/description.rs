@@ -9,8 +9,10 @@ use nalgebra::{Isometry3, Point3, UnitVector3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::kinematics::{Kinematics, point_jacobian};
-use super::model::{CollisionGeometry, HandModel, load_hand};
+use super::model::{CollisionGeometry, HandModel, JointKind, load_hand};
+use super::roles::{Segment, derived_segments};
 use crate::error::{Error, Result};
+use crate::io::{LoadOptions, load_mesh};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -32,6 +34,9 @@ struct FingerFile {
     name: String,
     joints: Vec<String>,
     closing: Vec<f64>,
+    /// Segment name to link name, overriding the derived segment links.
+    #[serde(default)]
+    segments: BTreeMap<String, String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -57,6 +62,9 @@ pub struct Finger {
     pub joints: Vec<usize>,
     /// For each joint, +1 or -1 if increasing it closes the finger, 0 if it does not take part.
     pub closing: Vec<f64>,
+    /// The link of each segment ([`Segment::ALL`] order: proximal, medial, distal), if the
+    /// finger has it (see [`Hand::role_link`]).
+    pub segments: [Option<usize>; 3],
 }
 
 /// A point on a link's palmar surface with its inward (towards the grasped object) normal and
@@ -129,7 +137,16 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
             )));
         }
         let joints = f.joints.iter().map(|j| joint(j, &key)).collect::<Result<Vec<_>>>()?;
-        fingers.push(Finger { name: f.name.clone(), joints, closing: f.closing.clone() });
+        let mut segments = derived_segments(&model, &joints, &f.closing);
+        for (segment, name) in &f.segments {
+            let segment: Segment =
+                segment.parse().map_err(|e: String| bad(format!("{key}: segments: {e}")))?;
+            segments[segment as usize] = Some(link(name, &format!("{key}: segments"))?);
+        }
+        if fingers.iter().any(|g: &Finger| g.name == f.name) {
+            return Err(bad(format!("{key}: a second finger named {:?}; name each once", f.name)));
+        }
+        fingers.push(Finger { name: f.name.clone(), joints, closing: f.closing.clone(), segments });
     }
     let mut open = vec![0.0; model.dof()];
     for (name, &value) in &file.open {
@@ -170,10 +187,12 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
 }
 
 /// Reference points from the collision geometry, for a description that lists none: for every
-/// finger link with a box, capsule, cylinder or sphere, the point of the primitive's surface
+/// finger link (moved by a finger joint, or fixed to such a link, as the Allegro hand's
+/// fingertips are) with a box, capsule, cylinder or sphere, the point of the primitive's surface
 /// that faces the direction its centre moves in when the finger closes (from the open
 /// configuration), with that face's normal. For a box that is the centre of the face most
-/// aligned with the motion; for a capsule or cylinder the mid-axis point on its radius.
+/// aligned with the motion; for a capsule or cylinder the mid-axis point on its radius; for a
+/// mesh its vertex farthest along the motion.
 fn generated_reference_points(
     model: &HandModel,
     fingers: &[Finger],
@@ -191,8 +210,24 @@ fn generated_reference_points(
             .zip(&finger.closing)
             .filter_map(|(&j, &c)| model.joints[j].dof.filter(|_| c != 0.0).map(|dof| (dof, c)))
             .collect();
+        // The finger joints' links, each followed by the links fixed to it.
+        let mut links = Vec::new();
         for &j in &finger.joints {
-            let link = model.joints[j].child;
+            links.push(model.joints[j].child);
+            let mut k = links.len() - 1;
+            while k < links.len() {
+                let parent = links[k];
+                links.extend(
+                    model
+                        .joints
+                        .iter()
+                        .filter(|f| f.parent == parent && f.kind == JointKind::Fixed)
+                        .map(|f| f.child),
+                );
+                k += 1;
+            }
+        }
+        for link in links {
             let link_pose = *kinematics.link_pose(link);
             for shape in &model.collisions[link] {
                 let centre = shape.origin * Point3::origin();
@@ -232,6 +267,17 @@ fn support(
             Some((Point3::from(radial * *radius), radial))
         }
         CollisionGeometry::Sphere { radius } => Some((Point3::from(d * *radius), d)),
-        CollisionGeometry::Mesh { .. } => None,
+        // The hull's vertex farthest along the motion, with the motion as its normal (what a
+        // rounded fingertip's is); a mesh that does not load has none (loading the hand's
+        // shapes reports it).
+        CollisionGeometry::Mesh { path, scale, .. } => {
+            let mesh = load_mesh(path, &LoadOptions::default()).ok()?;
+            let vertex = mesh
+                .vertices()
+                .iter()
+                .map(|v| Point3::from(v.coords.component_mul(scale)))
+                .max_by(|a, b| a.coords.dot(&d).total_cmp(&b.coords.dot(&d)))?;
+            Some((vertex, d))
+        }
     }
 }

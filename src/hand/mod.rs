@@ -38,6 +38,7 @@ mod kinematics;
 mod model;
 mod preshape;
 mod removal;
+mod roles;
 
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
@@ -50,3 +51,4 @@ pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};
 pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKind, load_hand};
 pub use preshape::preshape_fingers;
 pub use removal::{Push, Removal, RemovalConfig, remove_collisions};
+pub use roles::{Role, RoleLink, Segment};

@@ -24,6 +24,7 @@ mod quality;
 mod quality_scipy;
 mod reliability;
 mod replan;
+mod roles;
 mod sampling;
 mod show;
 mod slurm;

@@ -1,12 +1,16 @@
-//! The committed source grasps (datasets/grasps/, authored by scripts/author-grasps.sh): each
-//! must, re-evaluated from its file alone, close to a force-closure grasp on its source object
-//! and pass the functional judge against the recipe it was authored from.
+//! The committed source grasps (datasets/grasps/ for the DLR/HIT hand II, datasets/grasps/allegro/
+//! for the Allegro hand, authored by scripts/author-grasps.sh from the same recipes): each must,
+//! re-evaluated from its file alone, close to a force-closure grasp on its source object and
+//! pass the functional judge against the recipe it was authored from, with the recipe's roles
+//! resolved on its own hand.
 
 use std::path::PathBuf;
 
 use warpgrasp::datasets::{GroundTruth, InstanceInfo};
-use warpgrasp::eval::{load_recipe, recipe_targets};
-use warpgrasp::hand::{ClosingConfig, HandShapes, ObjectCollider, load_hand_description};
+use warpgrasp::eval::{ContactLink, load_recipe, recipe_targets};
+use warpgrasp::hand::{
+    ClosingConfig, Hand, HandShapes, ObjectCollider, RoleLink, load_hand_description,
+};
 use warpgrasp::io::load_mesh;
 use warpgrasp::judge::{JudgeConfig, canonical_contacts, judge};
 use warpgrasp::quality::{Contact, QualityConfig, QualityEvaluator, WrenchFrame};
@@ -16,16 +20,45 @@ use crate::common::repo;
 
 #[test]
 fn every_committed_source_grasp_is_fc_and_functional_against_its_recipe() {
-    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    // The paper's 14 source grasps plus 6 of mugs, bottles and hammers.
+    check_source_grasps("datasets/hands/dlr_hit2/dlr_hit2.toml", "datasets/grasps", 20);
+}
+
+#[test]
+fn every_committed_allegro_source_grasp_is_fc_and_functional_against_its_recipe() {
+    check_source_grasps(
+        "datasets/hands/allegro/allegro_hand_right.toml",
+        "datasets/grasps/allegro",
+        ALLEGRO_GRASPS,
+    );
+}
+
+/// The Allegro grasps the recipes gave (see the README's Results for those that failed).
+const ALLEGRO_GRASPS: usize = 20;
+
+/// The link a recipe contact resolves to on `hand`, if the hand has it.
+fn contact_link(hand: &Hand, link: &ContactLink) -> Option<String> {
+    match link {
+        ContactLink::Link(name) => Some(name.clone()),
+        ContactLink::Role(role) => match hand.role_link(role) {
+            RoleLink::Link(l) => Some(hand.model.links[l].clone()),
+            _ => None,
+        },
+    }
+}
+
+fn check_source_grasps(hand: &str, folder: &str, count: usize) {
+    let hand = load_hand_description(repo(hand)).unwrap();
     let shapes = HandShapes::new(&hand).unwrap();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(repo("datasets/grasps"))
+    let mut files: Vec<PathBuf> = std::fs::read_dir(repo(folder))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
-    // The paper's 14 source grasps plus 6 of mugs, bottles and hammers.
-    assert_eq!(files.len(), 20, "{files:?}");
+    assert_eq!(files.len(), count, "{files:?}");
+    // Every grasp is checked and every failure reported, not only the first.
+    let mut failures = Vec::new();
     for file in &files {
         let stem = file.file_stem().unwrap().to_string_lossy().to_string();
         // `drill_00_trigger`: object `drill_00`, recipe `drill_trigger`.
@@ -49,7 +82,10 @@ fn every_committed_source_grasp_is_fc_and_functional_against_its_recipe() {
             QualityConfig::default(),
         )
         .evaluate(&points);
-        assert!(quality.fc, "{stem}: not force closure");
+        if !quality.fc {
+            failures.push(format!("{stem}: not force closure"));
+            continue;
+        }
 
         let mapped = recipe_targets(&hand, &mesh, &truth, &info, &recipe).unwrap();
         let as_candidate: Vec<CandidateContact> = contacts
@@ -62,7 +98,9 @@ fn every_committed_source_grasp_is_fc_and_functional_against_its_recipe() {
             .collect();
         let judged = canonical_contacts(&hand, &truth, &as_candidate);
         let verdict = judge(&mapped.reference, &mapped.keys, &judged, &JudgeConfig::default());
-        assert!(verdict.functional, "{stem}: not functional against its recipe: {verdict:?}");
+        if !verdict.functional {
+            failures.push(format!("{stem}: not functional against its recipe: {verdict:?}"));
+        }
         // The file records the recipe's key contacts for the judge of transfers.
         let keys: Vec<(String, String)> =
             source.key.iter().map(|(l, p)| (l.clone(), p.clone())).collect();
@@ -70,9 +108,12 @@ fn every_committed_source_grasp_is_fc_and_functional_against_its_recipe() {
             .contacts
             .iter()
             .filter(|c| c.key)
-            .map(|c| (c.link.clone(), c.part.clone()))
+            .map(|c| (contact_link(&hand, &c.link).expect("key contacts resolve"), c.part.clone()))
             .collect();
         expected.sort();
-        assert_eq!(keys, expected, "{stem}");
+        if keys != expected {
+            failures.push(format!("{stem}: keys {keys:?}, the recipe's {expected:?}"));
+        }
     }
+    assert!(failures.is_empty(), "{failures:#?}");
 }

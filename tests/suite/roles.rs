@@ -1,0 +1,197 @@
+//! Roles (finger and segment) on the three hands, against the links their URDFs and makers name
+//! for those phalanges; recipes that name roles, and what a hand without a finger does with
+//! one.
+
+use std::path::Path;
+
+use warpgrasp::Error;
+use warpgrasp::datasets::{GroundTruth, InstanceInfo};
+use warpgrasp::eval::{ContactLink, load_recipe, recipe_targets};
+use warpgrasp::hand::{Hand, Role, RoleLink, Segment, load_hand_description};
+use warpgrasp::io::load_mesh;
+
+use crate::common::repo;
+
+fn role(finger: &str, segment: Segment) -> Role {
+    Role { finger: finger.into(), segment }
+}
+
+fn link_of(hand: &Hand, finger: &str, segment: Segment) -> String {
+    match hand.role_link(&role(finger, segment)) {
+        RoleLink::Link(l) => hand.model.links[l].clone(),
+        other => panic!("{finger} {segment}: {other:?}"),
+    }
+}
+
+#[test]
+fn the_dlr_hand_s_roles_are_its_named_phalanges() {
+    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    // Our URDF names every phalanx FINGER_SEGMENT.
+    for finger in ["thumb", "index", "middle", "ring", "little"] {
+        for segment in Segment::ALL {
+            assert_eq!(link_of(&hand, finger, segment), format!("{finger}_{segment}"));
+        }
+    }
+}
+
+#[test]
+fn the_allegro_hand_s_roles_follow_its_joint_numbering_with_fingertips_distal() {
+    let hand =
+        load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap();
+    // Allegro: joint k.0 moves link_k.0; joints 0, 4, 8, 12 are the knuckles' first joints, the
+    // next three of each finger its phalanges; link_N.0_tip is the fingertip fixed to the last.
+    for (finger, first) in [("index", 0), ("middle", 4), ("ring", 8), ("thumb", 12)] {
+        assert_eq!(link_of(&hand, finger, Segment::Proximal), format!("link_{}.0", first + 1));
+        assert_eq!(link_of(&hand, finger, Segment::Medial), format!("link_{}.0", first + 2));
+        assert_eq!(link_of(&hand, finger, Segment::Distal), format!("link_{}.0_tip", first + 3));
+    }
+    assert_eq!(hand.role_link(&role("little", Segment::Distal)), RoleLink::NoFinger);
+}
+
+#[test]
+fn the_leap_hand_s_proximal_phalanx_follows_both_knuckle_joints() {
+    let path = repo("datasets/hands/leap/leap_hand_right.toml");
+    let hand = load_hand_description(path).unwrap();
+    // LEAP: flexion "1", then abduction "0" (child `pip`, the proximal phalanx), then "2"
+    // (`dip`) and "3" (`fingertip`); the other fingers' links carry suffixes _2 and _3.
+    for (finger, suffix) in [("index", ""), ("middle", "_2"), ("ring", "_3")] {
+        assert_eq!(link_of(&hand, finger, Segment::Proximal), format!("pip{suffix}"));
+        assert_eq!(link_of(&hand, finger, Segment::Medial), format!("dip{suffix}"));
+        assert_eq!(link_of(&hand, finger, Segment::Distal), format!("fingertip{suffix}"));
+    }
+    assert_eq!(link_of(&hand, "thumb", Segment::Distal), "thumb_fingertip");
+    assert_eq!(hand.role_link(&role("little", Segment::Proximal)), RoleLink::NoFinger);
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_recipe_names_roles_or_links_and_refuses_a_mixture() {
+    let dir = tempfile::tempdir().unwrap();
+    let recipe = load_recipe(write(
+        dir.path(),
+        "ok.toml",
+        r#"
+[[contact]]
+finger = "index"
+segment = "distal"
+part = "trigger"
+at = [0.0, 0.0, 0.1]
+
+[[contact]]
+link = "thumb_distal"
+part = "grip"
+at = [0.0, 0.0, 0.0]
+"#,
+    ))
+    .unwrap();
+    assert_eq!(recipe.hand, None);
+    assert_eq!(recipe.contacts[0].link, ContactLink::Role(role("index", Segment::Distal)));
+    assert_eq!(recipe.contacts[1].link, ContactLink::Link("thumb_distal".into()));
+    for (name, contact, needle) in [
+        (
+            "both.toml",
+            "link = \"a\"\nfinger = \"index\"\nsegment = \"distal\"",
+            "either `finger` and `segment`",
+        ),
+        ("neither.toml", "", "either `finger` and `segment`"),
+        ("segment.toml", "finger = \"index\"\nsegment = \"tip\"", "unknown segment \"tip\""),
+        (
+            "twice.toml",
+            "finger = \"index\"\nsegment = \"distal\"\npart = \"p\"\nat = [0.0, 0.0, 0.0]\n\
+             [[contact]]\nfinger = \"index\"\nsegment = \"distal\"",
+            "appears twice",
+        ),
+    ] {
+        let text = format!("[[contact]]\n{contact}\npart = \"p\"\nat = [0.0, 0.0, 0.0]\n");
+        let path = write(dir.path(), name, &text);
+        match load_recipe(&path) {
+            Err(Error::InvalidFile { path: p, detail, .. }) => {
+                assert_eq!(p, path);
+                assert!(detail.contains(needle), "{name}: {detail}");
+            }
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_hand_without_the_little_finger_leaves_its_contact_out_unless_it_is_a_key() {
+    // The drill handle recipe wraps all five fingers round the grip.
+    let recipe = load_recipe(repo("datasets/recipes/drill_handle.toml")).unwrap();
+    let mesh_path = repo("datasets/default/drill_00.ply");
+    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
+    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let truth = GroundTruth::new(&mesh).unwrap();
+    let dlr = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let allegro =
+        load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap();
+    let on_dlr = recipe_targets(&dlr, &mesh, &truth, &info, &recipe).unwrap();
+    let on_allegro = recipe_targets(&allegro, &mesh, &truth, &info, &recipe).unwrap();
+    assert!(on_dlr.dropped.is_empty());
+    assert_eq!(on_dlr.targets.len(), recipe.contacts.len());
+    assert!(on_dlr.links.contains(&"little_distal".to_string()));
+    assert_eq!(on_allegro.dropped, ["little distal"]);
+    assert_eq!(on_allegro.targets.len(), recipe.contacts.len() - 1);
+    assert!(
+        on_allegro.links.iter().all(|l| allegro.model.link(l).is_some()),
+        "{:?}",
+        on_allegro.links
+    );
+    // The remaining contacts keep the recipe's weights and the same surface targets.
+    for (target, link) in on_allegro.targets.iter().zip(&on_allegro.links) {
+        let finger = ["index", "middle", "ring", "thumb"]
+            .into_iter()
+            .find(|f| link_of(&allegro, f, Segment::Distal) == *link)
+            .unwrap();
+        let j = on_dlr.links.iter().position(|l| *l == format!("{finger}_distal")).unwrap();
+        assert_eq!(target.weight, on_dlr.targets[j].weight, "{finger}");
+        assert_eq!(target.point, on_dlr.targets[j].point, "{finger}");
+    }
+    // Made a key contact, the little finger cannot be left out.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(recipe.path.clone()).unwrap().replace(
+        "finger = \"little\"\nsegment = \"distal\"\n",
+        "finger = \"little\"\nsegment = \"distal\"\nkey = true\n",
+    );
+    assert!(text.contains("key = true"), "the recipe's little contact moved");
+    let keyed = write(dir.path(), "keyed.toml", &text);
+    let keyed = load_recipe(&keyed).unwrap();
+    match recipe_targets(&allegro, &mesh, &truth, &info, &keyed) {
+        Err(Error::InvalidFile { detail, .. }) => {
+            assert!(detail.contains("key contact") && detail.contains("\"little\""), "{detail}")
+        }
+        other => panic!("{:?}", other.map(|t| t.links)),
+    }
+}
+
+#[test]
+fn a_hand_description_refuses_unknown_segments_and_links() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = repo("datasets/hands/dlr_hit2/dlr_hit2.urdf");
+    let original = std::fs::read_to_string(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let original = original
+        .replace("urdf = \"dlr_hit2.urdf\"", &format!("urdf = {:?}", urdf.display().to_string()));
+    for (segments, needle) in [
+        ("segments = { tip = \"index_distal\" }", "unknown segment \"tip\""),
+        ("segments = { distal = \"index_nail\" }", "no link \"index_nail\""),
+    ] {
+        let text = original.replacen(
+            "closing = [0.0, 1.0, 1.0, 1.0]\n",
+            &format!("closing = [0.0, 1.0, 1.0, 1.0]\n{segments}\n"),
+            1,
+        );
+        let path = write(dir.path(), "hand.toml", &text);
+        match load_hand_description(&path) {
+            Err(Error::InvalidFile { path: p, detail, .. }) => {
+                assert_eq!(p, path);
+                assert!(detail.contains(needle) && detail.contains("segments"), "{detail}");
+            }
+            other => panic!("{segments}: {:?}", other.map(|h| h.fingers)),
+        }
+    }
+}
