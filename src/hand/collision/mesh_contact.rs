@@ -1,9 +1,9 @@
-//! The contact between one link shape and the object mesh: parry's query, with the triangles a
-//! box provably cannot reach skipped before their GJK.
+//! The contact between one link shape and the object mesh: parry's query, with the triangles
+//! the shape's bounding box provably cannot reach skipped before their GJK.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::bounding_volume::BoundingVolume;
-use parry3d_f64::query::{Contact, DefaultQueryDispatcher, QueryDispatcher, contact};
+use parry3d_f64::query::{Contact, DefaultQueryDispatcher, QueryDispatcher};
 
 use super::convert::{to_point, to_pose};
 use super::object::ObjectCollider;
@@ -16,11 +16,13 @@ const SKIP_MARGIN: f64 = 1e-6;
 /// The closest (or deepest) contact of `shape`, placed at `frame` (shape frame to object frame),
 /// with the object, if they are within `prediction` (m) of each other: what parry's
 /// `contact(frame, shape, identity, mesh, prediction)` returns, bit for bit. parry runs GJK on
-/// every triangle overlapping the shape's bounding box, hundreds for a palm on a dense mesh,
-/// though only a few are within `prediction` of it; for a box, triangles that a separating axis
-/// (a box face or the triangle's plane) shows farther than that are skipped, since parry would
-/// find no contact with them. The rest go through parry's own per-triangle query, in parry's
-/// order, with parry's rule for the best.
+/// every triangle overlapping the shape's bounding box in the object frame, hundreds for a palm
+/// on a dense mesh, though only a few are within `prediction` of it; triangles that a separating
+/// axis of the box the shape lies in, in its own frame (one of the box's faces, or the triangle's
+/// plane), shows farther than that are skipped, since parry would find no contact with them.
+/// For a box that box is the shape itself; for a convex mesh (the LEAP hand's links), whose
+/// every GJK step scans the hull's vertices, it is the hull's own bounding box. The rest go
+/// through parry's own per-triangle query, in parry's order, with parry's rule for the best.
 pub(crate) fn shape_mesh_contact(
     shape: &LinkShape,
     frame: &Isometry3<f64>,
@@ -39,17 +41,7 @@ fn mesh_contact(
     prediction: f64,
 ) -> Option<Contact> {
     let pose = to_pose(frame);
-    let Some(half_extents) = shape.half_extents else {
-        return contact(
-            &pose,
-            shape.shape.as_ref(),
-            &ObjectCollider::pose(),
-            &object.mesh,
-            prediction,
-        )
-        .ok()
-        .flatten();
-    };
+    let (box_centre, half_extents) = shape.bounding_box;
     // parry's path for a shape against a composite shape: the query runs in the mesh's frame
     // (pose21) over the triangles the loosened box overlaps, and the result is flipped and
     // taken back to the object frame.
@@ -62,7 +54,7 @@ fn mesh_contact(
         let triangle = object.mesh.triangle(id);
         let corners = [triangle.a, triangle.b, triangle.c]
             .map(|v| frame.inverse_transform_point(&to_point(v)));
-        if box_separated(&half_extents, &corners, reach) {
+        if box_separated(&half_extents, &corners.map(|c| c - box_centre.coords), reach) {
             continue;
         }
         if let Ok(Some(mut found)) =
@@ -106,72 +98,89 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
+    use parry3d_f64::query::contact;
+
     use super::*;
     use crate::geometry::{Mesh, primitives};
+    use crate::hand::LinkShape;
 
-    /// Against parry's own query: the DLR/HIT hand's palm box at random poses about a sphere
-    /// and (where ../shared has it) the YCB mustard bottle, half of them touching.
+    /// Against parry's own query: the DLR/HIT hand's palm box and a finger capsule, and (where
+    /// ../shared has them) a LEAP hand's convex mesh link, at random poses about a sphere and
+    /// the YCB mustard bottle, many of them touching.
     #[test]
-    fn a_box_contact_is_parrys_bit_for_bit() {
+    fn a_shape_contact_is_parrys_bit_for_bit() {
         let (hand, shapes) = crate::hand::collision::dlr_hand();
-        let palm = &shapes.of_link(hand.palm)[0];
+        let palm = shapes.of_link(hand.palm)[0].clone();
         assert!(palm.half_extents.is_some(), "the palm is a box");
+        let finger = hand.model.link("index_medial").expect("the DLR hand's index");
+        let capsule = shapes.of_link(finger)[0].clone();
+        let mut tested: Vec<(&str, LinkShape)> = vec![("palm", palm), ("capsule", capsule)];
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        if let Ok(leap) = crate::hand::load_hand_description(
+            root.join("datasets/hands/leap/leap_hand_right.toml"),
+        ) {
+            let leap_shapes = crate::hand::HandShapes::new(&leap).unwrap();
+            let tip = leap.model.link("fingertip").expect("the LEAP index fingertip");
+            tested.push(("leap fingertip", leap_shapes.of_link(tip)[0].clone()));
+        }
         let mut meshes: Vec<Mesh> = vec![primitives::icosphere(0.05, 4)];
-        let ycb = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+        let ycb = root.join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
         if let Ok(mesh) = crate::io::load_mesh(&ycb, &Default::default()) {
             meshes.push(mesh);
         }
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        let (mut touching, mut skipped_some) = (0, 0);
-        for mesh in &meshes {
-            let object = ObjectCollider::new(mesh).unwrap();
-            let bounds = mesh.bounds();
-            for _ in 0..300 {
-                let centre = Vector3::from_fn(|k, _| {
-                    rng.random_range(bounds.min[k] - 0.03..bounds.max[k] + 0.03)
-                });
-                let rotation = UnitQuaternion::from_euler_angles(
-                    rng.random_range(-3.0..3.0),
-                    rng.random_range(-3.0..3.0),
-                    rng.random_range(-3.0..3.0),
-                );
-                let frame = Isometry3::from_parts(Translation3::from(centre), rotation);
-                let prediction = [0.0, 0.001, 0.004][rng.random_range(0..3)];
-                let ours = shape_mesh_contact(palm, &frame, &object, prediction);
-                let parrys = contact(
-                    &to_pose(&frame),
-                    palm.shape.as_ref(),
-                    &ObjectCollider::pose(),
-                    &object.mesh,
-                    prediction,
-                )
-                .unwrap();
-                assert_eq!(ours, parrys, "at {frame} within {prediction}");
-                if ours.is_some() {
-                    touching += 1;
-                    let aabb = palm.shape.compute_aabb(&to_pose(&frame)).loosened(prediction);
-                    let overlapping = object.mesh.bvh().intersect_aabb(&aabb).count();
-                    let h = palm.half_extents.unwrap();
-                    let kept = object
-                        .mesh
-                        .bvh()
-                        .intersect_aabb(&aabb)
-                        .filter(|&id| {
-                            let t = object.mesh.triangle(id);
-                            let corners = [t.a, t.b, t.c]
-                                .map(|v| frame.inverse_transform_point(&to_point(v)));
-                            !box_separated(&h, &corners, prediction + SKIP_MARGIN)
-                        })
-                        .count();
-                    if kept < overlapping {
-                        skipped_some += 1;
+        for (name, shape) in &tested {
+            let (mut touching, mut skipped_some) = (0, 0);
+            for mesh in &meshes {
+                let object = ObjectCollider::new(mesh).unwrap();
+                let bounds = mesh.bounds();
+                for _ in 0..300 {
+                    let centre = Vector3::from_fn(|k, _| {
+                        rng.random_range(bounds.min[k] - 0.02..bounds.max[k] + 0.02)
+                    });
+                    let rotation = UnitQuaternion::from_euler_angles(
+                        rng.random_range(-3.0..3.0),
+                        rng.random_range(-3.0..3.0),
+                        rng.random_range(-3.0..3.0),
+                    );
+                    let frame = Isometry3::from_parts(Translation3::from(centre), rotation);
+                    let prediction = [0.0, 0.001, 0.004][rng.random_range(0..3)];
+                    let ours = shape_mesh_contact(shape, &frame, &object, prediction);
+                    let parrys = contact(
+                        &to_pose(&frame),
+                        shape.shape.as_ref(),
+                        &ObjectCollider::pose(),
+                        &object.mesh,
+                        prediction,
+                    )
+                    .unwrap();
+                    assert_eq!(ours, parrys, "{name} at {frame} within {prediction}");
+                    if ours.is_some() {
+                        touching += 1;
+                        let aabb = shape.shape.compute_aabb(&to_pose(&frame)).loosened(prediction);
+                        let overlapping = object.mesh.bvh().intersect_aabb(&aabb).count();
+                        let (c, h) = shape.bounding_box;
+                        let kept = object
+                            .mesh
+                            .bvh()
+                            .intersect_aabb(&aabb)
+                            .filter(|&id| {
+                                let t = object.mesh.triangle(id);
+                                let corners = [t.a, t.b, t.c].map(|v| {
+                                    frame.inverse_transform_point(&to_point(v)) - c.coords
+                                });
+                                !box_separated(&h, &corners, prediction + SKIP_MARGIN)
+                            })
+                            .count();
+                        if kept < overlapping {
+                            skipped_some += 1;
+                        }
                     }
                 }
             }
+            assert!(touching >= 30, "{name}: only {touching} poses touch");
+            assert!(skipped_some * 2 >= touching, "{name}: {skipped_some} of {touching} skip");
         }
-        assert!(touching >= 50, "only {touching} poses touch");
-        assert!(skipped_some * 2 >= touching, "{skipped_some} of {touching} skip triangles");
     }
 
     #[test]

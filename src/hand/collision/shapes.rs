@@ -35,6 +35,8 @@ pub struct LinkShape {
     pub probes_exact: bool,
     /// For a box: its half extents (its frame is `origin`).
     pub half_extents: Option<Vector3<f64>>,
+    /// The box the shape lies in, in the shape frame: its centre and half extents (m).
+    pub(crate) bounding_box: (Point3<f64>, Vector3<f64>),
     pub(crate) shape: SharedShape,
 }
 
@@ -112,6 +114,11 @@ impl HandShapes {
                     CollisionGeometry::Box { half_extents } => Some(half_extents),
                     _ => None,
                 };
+                let half = aabb.half_extents();
+                let bounding_box = (
+                    Point3::new(centre_local.x, centre_local.y, centre_local.z),
+                    Vector3::new(half.x, half.y, half.z),
+                );
                 shapes.push(LinkShape {
                     link,
                     origin,
@@ -121,6 +128,7 @@ impl HandShapes {
                     coarse,
                     probes_exact,
                     half_extents,
+                    bounding_box,
                     shape,
                 });
             }
