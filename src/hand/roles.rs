@@ -81,10 +81,8 @@ pub(super) fn derived_segments(
     closing: &[f64],
 ) -> [Option<usize>; 3] {
     let closing_at: Vec<usize> = (0..joints.len()).filter(|&i| closing[i] != 0.0).collect();
-    let links: Vec<usize> = closing_at
-        .iter()
-        .enumerate()
-        .map(|(k, _)| {
+    let links: Vec<usize> = (0..closing_at.len())
+        .map(|k| {
             let end = closing_at.get(k + 1).copied().unwrap_or(joints.len());
             model.joints[joints[end - 1]].child
         })
