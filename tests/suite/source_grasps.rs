@@ -1,5 +1,6 @@
 //! The committed source grasps (datasets/grasps/ for the DLR/HIT hand II, datasets/grasps/allegro/
-//! for the Allegro hand, authored by scripts/author-grasps.sh from the same recipes): each must,
+//! and datasets/grasps/leap/ for the Allegro and LEAP hands, authored by
+//! scripts/author-grasps.sh from the same recipes): each must,
 //! re-evaluated from its file alone, close to a force-closure grasp on its source object and
 //! pass the functional judge against the recipe it was authored from, with the recipe's roles
 //! resolved on its own hand.
@@ -35,6 +36,19 @@ fn every_committed_allegro_source_grasp_is_fc_and_functional_against_its_recipe(
 
 /// The Allegro grasps the recipes gave (see the README's Results for those that failed).
 const ALLEGRO_GRASPS: usize = 20;
+
+#[test]
+fn every_committed_leap_source_grasp_is_fc_and_functional_against_its_recipe() {
+    check_source_grasps(
+        "datasets/hands/leap/leap_hand_right.toml",
+        "datasets/grasps/leap",
+        LEAP_GRASPS,
+    );
+}
+
+/// The LEAP grasps the recipes gave: joystick_00's button and the shovel's crossbar grasp find none
+/// the judge accepts (seeds 0 to 2).
+const LEAP_GRASPS: usize = 18;
 
 /// The link a recipe contact resolves to on `hand`, if the hand has it.
 fn contact_link(hand: &Hand, link: &ContactLink) -> Option<String> {
