@@ -51,10 +51,12 @@ author drill_handle drill_00:1 drill_01 drill_02
 author mug_handle mug_00
 author mug_body mug_00
 author bottle_body bottle_00
-# With the LEAP hand, seeds 0 and 1 find grasps (epsilon 0.0003 at seed 0) that closing from
-# their files does not reproduce as force closure, or none; seed 2 gives epsilon 0.0155.
+# The committed grasps came from these seeds, chosen before `author` refused grasps that do not
+# stay force closure when closed again from their files (as these seeds' first tries did).
+# With the LEAP hand, seeds 0 and 1 gave such a grasp (epsilon 0.0003) or none; seed 2 gives
+# epsilon 0.0155.
 if [[ $hand == leap ]]; then author bottle_neck bottle_00:2; else author bottle_neck bottle_00; fi
-# With the Allegro and LEAP hands, seed 0 finds a grasp (epsilon 0.0001 and 0.0025) that closing
-# from its file does not reproduce as force closure; seed 1 gives epsilon 0.0022 and 0.0019.
+# With the Allegro and LEAP hands, seed 0 gave such a grasp (epsilon 0.0001 and 0.0025); seed 1
+# gives epsilon 0.0022 and 0.0019.
 if [[ $hand == dlr_hit2 ]]; then author hammer_handle hammer_00; else author hammer_handle hammer_00:1; fi
 author hammer_choked hammer_00

@@ -6,7 +6,8 @@
 //! author tries a fixed, well-spread set of hand orientations (a seeded uniform sample of SO(3)),
 //! each placed so that the targeted reference points' centroid sits on the contacts' centroid,
 //! runs the reach optimisation from each, and replans from the few with the lowest f_c. Of the
-//! valid candidates, the lowest-f_g one that the judge accepts against the recipe wins.
+//! valid candidates, the lowest-f_g one that the judge accepts against the recipe wins, if its
+//! grasp as read back from the file still closes to force closure (else the next one).
 
 use std::collections::BTreeMap;
 
@@ -23,7 +24,7 @@ use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider, RoleLink};
 use crate::judge::{
     CanonicalContact, JudgeConfig, Judgement, KeyContact, canonical_contacts, judge,
 };
-use crate::quality::WrenchFrame;
+use crate::quality::{Contact, QualityEvaluator, WrenchFrame};
 use crate::replan::{
     Candidate, Pregrasp, ReachTarget, ReplanConfig, Scene, Selection, SourceGrasp, Status,
     optimise_reach, replan, sample_rotation_within,
@@ -214,8 +215,8 @@ pub fn author_grasp(
         Scene { hand, shapes, object: &collider, frame: WrenchFrame::of(&mesh.mass_properties()) };
     let mut starts = reach_starts(hand, &mapped.targets, config);
     starts.truncate(config.replans);
-    let mut best: Option<(f64, Candidate, Judgement)> = None;
-    let (mut valid, mut functional, mut best_share) = (0, 0, 0.0f64);
+    let mut accepted: Vec<(Candidate, Judgement)> = Vec::new();
+    let (mut valid, mut best_share) = (0, 0.0f64);
     for (k, start) in starts.iter().enumerate() {
         let replan_config = ReplanConfig {
             seed: config.replan.seed.wrapping_add(k as u64),
@@ -242,37 +243,60 @@ pub fn author_grasp(
             if !verdict.functional {
                 continue;
             }
-            functional += 1;
-            if best.as_ref().is_none_or(|(f_g, ..)| candidate.f_g < *f_g) {
-                best = Some((candidate.f_g, candidate, verdict));
-            }
+            accepted.push((candidate, verdict));
         }
     }
-    let Some((_, candidate, judgement)) = best else {
+    let functional = accepted.len();
+    let weights: BTreeMap<String, f64> =
+        mapped.links.iter().zip(&mapped.targets).map(|(l, t)| (l.clone(), t.weight)).collect();
+    let key: BTreeMap<String, String> =
+        mapped.keys.iter().map(|k| (k.link.clone(), info.parts[k.part].clone())).collect();
+    let grasp_of = |candidate: &Candidate| SourceGrasp {
+        hand: None,
+        pose: candidate.pose,
+        joints: hand
+            .model
+            .dofs
+            .iter()
+            .zip(&candidate.q)
+            .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
+            .collect(),
+        weights: weights.clone(),
+        key: key.clone(),
+    };
+    // Lowest f_g first (the earliest of equals); the grasp must stay force closure when its
+    // file's hand is closed again, as every user of the file does: a candidate on the edge of
+    // force closure may lose a contact there.
+    accepted.sort_by(|a, b| a.0.f_g.total_cmp(&b.0.f_g));
+    let mut evaluator = QualityEvaluator::new(scene.frame, config.replan.quality.clone());
+    let mut reproduces = |grasp: &SourceGrasp| {
+        grasp.contacts(hand, shapes, &collider, &config.replan.closing).is_ok_and(
+            |(_, contacts)| {
+                let points: Vec<Contact> =
+                    contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
+                evaluator.evaluate(&points).fc
+            },
+        )
+    };
+    let found = accepted.into_iter().find_map(|(candidate, judgement)| {
+        let grasp = grasp_of(&candidate);
+        reproduces(&grasp.as_read_back()).then_some((grasp, candidate, judgement))
+    });
+    let Some((grasp, candidate, judgement)) = found else {
         return Err(Error::InvalidParameter {
             name: "recipe",
             detail: format!(
-                "{}: no grasp found: {valid} valid candidates, none functional (best share of \
-                 the recipe's weight matched: {:.2}, needed {:.2} with every key contact on \
-                 its part); move the contacts to where the hand can reach them together",
+                "{}: no grasp found: {valid} valid candidates, {functional} functional, none \
+                 of those still force closure when the hand is closed again from the written \
+                 grasp (best share of the recipe's weight matched: {:.2}, needed {:.2} with \
+                 every key contact on its part); move the contacts to where the hand can reach \
+                 them together",
                 recipe.path.display(),
                 best_share,
                 config.judge.min_share
             ),
         });
     };
-    let joints = hand
-        .model
-        .dofs
-        .iter()
-        .zip(&candidate.q)
-        .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
-        .collect();
-    let weights =
-        mapped.links.iter().zip(&mapped.targets).map(|(l, t)| (l.clone(), t.weight)).collect();
-    let key: BTreeMap<String, String> =
-        mapped.keys.iter().map(|k| (k.link.clone(), info.parts[k.part].clone())).collect();
-    let grasp = SourceGrasp { hand: None, pose: candidate.pose, joints, weights, key };
     Ok(Authored { grasp, candidate, judgement, valid, functional, dropped: mapped.dropped })
 }
 

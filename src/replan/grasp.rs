@@ -109,6 +109,14 @@ fn load_source_grasp_at(path: &Path) -> Result<SourceGrasp> {
 }
 
 impl SourceGrasp {
+    /// The grasp as [`load_source_grasp`] reads back what [`to_toml`](Self::to_toml) writes:
+    /// the same values, the quaternion normalised again as the loader does (which may move its
+    /// last bits, and so where the closing fingers stop).
+    pub fn as_read_back(&self) -> SourceGrasp {
+        let rotation = UnitQuaternion::new_normalize(*self.pose.rotation.quaternion());
+        SourceGrasp { pose: Isometry3::from_parts(self.pose.translation, rotation), ..self.clone() }
+    }
+
     /// The grasp in the file format [`load_source_grasp`] reads, with `hand` as the hand path
     /// and `comment` (any number of lines) as a leading comment. Values are written with full
     /// precision, so the file reads back to the same grasp.

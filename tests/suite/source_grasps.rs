@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use warpgrasp::datasets::{GroundTruth, InstanceInfo};
-use warpgrasp::eval::{ContactLink, load_recipe, recipe_targets};
+use warpgrasp::eval::{AuthorConfig, ContactLink, author_grasp, load_recipe, recipe_targets};
 use warpgrasp::hand::{
     ClosingConfig, Hand, HandShapes, ObjectCollider, RoleLink, load_hand_description,
 };
@@ -130,4 +130,25 @@ fn check_source_grasps(hand: &str, folder: &str, count: usize) {
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// With the Allegro hand and seed 0, the hammer handle recipe's only functional candidate
+/// (epsilon 0.0001) loses force closure when the hand is closed again from its file (found by
+/// the check above on the grasp written before `author` looked): `author` now refuses it
+/// instead of writing it (and `scripts/author-grasps.sh` moves on to seed 1).
+#[test]
+fn author_refuses_a_grasp_that_is_not_force_closure_when_closed_again() {
+    let hand =
+        load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let recipe = load_recipe(repo("datasets/recipes/hammer_handle.toml")).unwrap();
+    let mesh_path = repo("datasets/default/hammer_00.ply");
+    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
+    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    match author_grasp(&hand, &shapes, &mesh, &recipe, &info, &AuthorConfig::default()) {
+        Err(warpgrasp::Error::InvalidParameter { detail, .. }) => {
+            assert!(detail.contains("1 functional") && detail.contains("closed again"), "{detail}")
+        }
+        other => panic!("{:?}", other.map(|a| a.candidate.epsilon)),
+    }
 }
