@@ -268,7 +268,7 @@ pub fn author_grasp(
     // file's hand is closed again, as every user of the file does: a candidate on the edge of
     // force closure may lose a contact there.
     accepted.sort_by(|a, b| a.0.f_g.total_cmp(&b.0.f_g));
-    let mut evaluator = QualityEvaluator::new(scene.frame, config.replan.quality.clone());
+    let mut evaluator = QualityEvaluator::new(scene.frame, config.replan.quality);
     let mut reproduces = |grasp: &SourceGrasp| {
         grasp.contacts(hand, shapes, &collider, &config.replan.closing).is_ok_and(
             |(_, contacts)| {
