@@ -85,11 +85,10 @@ pub struct Authored {
 pub struct RecipeTargets {
     /// One per recipe contact the hand has, in order.
     pub targets: Vec<ReachTarget>,
-    /// The hand link of each target (URDF name).
-    pub links: Vec<String>,
     /// The recipe's contacts the hand has no finger for, left out (see the recipe module).
     pub dropped: Vec<String>,
-    /// The recipe's contacts in the canonical frame, at their located surface points.
+    /// The recipe's contacts in the canonical frame, at their located surface points, one per
+    /// target, each with the hand link (URDF name) it is for.
     pub reference: Vec<CanonicalContact>,
     /// The key contacts.
     pub keys: Vec<KeyContact>,
@@ -110,7 +109,6 @@ pub fn recipe_targets(
         |detail: String| Error::InvalidFile { path: recipe.path.clone(), kind: "recipe", detail };
     let mut out = RecipeTargets {
         targets: Vec::new(),
-        links: Vec::new(),
         dropped: Vec::new(),
         reference: Vec::new(),
         keys: Vec::new(),
@@ -181,16 +179,10 @@ pub fn recipe_targets(
             reference_point,
             weight: c.weight,
         });
-        out.reference.push(CanonicalContact {
-            link: link_name.clone(),
-            canonical,
-            part,
-            weight: c.weight,
-        });
         if c.key {
             out.keys.push(KeyContact { link: link_name.clone(), part });
         }
-        out.links.push(link_name);
+        out.reference.push(CanonicalContact { link: link_name, canonical, part, weight: c.weight });
     }
     if out.targets.is_empty() {
         return Err(bad(format!("hand {hand_name} has none of the recipe's contacts")));
@@ -248,7 +240,7 @@ pub fn author_grasp(
     }
     let functional = accepted.len();
     let weights: BTreeMap<String, f64> =
-        mapped.links.iter().zip(&mapped.targets).map(|(l, t)| (l.clone(), t.weight)).collect();
+        mapped.reference.iter().map(|r| (r.link.clone(), r.weight)).collect();
     let key: BTreeMap<String, String> =
         mapped.keys.iter().map(|k| (k.link.clone(), info.parts[k.part].clone())).collect();
     let grasp_of = |candidate: &Candidate| SourceGrasp {

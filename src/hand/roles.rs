@@ -1,10 +1,10 @@
 //! Roles of hand links, so that one recipe can name a contact for every hand: a finger by its
 //! name (thumb, index, middle, ring, little) and a segment of it (proximal, medial, distal).
 //!
-//! Each finger of a hand description maps its segments to links: by default the child links
-//! of its closing joints, palm to tip, the last one distal, the one before it medial and the
-//! one before that proximal (a finger with two closing joints has no medial segment); a
-//! description may name them instead (`segments = { distal = "link_3.0_tip" }`).
+//! Each finger of a hand description maps its segments to links: by default one segment per
+//! closing joint, palm to tip (see `derived_segments`), the last one distal, the one before it
+//! medial and the one before that proximal (a finger with two closing joints has no medial
+//! segment); a description may name them instead (`segments = { distal = "link_3.0_tip" }`).
 
 use std::fmt;
 use std::str::FromStr;
@@ -91,7 +91,7 @@ pub(super) fn derived_segments(
     match links.len() {
         0 => [None; 3],
         1 => [None, None, from_tip(0)],
-        2 => [links.first().copied(), None, from_tip(0)],
+        2 => [from_tip(1), None, from_tip(0)],
         _ => [from_tip(2), from_tip(1), from_tip(0)],
     }
 }

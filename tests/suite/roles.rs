@@ -132,23 +132,23 @@ fn a_hand_without_the_little_finger_leaves_its_contact_out_unless_it_is_a_key() 
         load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap();
     let on_dlr = recipe_targets(&dlr, &mesh, &truth, &info, &recipe).unwrap();
     let on_allegro = recipe_targets(&allegro, &mesh, &truth, &info, &recipe).unwrap();
+    let links = |t: &warpgrasp::eval::RecipeTargets| -> Vec<String> {
+        t.reference.iter().map(|r| r.link.clone()).collect()
+    };
+    let (dlr_links, allegro_links) = (links(&on_dlr), links(&on_allegro));
     assert!(on_dlr.dropped.is_empty());
     assert_eq!(on_dlr.targets.len(), recipe.contacts.len());
-    assert!(on_dlr.links.contains(&"little_distal".to_string()));
+    assert!(dlr_links.contains(&"little_distal".to_string()));
     assert_eq!(on_allegro.dropped, ["little distal"]);
     assert_eq!(on_allegro.targets.len(), recipe.contacts.len() - 1);
-    assert!(
-        on_allegro.links.iter().all(|l| allegro.model.link(l).is_some()),
-        "{:?}",
-        on_allegro.links
-    );
+    assert!(allegro_links.iter().all(|l| allegro.model.link(l).is_some()), "{:?}", allegro_links);
     // The remaining contacts keep the recipe's weights and the same surface targets.
-    for (target, link) in on_allegro.targets.iter().zip(&on_allegro.links) {
+    for (target, link) in on_allegro.targets.iter().zip(&allegro_links) {
         let finger = ["index", "middle", "ring", "thumb"]
             .into_iter()
             .find(|f| link_of(&allegro, f, Segment::Distal) == *link)
             .unwrap();
-        let j = on_dlr.links.iter().position(|l| *l == format!("{finger}_distal")).unwrap();
+        let j = dlr_links.iter().position(|l| *l == format!("{finger}_distal")).unwrap();
         assert_eq!(target.weight, on_dlr.targets[j].weight, "{finger}");
         assert_eq!(target.point, on_dlr.targets[j].point, "{finger}");
     }
@@ -165,7 +165,7 @@ fn a_hand_without_the_little_finger_leaves_its_contact_out_unless_it_is_a_key() 
         Err(Error::InvalidFile { detail, .. }) => {
             assert!(detail.contains("key contact") && detail.contains("\"little\""), "{detail}")
         }
-        other => panic!("{:?}", other.map(|t| t.links)),
+        other => panic!("{:?}", other.map(|t| links(&t))),
     }
 }
 

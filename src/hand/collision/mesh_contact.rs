@@ -52,9 +52,10 @@ fn mesh_contact(
     let mut best: Option<Contact> = None;
     for id in object.mesh.bvh().intersect_aabb(&aabb) {
         let triangle = object.mesh.triangle(id);
+        // The corners relative to the box's centre, in the shape frame.
         let corners = [triangle.a, triangle.b, triangle.c]
-            .map(|v| frame.inverse_transform_point(&to_point(v)));
-        if box_separated(&half_extents, &corners.map(|c| c - box_centre.coords), reach) {
+            .map(|v| frame.inverse_transform_point(&to_point(v)) - box_centre.coords);
+        if box_separated(&half_extents, &corners, reach) {
             continue;
         }
         if let Ok(Some(mut found)) =

@@ -1,6 +1,8 @@
 //! Where the hand penetrates the object or itself, for one configuration: the deepest point of
 //! each colliding link shape, the way it must move to get out, and how far.
 
+use std::ops::ControlFlow;
+
 use nalgebra::{Isometry3, Point3, UnitVector3, Vector3};
 use parry3d_f64::query::contact;
 
@@ -95,7 +97,14 @@ pub fn collides(
         }
         self_collision
             && shapes.self_pairs.iter().any(|&(a, b)| {
-                !pair_penetrations(shapes, kinematics, a, b, |p| p.depth <= tolerance)
+                pair_penetrations(shapes, kinematics, a, b, |p| {
+                    if p.depth > tolerance {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+                .is_break()
             })
     })
 }
@@ -235,25 +244,25 @@ pub fn self_penetrations(
 ) {
     measure(Operation::SelfPenetrations, || {
         for &(a, b) in &shapes.self_pairs {
-            pair_penetrations(shapes, kinematics, a, b, |p| {
+            let _ = pair_penetrations(shapes, kinematics, a, b, |p| {
                 if p.depth > tolerance {
                     out.push(p);
                 }
-                true
+                ControlFlow::<()>::Continue(())
             });
         }
     })
 }
 
 /// Calls `visit` with the penetration of each pair of shapes of links `a` and `b` that touch
-/// or overlap, until it returns false; whether it never did.
-fn pair_penetrations(
+/// or overlap, until it breaks.
+fn pair_penetrations<B>(
     shapes: &HandShapes,
     kinematics: &Kinematics,
     a: usize,
     b: usize,
-    mut visit: impl FnMut(Penetration) -> bool,
-) -> bool {
+    mut visit: impl FnMut(Penetration) -> ControlFlow<B>,
+) -> ControlFlow<B> {
     for sa in shapes.of_link(a) {
         let (frame_a, centre_a) = placed(kinematics, sa);
         for sb in shapes.of_link(b) {
@@ -279,12 +288,10 @@ fn pair_penetrations(
                 direction,
                 depth: -found.dist,
             };
-            if !visit(penetration) {
-                return false;
-            }
+            visit(penetration)?;
         }
     }
-    true
+    ControlFlow::Continue(())
 }
 
 /// The smallest distance (m) between link `link`'s shapes and the object, as of the last
