@@ -42,7 +42,7 @@ mod roles;
 
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
-    Exactness, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration, Probe,
+    Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration, Probe,
     SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
     object_penetrations, self_penetrations, surface_contact,
 };

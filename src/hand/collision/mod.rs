@@ -1,12 +1,13 @@
 //! Collision between the hand and the object and within the hand, with parry3d-f64 (the only
 //! module that uses parry). The object is an oriented triangle mesh whose BVH is built once and
 //! shared read-only; the hand's links are convex shapes (URDF primitives, meshes as their convex
-//! hulls) placed by [`Kinematics`](super::Kinematics).
+//! hulls, simplified to within [`HULL_TOLERANCE`]) placed by [`Kinematics`](super::Kinematics).
 
 mod capsule;
 mod contact;
 mod convert;
 mod grid;
+mod hull;
 mod lazy_grid;
 mod mesh_contact;
 mod meshes;
@@ -21,6 +22,7 @@ pub use penetration::{
     Exactness, Penetration, collides, link_clearance, link_distance, object_penetrations,
     self_penetrations,
 };
+pub use hull::HULL_TOLERANCE;
 pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};
 
 /// The committed DLR/HIT hand II and its collision shapes, for the unit tests here.

@@ -1,5 +1,6 @@
 //! The hand's collision shapes as parry shapes, built once per hand: URDF primitives as they
-//! are, meshes as their convex hulls. Also the link pairs that self-collision checks.
+//! are, meshes as their convex hulls (simplified to within [`HULL_TOLERANCE`]). Also the link
+//! pairs that self-collision checks.
 
 use std::path::Path;
 
@@ -7,6 +8,7 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use parry3d_f64::shape::SharedShape;
 
 use super::convert::to_vector;
+use super::hull::{HULL_TOLERANCE, simplified_hull};
 use crate::error::{Error, Result};
 use crate::hand::Hand;
 use crate::hand::model::{CollisionGeometry, HandModel};
@@ -80,7 +82,8 @@ pub struct HandShapes {
 
 impl HandShapes {
     /// Builds the shapes of `hand`; meshes are read (OBJ, STL, PLY) and replaced by their convex
-    /// hulls. Errors name the mesh file and the problem.
+    /// hulls, simplified so that no vertex lies more than [`HULL_TOLERANCE`] outside. Errors name
+    /// the mesh file and the problem.
     pub fn new(hand: &Hand) -> Result<Self> {
         let model = &hand.model;
         let mut shapes = Vec::new();
@@ -217,7 +220,8 @@ fn probes(geometry: &CollisionGeometry, spacing: f64) -> Option<Vec<Probe>> {
     })
 }
 
-/// The convex hull of a mesh file's vertices, scaled per axis.
+/// The convex hull of a mesh file's vertices, scaled per axis, simplified to within
+/// [`HULL_TOLERANCE`].
 fn convex_hull(path: &Path, scale: &Vector3<f64>) -> Result<SharedShape> {
     let mesh = load_mesh(path, &LoadOptions::default())?;
     let points: Vec<_> = mesh
@@ -225,11 +229,19 @@ fn convex_hull(path: &Path, scale: &Vector3<f64>) -> Result<SharedShape> {
         .iter()
         .map(|v| to_vector(&Point3::from(v.coords.component_mul(scale))))
         .collect();
-    SharedShape::convex_hull(&points).ok_or_else(|| Error::InvalidFile {
+    let hull = simplified_hull(&points, HULL_TOLERANCE).ok_or_else(|| Error::InvalidFile {
         path: path.into(),
         kind: "collision mesh",
         detail: "its convex hull is degenerate (all vertices on a plane or a line)".into(),
-    })
+    })?;
+    tracing::debug!(
+        "{}: convex hull of {} vertices kept {}, every vertex within {:.3} mm",
+        path.display(),
+        hull.vertices.1,
+        hull.vertices.0,
+        hull.error * 1e3
+    );
+    Ok(hull.shape)
 }
 
 /// Link pairs for self-collision (see [`HandShapes::self_pairs`]).
