@@ -1,4 +1,5 @@
-//! `warpgrasp hand HAND`: what a hand model holds (links, DOF, limits, fingers, reference points).
+//! `warpgrasp hand HAND`: what a hand model holds (links, DOF, limits and efforts, fingers,
+//! reference points).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -71,8 +72,9 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     );
     for &j in &model.dofs {
         let joint = &model.joints[j];
+        let effort = joint.effort.map_or("no effort".into(), |e| format!("effort {e} N m"));
         outln!(
-            "  {:20} {:?} [{:.3}, {:.3}] moves {}",
+            "  {:20} {:?} [{:.3}, {:.3}] {effort}, moves {}",
             joint.name,
             joint.kind,
             joint.limits.0,

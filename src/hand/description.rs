@@ -26,6 +26,16 @@ struct DescriptionFile {
     reference_point: Vec<ReferencePointFile>,
     #[serde(default)]
     self_collision_ignore: Vec<[String; 2]>,
+    effort: Option<EffortFile>,
+}
+
+/// Torque limits (N m) that replace the URDF's `effort` where that is a placeholder: one value
+/// for every actuated joint, or a value per joint name.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum EffortFile {
+    All(f64),
+    ByJoint(BTreeMap<String, f64>),
 }
 
 #[derive(Debug, Deserialize)]
@@ -102,8 +112,11 @@ pub struct Hand {
 /// Loads a hand from its description (TOML); the URDF path in it is relative to the TOML file.
 /// Without `[[reference_point]]` entries the reference points are generated from the collision
 /// geometry (see `generated_reference_points`).
+/// An `effort` key (one torque in N m for every actuated joint, or a table of joint names)
+/// replaces the URDF's `effort` limits, for a URDF whose limits are placeholders.
 /// Errors name the file and the key: unknown links or joints, closing lists of the wrong
-/// length, open values outside the joint limits, zero normals, negative weights.
+/// length, open values outside the joint limits, zero normals, negative weights, efforts that
+/// are not positive.
 pub fn load_hand_description(path: impl AsRef<Path>) -> Result<Hand> {
     load_hand_description_at(path.as_ref())
 }
@@ -114,7 +127,7 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
     let bad =
         |detail: String| Error::InvalidFile { path: path.into(), kind: "hand description", detail };
     let file: DescriptionFile = crate::io::load_toml(path, "hand description")?;
-    let model = load_hand(path.parent().unwrap_or(Path::new(".")).join(&file.urdf))?;
+    let mut model = load_hand(path.parent().unwrap_or(Path::new(".")).join(&file.urdf))?;
     let link = |name: &str, key: &str| {
         model.link(name).ok_or_else(|| bad(format!("{key}: no link {name:?} in the URDF")))
     };
@@ -124,6 +137,20 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
             .iter()
             .position(|j| j.name == name)
             .ok_or_else(|| bad(format!("{key}: no joint {name:?} in the URDF")))
+    };
+    let efforts: Vec<(usize, f64)> = match &file.effort {
+        None => Vec::new(),
+        Some(EffortFile::All(value)) => model
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.dof.is_some())
+            .map(|(j, _)| (j, *value))
+            .collect(),
+        Some(EffortFile::ByJoint(values)) => values
+            .iter()
+            .map(|(name, &value)| Ok((joint(name, "effort")?, value)))
+            .collect::<Result<_>>()?,
     };
     let palm = link(&file.palm, "palm")?;
     let mut fingers = Vec::new();
@@ -183,6 +210,16 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
         .iter()
         .map(|[a, b]| Ok((link(a, "self_collision_ignore")?, link(b, "self_collision_ignore")?)))
         .collect::<Result<Vec<_>>>()?;
+    for (j, value) in efforts {
+        let name = &model.joints[j].name;
+        if !(value.is_finite() && value > 0.0) {
+            return Err(bad(format!("effort: {name} = {value} must be a positive torque (N m)")));
+        }
+        if model.joints[j].dof.is_none() {
+            return Err(bad(format!("effort: joint {name:?} is not actuated")));
+        }
+        model.joints[j].effort = Some(value);
+    }
     Ok(Hand { model, palm, fingers, open, reference_points, self_collision_ignore })
 }
 

@@ -196,6 +196,53 @@ fn bad_urdfs_name_the_file_and_the_problem() {
     }
 }
 
+/// The Allegro URDF's `effort="10"` placeholders give way to the description's 0.7 N m on every
+/// actuated joint; a per-joint table changes only the joints it names; a torque that is not
+/// positive, or one on an unknown or fixed joint, is refused naming the file and the joint.
+#[test]
+fn a_hand_description_s_effort_replaces_the_urdf_s() {
+    let Some(urdf) = allegro() else { return };
+    let model = load_hand(&urdf).unwrap();
+    assert!(model.dofs.iter().all(|&j| model.joints[j].effort == Some(10.0)));
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("datasets/hands/allegro/allegro_hand_right.toml");
+    let hand = warpgrasp::hand::load_hand_description(&path).unwrap();
+    let efforts: Vec<_> = hand.model.dofs.iter().map(|&j| hand.model.joints[j].effort).collect();
+    assert_eq!(efforts, vec![Some(0.7); 16]);
+
+    let original = std::fs::read_to_string(&path).unwrap().replace(
+        "urdf = \"../../../../shared/hands/allegro_hand/allegro_hand_right.urdf\"",
+        &format!("urdf = {:?}", urdf.display().to_string()),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let with = |effort: &str| {
+        let text = original.replace("effort = 0.7\n", &format!("{effort}\n"));
+        assert_ne!(text, original);
+        let path = write(dir.path(), "hand.toml", &text);
+        (warpgrasp::hand::load_hand_description(&path), path)
+    };
+    let (hand, _) = with("effort = { \"joint_12.0\" = 1.5 }");
+    let hand = hand.unwrap();
+    for &j in &hand.model.dofs {
+        let joint = &hand.model.joints[j];
+        assert_eq!(joint.effort, Some(if joint.name == "joint_12.0" { 1.5 } else { 10.0 }));
+    }
+    for (effort, needle) in [
+        ("effort = 0.0", "must be a positive torque"),
+        ("effort = { \"joint_3.0\" = -1.0 }", "joint_3.0 = -1 must be a positive torque"),
+        ("effort = { \"joint_99\" = 1.0 }", "no joint \"joint_99\""),
+        ("effort = { \"joint_3.0_tip\" = 1.0 }", "\"joint_3.0_tip\" is not actuated"),
+    ] {
+        match with(effort) {
+            (Err(Error::InvalidFile { path: p, detail, .. }), path) => {
+                assert_eq!(p, path);
+                assert!(detail.contains("effort") && detail.contains(needle), "{detail}");
+            }
+            (other, _) => panic!("{effort}: {:?}", other.map(|h| h.model.name)),
+        }
+    }
+}
+
 fn dlr() -> warpgrasp::hand::Hand {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/hands/dlr_hit2/dlr_hit2.toml");
     warpgrasp::hand::load_hand_description(path).unwrap()
