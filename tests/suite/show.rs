@@ -167,3 +167,81 @@ fn a_transfer_file_holds_the_rows_of_generate_and_shows_without_a_manifest() {
     show(&[file_arg, "--out", png.to_str().unwrap(), "--size", "160x120"]);
     assert!(std::fs::metadata(&png).unwrap().len() > 0);
 }
+
+/// `show` draws the Allegro and LEAP hands with their own collision shapes, meshes included: at
+/// a grasp-like configuration (every closing joint halfway) each link with URDF collision shapes
+/// is one named mesh, and its bounding box is the union of its shapes' boxes computed here from
+/// the URDF alone (box corners; the mesh files' own vertices, scaled and placed), within the
+/// hull simplification's 0.1 mm inward for the LEAP fingertips' scanned meshes.
+#[test]
+fn allegro_and_leap_hands_are_drawn_with_their_own_collision_shapes_meshes_included() {
+    use nalgebra::{Isometry3, Point3};
+    use warpgrasp::geometry::primitives::icosphere;
+    use warpgrasp::hand::{
+        CollisionGeometry, HULL_TOLERANCE, HandShapes, Kinematics, load_hand_description,
+    };
+    for description in
+        ["datasets/hands/allegro/allegro_hand_right.toml", "datasets/hands/leap/leap_hand_right.toml"]
+    {
+        let hand = load_hand_description(crate::common::repo(description)).unwrap();
+        let shapes = HandShapes::new(&hand).unwrap();
+        let model = &hand.model;
+        let mut q = hand.open.clone();
+        for finger in &hand.fingers {
+            for (&j, &c) in finger.joints.iter().zip(&finger.closing) {
+                let joint = &model.joints[j];
+                if let (Some(dof), true) = (joint.dof, c != 0.0) {
+                    q[dof] = 0.5 * (joint.limits.0 + joint.limits.1);
+                }
+            }
+        }
+        let pose = Isometry3::identity();
+        let object = icosphere(0.01, 1);
+        let scene = grasp_scene(&object, Some((&hand, &shapes, &pose, &q)), &[], &[]);
+        let mut kinematics = Kinematics::new(model);
+        kinematics.update(model, &pose, &q);
+        let mut drawn_meshes = 0;
+        for (link, collisions) in model.collisions.iter().enumerate() {
+            if collisions.is_empty() {
+                continue;
+            }
+            let name = &model.links[link];
+            let drawn: Vec<_> = scene.meshes.iter().filter(|m| &m.name == name).collect();
+            assert_eq!(drawn.len(), 1, "{description}: link {name}");
+            let drawn = Aabb::from_points(drawn[0].mesh.vertices()).unwrap();
+            let mut points: Vec<Point3<f64>> = Vec::new();
+            let mut tolerance = 1e-9;
+            for c in collisions {
+                let frame = kinematics.link_pose(link) * c.origin;
+                match &c.geometry {
+                    CollisionGeometry::Box { half_extents: h } => {
+                        for i in 0..8 {
+                            let s = |k: usize| if i & (1 << k) != 0 { 1.0 } else { -1.0 };
+                            points.push(frame * Point3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z));
+                        }
+                    }
+                    CollisionGeometry::Mesh { path, scale, .. } => {
+                        let mesh = load_mesh(path, &Default::default()).unwrap();
+                        points.extend(
+                            mesh.vertices()
+                                .iter()
+                                .map(|v| frame * Point3::from(v.coords.component_mul(scale))),
+                        );
+                        tolerance = HULL_TOLERANCE + 1e-9;
+                        drawn_meshes += 1;
+                    }
+                    other => panic!("{description}: {name} has a {other:?}, not drawn here"),
+                }
+            }
+            let expected = Aabb::from_points(&points).unwrap();
+            for k in 0..3 {
+                let (lo, hi) = (drawn.min[k] - expected.min[k], expected.max[k] - drawn.max[k]);
+                assert!(
+                    (-1e-9..=tolerance).contains(&lo) && (-1e-9..=tolerance).contains(&hi),
+                    "{description}: link {name} axis {k}: drawn {drawn:?}, shapes {expected:?}"
+                );
+            }
+        }
+        assert_eq!(drawn_meshes, 4, "{description}: the four fingertip meshes");
+    }
+}
