@@ -88,10 +88,11 @@ impl HandShapes {
         let model = &hand.model;
         let mut shapes = Vec::new();
         let mut by_link = Vec::with_capacity(model.links.len());
+        let mut hulls = Hulls::default();
         for (link, collisions) in model.collisions.iter().enumerate() {
             let start = shapes.len();
             for c in collisions {
-                let (shape, origin) = parry_shape(&c.geometry, &c.origin)?;
+                let (shape, origin) = parry_shape(&c.geometry, &c.origin, &mut hulls)?;
                 let aabb = shape.compute_local_aabb();
                 let centre_local = aabb.center();
                 let radius = aabb.half_extents().length();
@@ -147,10 +148,12 @@ impl HandShapes {
     }
 }
 
-/// A parry shape for one URDF geometry and its frame in the link frame.
+/// A parry shape for one URDF geometry and its frame in the link frame; mesh hulls come from
+/// (and go into) `hulls`.
 fn parry_shape(
     geometry: &CollisionGeometry,
     origin: &Isometry3<f64>,
+    hulls: &mut Hulls,
 ) -> Result<(SharedShape, Isometry3<f64>)> {
     Ok(match geometry {
         CollisionGeometry::Box { half_extents } => {
@@ -166,7 +169,7 @@ fn parry_shape(
             (SharedShape::cylinder(*half_length, *radius), origin * y_to_z)
         }
         CollisionGeometry::Sphere { radius } => (SharedShape::ball(*radius), *origin),
-        CollisionGeometry::Mesh { path, scale, .. } => (convex_hull(path, scale)?, *origin),
+        CollisionGeometry::Mesh { path, scale, .. } => (hulls.get(path, scale)?, *origin),
     })
 }
 
@@ -218,6 +221,23 @@ fn probes(geometry: &CollisionGeometry, spacing: f64) -> Option<Vec<Probe>> {
         }
         CollisionGeometry::Mesh { .. } => return None,
     })
+}
+
+/// The hulls of the mesh files built so far, by file and scale: fingers often share a fingertip
+/// mesh (the LEAP hand's three fingers one `white_tip.obj`).
+#[derive(Default)]
+struct Hulls(Vec<(std::path::PathBuf, Vector3<f64>, SharedShape)>);
+
+impl Hulls {
+    /// The hull of `path`'s vertices scaled by `scale`, built on first use.
+    fn get(&mut self, path: &Path, scale: &Vector3<f64>) -> Result<SharedShape> {
+        if let Some((_, _, hull)) = self.0.iter().find(|(p, s, _)| p == path && s == scale) {
+            return Ok(hull.clone());
+        }
+        let hull = convex_hull(path, scale)?;
+        self.0.push((path.into(), *scale, hull.clone()));
+        Ok(hull)
+    }
 }
 
 /// The convex hull of a mesh file's vertices, scaled per axis, simplified to within
