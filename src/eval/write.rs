@@ -177,34 +177,56 @@ fn markdown(
          of the source contact weight, and every key contact (e.g. index fingertip on the \
          trigger) lies on its part. Success = the selected grasp is collision-free, force \
          closure and functional.\n\n\
-         ## Summary\n\n\
-         - All categories: **{w}/{total} ({}) with warps**, {n}/{total} ({}) naive.\n\
-         - The paper's four categories: **{pw}/{ptotal} ({}) with warps**, {pn}/{ptotal} ({}) \
-           naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\
-         - With warps, some valid candidate is functional in {g}/{total} transfers ({pg}/{ptotal} \
-           on the paper's four categories): the selection (the best-scored that holds in \
-           simulation, else the best-scored) picks one in {w} ({pw}).\n\n",
+         ## Summary\n\n",
         manifest.display(),
         evaluation.rows,
         total,
         env!("CARGO_PKG_VERSION"),
         judge.radius * 1e3,
         judge.min_share * 100.0,
-        percent(w, total),
-        percent(n, total),
-        percent(pw, ptotal),
-        percent(pn, ptotal),
     );
     let unjudged = evaluation.transfers.iter().all(|t| {
         [&t.warped, &t.naive].iter().all(|o| o.as_ref().is_none_or(|o| o.share.is_none()))
     });
     if unjudged {
-        out += "No target has ground truth, so no transfer is judged functional and the \
-                functional counts below are all 0; see the key-contact table where the targets \
-                have part labels.\n\n";
+        // Without ground truth every functional count is 0 by construction: say what was
+        // measured instead, and leave the functional tables out.
+        let stable = |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.valid);
+        let holds = |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.sim_pass == Some(true));
+        let both = |pick: &dyn Fn(&Option<Outcome>) -> bool| {
+            let n = |f: fn(&Transfer) -> &Option<Outcome>| {
+                evaluation.transfers.iter().filter(|t| pick(f(t))).count()
+            };
+            (n(|t| &t.warped), n(|t| &t.naive))
+        };
+        let ((sw, sn), (hw, hn)) = (both(&stable), both(&holds));
+        out += &format!(
+            "- No target has ground truth, so no transfer is judged functional; the tables of \
+               functional counts are left out (their CSV files are still written).\n\
+             - Stable (collision-free force closure) selected grasps: {sw}/{total} with warps, \
+               {sn}/{total} naive; holding in the physics test: {hw}/{total} and {hn}/{total}.\n\
+             - Where the targets have part labels, the key-contact table says whether the key \
+               contacts lie on their parts.\n\n"
+        );
+    } else {
+        out += &format!(
+            "- All categories: **{w}/{total} ({}) with warps**, {n}/{total} ({}) naive.\n\
+             - The paper's four categories: **{pw}/{ptotal} ({}) with warps**, {pn}/{ptotal} \
+               ({}) naive; the paper: 28/32 (87.5 %) and 17/32 (53 %).\n\
+             - With warps, some valid candidate is functional in {g}/{total} transfers \
+               ({pg}/{ptotal} on the paper's four categories): the selection (the best-scored \
+               that holds in simulation, else the best-scored) picks one in {w} ({pw}).\n\n",
+            percent(w, total),
+            percent(n, total),
+            percent(pw, ptotal),
+            percent(pn, ptotal),
+        );
     }
+    // Without ground truth only these tables say something: stability and holding (III), the
+    // key contacts on their parts.
+    let measured = |name: &str| !unjudged || matches!(name, "table3" | "keys");
     for table in tables {
-        if table.name == "transfers" {
+        if table.name == "transfers" || !measured(table.name) {
             continue;
         }
         out += &table.markdown();

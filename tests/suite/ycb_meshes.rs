@@ -162,6 +162,28 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
         }
     }
     assert!(judged > 20, "{judged} rows judged");
+
+    // The report says that nothing is judged functional, and leaves out the tables that could
+    // only count zeros; it counts the stable selected grasps as the rows have them.
+    let evaluation = warpgrasp::eval::evaluate(&rows, &Default::default());
+    let report = tempfile::tempdir().unwrap();
+    warpgrasp::eval::write_report(&evaluation, Path::new("ycb.toml"), &[], report.path(), None)
+        .unwrap();
+    let text = std::fs::read_to_string(report.path().join("report.md")).unwrap();
+    use warpgrasp::replan::{Method, Status};
+    let stable = |method: Method| {
+        rows.iter().filter(|r| r.selected && r.method == method && r.status == Status::Ok).count()
+    };
+    let transfers = evaluation.transfers.len();
+    let line = format!(
+        "Stable (collision-free force closure) selected grasps: {}/{transfers} with warps, \
+         {}/{transfers} naive",
+        stable(Method::Warped),
+        stable(Method::Naive)
+    );
+    assert!(text.contains("No target has ground truth") && text.contains(&line), "{text}");
+    assert!(!text.contains("All categories:") && !text.contains("**Table I:"), "{text}");
+    assert!(text.contains("**Table III:") && text.contains("Key contacts on their parts"), "{text}");
 }
 
 /// A part-label sidecar that does not fit its mesh (too few vertices, a part index without a
