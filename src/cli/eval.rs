@@ -109,7 +109,13 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         outln!("{}", serde_json::to_string_pretty(&report)?);
     } else if !output.quiet {
         outln!("wrote {}", report.report.display());
-        outln!("stable and functional: {warped}/{transfers} with warps, {naive}/{transfers} naive");
+        if evaluation.judged() {
+            outln!(
+                "stable and functional: {warped}/{transfers} with warps, {naive}/{transfers} naive"
+            );
+        } else {
+            outln!("no target has ground truth: no transfer is judged functional (see the report)");
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

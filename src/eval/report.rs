@@ -102,6 +102,14 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// Whether some selected grasp was judged against ground truth; without any (scans with
+    /// part labels at most) every functional count is 0 by construction.
+    pub fn judged(&self) -> bool {
+        self.transfers.iter().any(|t| {
+            [&t.warped, &t.naive].iter().any(|o| o.as_ref().is_some_and(|o| o.share.is_some()))
+        })
+    }
+
     /// The categories, in the order of the paper's tables where they are the paper's, then the
     /// others alphabetically.
     pub fn categories(&self) -> Vec<String> {

@@ -185,14 +185,13 @@ fn markdown(
         judge.radius * 1e3,
         judge.min_share * 100.0,
     );
-    let unjudged = evaluation.transfers.iter().all(|t| {
-        [&t.warped, &t.naive].iter().all(|o| o.as_ref().is_none_or(|o| o.share.is_none()))
-    });
+    let unjudged = !evaluation.judged();
     if unjudged {
         // Without ground truth every functional count is 0 by construction: say what was
         // measured instead, and leave the functional tables out.
         let stable = |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.valid);
-        let holds = |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.sim_pass == Some(true));
+        let holds =
+            |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.valid && o.sim_pass == Some(true));
         let both = |pick: &dyn Fn(&Option<Outcome>) -> bool| {
             let n = |f: fn(&Transfer) -> &Option<Outcome>| {
                 evaluation.transfers.iter().filter(|t| pick(f(t))).count()
@@ -222,12 +221,16 @@ fn markdown(
             percent(pn, ptotal),
         );
     }
-    // Without ground truth only these tables say something: stability and holding (III), the
-    // key contacts on their parts.
+    // Without ground truth only these say something: stability and holding (III's rows of
+    // them), the key contacts on their parts.
     let measured = |name: &str| !unjudged || matches!(name, "table3" | "keys");
     for table in tables {
         if table.name == "transfers" || !measured(table.name) {
             continue;
+        }
+        let mut table = table.clone();
+        if unjudged && table.name == "table3" {
+            table.rows.retain(|r| r[0].ends_with("stable") || r[0].ends_with("in simulation"));
         }
         out += &table.markdown();
         out += "\n";

@@ -42,8 +42,8 @@ mod roles;
 
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
-    Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration, Probe,
-    SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
+    Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration,
+    Probe, SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
     object_penetrations, self_penetrations, surface_contact,
 };
 pub use description::{Finger, Hand, ReferencePoint, load_hand_description};

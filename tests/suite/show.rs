@@ -180,9 +180,10 @@ fn allegro_and_leap_hands_are_drawn_with_their_own_collision_shapes_meshes_inclu
     use warpgrasp::hand::{
         CollisionGeometry, HULL_TOLERANCE, HandShapes, Kinematics, load_hand_description,
     };
-    for description in
-        ["datasets/hands/allegro/allegro_hand_right.toml", "datasets/hands/leap/leap_hand_right.toml"]
-    {
+    for description in [
+        "datasets/hands/allegro/allegro_hand_right.toml",
+        "datasets/hands/leap/leap_hand_right.toml",
+    ] {
         let hand = load_hand_description(crate::common::repo(description)).unwrap();
         let shapes = HandShapes::new(&hand).unwrap();
         let model = &hand.model;

@@ -183,7 +183,10 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
     );
     assert!(text.contains("No target has ground truth") && text.contains(&line), "{text}");
     assert!(!text.contains("All categories:") && !text.contains("**Table I:"), "{text}");
-    assert!(text.contains("**Table III:") && text.contains("Key contacts on their parts"), "{text}");
+    assert!(text.contains("**Table III:") && text.contains("| with warps, stable |"), "{text}");
+    assert!(!text.contains("| with warps |") && !text.contains("functional and holds"), "{text}");
+    let keys = text.split("Key contacts on their parts").nth(1).expect("the key-contact table");
+    assert!(keys.contains("| with warps, selected grasp |"), "{keys}");
 }
 
 /// A part-label sidecar that does not fit its mesh (too few vertices, a part index without a

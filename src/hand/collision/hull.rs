@@ -124,10 +124,8 @@ mod tests {
         for v in polyhedron.points() {
             assert!((v.length() - 0.01).abs() < 1e-9, "a kept vertex off the sphere: {v}");
         }
-        let worst = points
-            .iter()
-            .map(|&p| hull.shape.distance_to_local_point(p, true))
-            .fold(0.0, f64::max);
+        let worst =
+            points.iter().map(|&p| hull.shape.distance_to_local_point(p, true)).fold(0.0, f64::max);
         assert!(worst <= HULL_TOLERANCE, "{worst}");
         // A ball of radius r - tolerance fits inside: the sphere's points at least that far.
         let inner = 0.01 - HULL_TOLERANCE - 1e-5;

@@ -16,13 +16,13 @@ mod penetration;
 mod shapes;
 
 pub use contact::{SurfaceContact, surface_contact};
+pub use hull::HULL_TOLERANCE;
 pub use meshes::link_meshes;
 pub use object::{ObjectCollider, SurfacePoint};
 pub use penetration::{
     Exactness, Penetration, collides, link_clearance, link_distance, object_penetrations,
     self_penetrations,
 };
-pub use hull::HULL_TOLERANCE;
 pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};
 
 /// The committed DLR/HIT hand II and its collision shapes, for the unit tests here.
