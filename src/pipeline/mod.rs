@@ -8,6 +8,7 @@ mod metadata;
 mod names;
 mod prepare;
 mod run;
+mod shared;
 mod transfer;
 mod truth;
 mod units;

@@ -1,11 +1,12 @@
 //! Per-object and per-pair work computed once and shared by every unit that needs it: meshes,
 //! surflet clouds and colliders, alignments, and source grasps' contacts. Each is computed
-//! lazily by whichever thread asks first; a failure is kept as its message.
+//! lazily by whichever thread asks first, and dropped when the last unit that needs it is done
+//! ([`Shared`]); a failure is kept as its message.
 
 use crate::io::load_labelled_mesh;
 use crate::judge::PartMap;
 use crate::profile::{Operation, measure};
-use std::sync::OnceLock;
+use std::sync::Arc;
 
 use nalgebra::{Isometry3, Rotation3};
 
@@ -21,6 +22,8 @@ use crate::validate::{SimObject, ValidateConfig};
 use crate::warp::SourceContact;
 
 use super::manifest::{GenerateManifest, Parameters};
+use super::shared::Shared;
+use super::units::Unit;
 
 /// An object ready for every stage.
 pub(crate) struct Prepared {
@@ -49,155 +52,159 @@ pub(crate) struct PreparedGrasp {
     pub(crate) symmetries: Vec<Rotation3<f64>>,
 }
 
-type Slot<T> = OnceLock<Result<T, String>>;
-
 /// The shared caches of a run.
 pub(crate) struct Caches<'a> {
     manifest: &'a GenerateManifest,
     hand: &'a Hand,
     shapes: &'a HandShapes,
-    sources: Vec<Slot<Prepared>>,
-    targets: Vec<Slot<Prepared>>,
-    alignments: Vec<Vec<Slot<Alignment>>>,
-    sim_objects: Vec<Slot<SimObject>>,
-    grasps: Vec<Vec<Slot<PreparedGrasp>>>,
+    sources: Vec<Shared<Prepared>>,
+    targets: Vec<Shared<Prepared>>,
+    alignments: Vec<Vec<Shared<Alignment>>>,
+    sim_objects: Vec<Shared<SimObject>>,
+    grasps: Vec<Vec<Shared<PreparedGrasp>>>,
 }
 
 impl<'a> Caches<'a> {
+    /// Empty caches for the run of `units`: each entry is dropped once the last of the units
+    /// that need it is [released](Self::release).
     pub(crate) fn new(
         manifest: &'a GenerateManifest,
         hand: &'a Hand,
         shapes: &'a HandShapes,
+        units: &[Unit],
     ) -> Self {
+        let count = |f: &dyn Fn(&Unit) -> bool| units.iter().filter(|u| f(u)).count();
+        let (sources, targets) = (0..manifest.sources.len(), 0..manifest.targets.len());
         Self {
             manifest,
             hand,
             shapes,
-            sources: slots(manifest.sources.len()),
-            targets: slots(manifest.targets.len()),
-            alignments: manifest.sources.iter().map(|_| slots(manifest.targets.len())).collect(),
-            sim_objects: slots(manifest.targets.len()),
-            grasps: manifest.sources.iter().map(|s| slots(s.grasps.len())).collect(),
+            sources: sources.clone().map(|s| Shared::new(count(&|u| u.source == s))).collect(),
+            targets: targets.clone().map(|t| Shared::new(count(&|u| u.target == t))).collect(),
+            alignments: sources
+                .clone()
+                .map(|s| {
+                    let users = |t| count(&|u: &Unit| u.source == s && u.target == t);
+                    targets.clone().map(|t| Shared::new(users(t))).collect()
+                })
+                .collect(),
+            sim_objects: targets.map(|t| Shared::new(count(&|u| u.target == t))).collect(),
+            grasps: sources
+                .map(|s| {
+                    let users = |g| count(&|u: &Unit| u.source == s && u.grasp == g);
+                    (0..manifest.sources[s].grasps.len()).map(|g| Shared::new(users(g))).collect()
+                })
+                .collect(),
         }
+    }
+
+    /// `unit` is done (or resumed from its checkpoint): what only it still needed is dropped.
+    pub(crate) fn release(&self, unit: &Unit) {
+        self.sources[unit.source].release();
+        self.targets[unit.target].release();
+        self.alignments[unit.source][unit.target].release();
+        self.sim_objects[unit.target].release();
+        self.grasps[unit.source][unit.grasp].release();
     }
 
     pub(crate) fn shapes(&self) -> &'a HandShapes {
         self.shapes
     }
 
-    pub(crate) fn source(&self, s: usize) -> Result<&Prepared, String> {
+    pub(crate) fn source(&self, s: usize) -> Result<Arc<Prepared>, String> {
         let path = &self.manifest.sources[s].mesh;
-        self.sources[s]
-            .get_or_init(|| prepare(path, None, self.manifest.seed, &self.manifest.parameters))
-            .as_ref()
-            .map_err(Clone::clone)
+        self.sources[s].get(|| prepare(path, None, self.manifest.seed, &self.manifest.parameters))
     }
 
-    pub(crate) fn target(&self, t: usize) -> Result<&Prepared, String> {
+    pub(crate) fn target(&self, t: usize) -> Result<Arc<Prepared>, String> {
         let target = &self.manifest.targets[t];
-        self.targets[t]
-            .get_or_init(|| {
-                let parts = target.parts.as_deref().map(|file| (file, target.category.as_str()));
-                let seed = self.manifest.seed.wrapping_add(1);
-                prepare(&target.mesh, parts, seed, &self.manifest.parameters)
-            })
-            .as_ref()
-            .map_err(Clone::clone)
+        self.targets[t].get(|| {
+            let parts = target.parts.as_deref().map(|file| (file, target.category.as_str()));
+            let seed = self.manifest.seed.wrapping_add(1);
+            prepare(&target.mesh, parts, seed, &self.manifest.parameters)
+        })
     }
 
     /// The target's body for the physics validation (its convex decomposition).
-    pub(crate) fn sim_object(&self, t: usize) -> Result<&SimObject, String> {
-        self.sim_objects[t]
-            .get_or_init(|| {
-                let target = self.target(t)?;
-                let config = ValidateConfig::default();
-                SimObject::new(&target.mesh, &config).map_err(|e| e.to_string())
-            })
-            .as_ref()
-            .map_err(Clone::clone)
+    pub(crate) fn sim_object(&self, t: usize) -> Result<Arc<SimObject>, String> {
+        self.sim_objects[t].get(|| {
+            let target = self.target(t)?;
+            let config = ValidateConfig::default();
+            SimObject::new(&target.mesh, &config).map_err(|e| e.to_string())
+        })
     }
 
-    pub(crate) fn alignment(&self, s: usize, t: usize) -> Result<&Alignment, String> {
-        self.alignments[s][t]
-            .get_or_init(|| {
-                let (source, target) = (self.source(s)?, self.target(t)?);
-                let config = AlignConfig { seed: self.manifest.seed, ..Default::default() };
-                measure(Operation::Alignment, || align(&source.cloud, &target.cloud, &config))
-                    .map_err(|e| e.to_string())
-            })
-            .as_ref()
-            .map_err(Clone::clone)
+    pub(crate) fn alignment(&self, s: usize, t: usize) -> Result<Arc<Alignment>, String> {
+        self.alignments[s][t].get(|| {
+            let (source, target) = (self.source(s)?, self.target(t)?);
+            let config = AlignConfig { seed: self.manifest.seed, ..Default::default() };
+            measure(Operation::Alignment, || align(&source.cloud, &target.cloud, &config))
+                .map_err(|e| e.to_string())
+        })
     }
 
-    pub(crate) fn grasp(&self, s: usize, g: usize) -> Result<&PreparedGrasp, String> {
-        self.grasps[s][g]
-            .get_or_init(|| {
-                let source = self.source(s)?;
-                let file = &self.manifest.sources[s].grasps[g].1;
-                let grasp = load_source_grasp(file).map_err(|e| e.to_string())?;
-                let (q, contacts) = grasp
-                    .contacts(self.hand, self.shapes, &source.collider, &ClosingConfig::default())
-                    .map_err(|e| format!("{}: {e}", file.display()))?;
-                if contacts.is_empty() {
-                    return Err(format!(
-                        "{}: the closed hand touches the source object nowhere",
-                        file.display()
-                    ));
-                }
-                let p = &self.manifest.parameters;
-                let quality = QualityConfig {
-                    friction: p.friction,
-                    cone_edges: p.cone_edges,
-                    measures: QualityMeasures::Epsilon,
-                };
-                let frame = WrenchFrame::of(&source.mesh.mass_properties());
-                let points: Vec<Contact> =
-                    contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
-                let epsilon = QualityEvaluator::new(frame, quality).evaluate(&points).epsilon;
-                let category = crate::datasets::category(&self.manifest.sources[s].category).ok();
-                // Key parts resolve through the category; a source outside the dataset
-                // categories is not judged.
-                let keys: Vec<KeyContact> = match category {
-                    Some(category) => grasp
-                        .key
-                        .iter()
-                        .map(|(link, part)| {
-                            let part = category.part(part).ok_or_else(|| {
-                                format!(
-                                    "{}: key {link} = {part:?}: {} has no such part (its parts: \
+    pub(crate) fn grasp(&self, s: usize, g: usize) -> Result<Arc<PreparedGrasp>, String> {
+        self.grasps[s][g].get(|| {
+            let source = self.source(s)?;
+            let file = &self.manifest.sources[s].grasps[g].1;
+            let grasp = load_source_grasp(file).map_err(|e| e.to_string())?;
+            let (q, contacts) = grasp
+                .contacts(self.hand, self.shapes, &source.collider, &ClosingConfig::default())
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            if contacts.is_empty() {
+                return Err(format!(
+                    "{}: the closed hand touches the source object nowhere",
+                    file.display()
+                ));
+            }
+            let p = &self.manifest.parameters;
+            let quality = QualityConfig {
+                friction: p.friction,
+                cone_edges: p.cone_edges,
+                measures: QualityMeasures::Epsilon,
+            };
+            let frame = WrenchFrame::of(&source.mesh.mass_properties());
+            let points: Vec<Contact> =
+                contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
+            let epsilon = QualityEvaluator::new(frame, quality).evaluate(&points).epsilon;
+            let category = crate::datasets::category(&self.manifest.sources[s].category).ok();
+            // Key parts resolve through the category; a source outside the dataset
+            // categories is not judged.
+            let keys: Vec<KeyContact> = match category {
+                Some(category) => grasp
+                    .key
+                    .iter()
+                    .map(|(link, part)| {
+                        let part = category.part(part).ok_or_else(|| {
+                            format!(
+                                "{}: key {link} = {part:?}: {} has no such part (its parts: \
                                      {:?})",
-                                    file.display(),
-                                    category.name,
-                                    category.parts
-                                )
-                            })?;
-                            Ok(KeyContact { link: link.clone(), part })
-                        })
-                        .collect::<Result<_, String>>()?,
-                    None => Vec::new(),
-                };
-                let reference = source
-                    .truth
-                    .as_ref()
-                    .filter(|_| category.is_some())
-                    .map(|truth| canonical_source_contacts(truth, &contacts));
-                Ok(PreparedGrasp {
-                    pose: grasp.pose,
-                    q,
-                    contacts,
-                    epsilon,
-                    reference,
-                    keys,
-                    symmetries: category.map_or_else(Vec::new, |c| c.symmetry.rotations()),
-                })
+                                file.display(),
+                                category.name,
+                                category.parts
+                            )
+                        })?;
+                        Ok(KeyContact { link: link.clone(), part })
+                    })
+                    .collect::<Result<_, String>>()?,
+                None => Vec::new(),
+            };
+            let reference = source
+                .truth
+                .as_ref()
+                .filter(|_| category.is_some())
+                .map(|truth| canonical_source_contacts(truth, &contacts));
+            Ok(PreparedGrasp {
+                pose: grasp.pose,
+                q,
+                contacts,
+                epsilon,
+                reference,
+                keys,
+                symmetries: category.map_or_else(Vec::new, |c| c.symmetry.rotations()),
             })
-            .as_ref()
-            .map_err(Clone::clone)
+        })
     }
-}
-
-fn slots<T>(n: usize) -> Vec<Slot<T>> {
-    (0..n).map(|_| OnceLock::new()).collect()
 }
 
 /// Fewer surflets than this cannot be aligned meaningfully (a patch alone holds 100).

@@ -134,7 +134,15 @@ pub fn generate(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::InvalidParameter { name: "threads", detail: e.to_string() })?;
-    let caches = Caches::new(manifest, &hand, &shapes);
+    let caches = Caches::new(manifest, &hand, &shapes, &units);
+    // Units are worked on target by target (the rows still go out in `units`' order), so that
+    // an object's caches are dropped soon after its first unit starts, not at the end of its
+    // category: memory follows the units in flight, not the manifest's size.
+    let mut order: Vec<usize> = (0..units.len()).collect();
+    order.sort_by_key(|&i| {
+        let u = &units[i];
+        (&u.category, u.target, u.source, u.grasp, u.method)
+    });
     let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
     let total = units.len();
     // Set when the writer fails (a full disk): the workers start no more units.
@@ -151,7 +159,8 @@ pub fn generate(
             written
         });
         pool.install(|| {
-            units.par_iter().enumerate().for_each_with(sender, |sender, (index, unit)| {
+            order.par_iter().for_each_with(sender, |sender, &index| {
+                let unit = &units[index];
                 if stopped.load(Ordering::Relaxed) {
                     return;
                 }
@@ -170,6 +179,7 @@ pub fn generate(
                 } else {
                     Some(transfer_unit(unit, manifest, &hand, &caches).rows)
                 };
+                caches.release(unit);
                 // The writer only stops receiving after an error, which it reports itself.
                 let _ = sender.send((index, rows));
             });

@@ -76,7 +76,7 @@ pub struct VariantRun {
 pub fn transfer_one(manifest: &GenerateManifest, unit: &Unit) -> Result<Transfer> {
     let hand = load_hand_description(&manifest.hand)?;
     let shapes = HandShapes::new(&hand)?;
-    let caches = Caches::new(manifest, &hand, &shapes);
+    let caches = Caches::new(manifest, &hand, &shapes, std::slice::from_ref(unit));
     Ok(transfer_unit(unit, manifest, &hand, &caches))
 }
 
@@ -114,6 +114,8 @@ pub(crate) fn transfer_unit(
         Ok(g) => g,
         Err(e) => return failed(e),
     };
+    // Held for the unit's whole run: the caches may drop their own handles meanwhile.
+    let (source, target, alignment, grasp) = (&*source, &*target, &*alignment, &*grasp);
     let scene = Scene {
         hand,
         shapes: caches.shapes(),
@@ -292,7 +294,7 @@ fn select_and_validate(
     for &i in simulate.iter().take(limit) {
         let c = &rows[i].candidate;
         let validation = measure(Operation::Validation, || {
-            validate_grasp(hand, caches.shapes(), object, &target.collider, &c.pose, &c.q, &config)
+            validate_grasp(hand, caches.shapes(), &object, &target.collider, &c.pose, &c.q, &config)
         });
         let pass = validation.pass;
         rows[i].validation = Some(validation);
