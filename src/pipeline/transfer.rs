@@ -6,6 +6,7 @@ use crate::profile::{self, Operation, measure};
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::manifest::{GenerateManifest, ValidateMode};
 use super::prepare::Caches;
@@ -19,7 +20,7 @@ use crate::replan::{
     Candidate, Method, Reach, ReplanConfig, Scene, Stage, StageTimes, Status, replan, replan_naive,
     selection_order, variant_targets,
 };
-use crate::validate::{ValidateConfig, validate_grasp};
+use crate::validate::{ValidateConfig, Validation, validate_grasp};
 use crate::warp::{SourceContact, Variant, WarpConfig, warp_contacts};
 
 /// The replanner's settings for a unit's variant; `early` applies the manifest's early stop.
@@ -290,25 +291,77 @@ fn select_and_validate(
         .copied()
         .partition(|&i| rows[i].candidate.epsilon.unwrap_or(0.0) >= p.validate_min_epsilon);
     simulate.extend(rest);
-    let mut held = None;
-    for &i in simulate.iter().take(limit) {
-        let c = &rows[i].candidate;
-        let validation = measure(Operation::Validation, || {
-            validate_grasp(hand, caches.shapes(), &object, &target.collider, &c.pose, &c.q, &config)
-        });
-        let pass = validation.pass;
-        rows[i].validation = Some(validation);
-        if pass && held.is_none() {
-            held = Some(i);
-            if p.validate == ValidateMode::Selected {
-                break;
-            }
+    let queue: Vec<usize> = simulate.into_iter().take(limit).collect();
+    let validations = {
+        let rows: &[CandidateRow] = rows;
+        let run = |i: usize| {
+            let c = &rows[i].candidate;
+            let validation = measure(Operation::Validation, || {
+                validate_grasp(
+                    hand,
+                    caches.shapes(),
+                    &object,
+                    &target.collider,
+                    &c.pose,
+                    &c.q,
+                    &config,
+                )
+            });
+            // It may have run on a worker that steals nothing more: count it now.
+            profile::flush();
+            validation
+        };
+        match p.validate {
+            ValidateMode::Selected => validate_until_one_holds(&queue, &run),
+            _ => queue.par_iter().map(|&i| (i, run(i))).collect(),
         }
+    };
+    // The first in the queue's order that holds: the same whichever finished first.
+    let held = validations.iter().find(|(_, v)| v.pass).map(|&(i, _)| i);
+    for (i, validation) in validations {
+        rows[i].validation = Some(validation);
     }
     if let Some(i) = held {
         rows[best].selected = false;
         rows[i].selected = true;
     }
+}
+
+/// Validates the candidates `queue` (row indices, best first) in order until one holds, and
+/// returns those validations in order, up to and including that one: the rows record what a
+/// sequential best-first run simulates. Candidates go two at a time through `rayon::join`, so
+/// that an idle worker (at the end of a run) simulates the next candidate while the current one
+/// runs; that speculative result is dropped when the current one holds, and when no worker is
+/// idle the next one runs only if the current one did not hold.
+fn validate_until_one_holds(
+    queue: &[usize],
+    run: &(dyn Fn(usize) -> Validation + Sync),
+) -> Vec<(usize, Validation)> {
+    let mut done = Vec::new();
+    for pair in queue.chunks(2) {
+        let first_held = AtomicBool::new(false);
+        let (first, second) = rayon::join(
+            || {
+                let v = run(pair[0]);
+                first_held.store(v.pass, Ordering::Release);
+                v
+            },
+            || pair.get(1).filter(|_| !first_held.load(Ordering::Acquire)).map(|&i| run(i)),
+        );
+        let held = first.pass;
+        done.push((pair[0], first));
+        if held {
+            break;
+        }
+        if let Some(second) = second {
+            let held = second.pass;
+            done.push((pair[1], second));
+            if held {
+                break;
+            }
+        }
+    }
+    done
 }
 
 /// A row standing for a unit that could not run.

@@ -274,3 +274,71 @@ fn limits_refuse_a_manifest_up_front_with_the_numbers() {
     std::fs::write(&path, raised).unwrap();
     assert!(load_manifest(&path).is_ok());
 }
+
+/// Best-first validation, whatever runs on which worker: per unit, the simulated rows are the
+/// valid candidates in the selection's order (lowest f_g first, ties to the earlier row) up to
+/// and including the first that holds (at most `validate_limit`), and the selected row is that
+/// one, else the best-scored; with `validate = "fc"` every valid row is simulated, with the
+/// same verdicts, and the selected row is the first in that order that holds.
+#[test]
+fn validation_simulates_best_first_until_one_holds_and_selects_it() {
+    use warpgrasp::output::read_rows;
+    use warpgrasp::replan::Status;
+    let run = |mode: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let parameters = format!(
+            "variants = 2\npose_samples = 12\nrealignments = 2\nnaive = false\n\
+             validate = {mode:?}\nvalidate_limit = 6"
+        );
+        let manifest = TestManifest {
+            seed: Some(1),
+            parameters: &parameters,
+            category: "bottle",
+            source: ("demo_bottle", repo_str("datasets/demo/bottle.obj")),
+            grasps: vec![("wrap", repo_str("datasets/demo/bottle_grasp.toml"))],
+            targets: vec![
+                repo_str("datasets/default/bottle_00.ply"),
+                repo_str("datasets/default/bottle_01.ply"),
+            ],
+        }
+        .write(dir.path());
+        let out = dir.path().join("db");
+        let options = GenerateOptions {
+            out: out.clone(),
+            shard: Shard::ALL,
+            resume: false,
+            threads: Some(2),
+        };
+        generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+        read_rows(&out).unwrap()
+    };
+    let (selected_mode, fc_mode) = (run("selected"), run("fc"));
+    let mut some_held = false;
+    for target in ["bottle_00", "bottle_01"] {
+        let unit = |rows: &[warpgrasp::output::StoredRow]| -> Vec<_> {
+            rows.iter().filter(|r| r.target_object == target).cloned().collect()
+        };
+        let (rows, all) = (unit(&selected_mode), unit(&fc_mode));
+        let mut order: Vec<usize> =
+            (0..rows.len()).filter(|&i| rows[i].status == Status::Ok).collect();
+        order.sort_by(|&a, &b| {
+            rows[a].f_g.unwrap().total_cmp(&rows[b].f_g.unwrap()).then(a.cmp(&b))
+        });
+        assert!(order.len() > 6, "{target}: {} valid rows, too few to test the limit", order.len());
+        // Every valid row simulated in fc mode; the same rows otherwise.
+        assert!(order.iter().all(|&i| all[i].sim_pass.is_some()), "{target}");
+        let first_hold = order.iter().position(|&i| all[i].sim_pass == Some(true));
+        let simulated = first_hold.map_or(6, |k| (k + 1).min(6));
+        for (rank, &i) in order.iter().enumerate() {
+            let expected = (rank < simulated).then(|| all[i].sim_pass.unwrap());
+            assert_eq!(rows[i].sim_pass, expected, "{target}: rank {rank}");
+        }
+        let holding = first_hold.filter(|&k| k < 6).map(|k| order[k]);
+        let selected: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].selected).collect();
+        assert_eq!(selected, vec![holding.unwrap_or(order[0])], "{target}");
+        let fc_selected: Vec<usize> = (0..all.len()).filter(|&i| all[i].selected).collect();
+        assert_eq!(fc_selected, vec![first_hold.map_or(order[0], |k| order[k])], "{target}");
+        some_held |= first_hold.is_some();
+    }
+    assert!(some_held, "no candidate held: the test would not see a selection by holding");
+}
