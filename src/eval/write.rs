@@ -189,16 +189,16 @@ fn markdown(
     if unjudged {
         // Without ground truth every functional count is 0 by construction: say what was
         // measured instead, and leave the functional tables out.
-        let stable = |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.valid);
-        let holds =
-            |o: &Option<Outcome>| o.as_ref().is_some_and(|o| o.valid && o.sim_pass == Some(true));
-        let both = |pick: &dyn Fn(&Option<Outcome>) -> bool| {
-            let n = |f: fn(&Transfer) -> &Option<Outcome>| {
-                evaluation.transfers.iter().filter(|t| pick(f(t))).count()
-            };
-            (n(|t| &t.warped), n(|t| &t.naive))
-        };
-        let ((sw, sn), (hw, hn)) = (both(&stable), both(&holds));
+        fn stable(o: &Option<Outcome>) -> bool {
+            o.as_ref().is_some_and(|o| o.valid)
+        }
+        fn holds(o: &Option<Outcome>) -> bool {
+            o.as_ref().is_some_and(|o| o.valid && o.sim_pass == Some(true))
+        }
+        let sw = count(evaluation, &[], |t| stable(&t.warped));
+        let sn = count(evaluation, &[], |t| stable(&t.naive));
+        let hw = count(evaluation, &[], |t| holds(&t.warped));
+        let hn = count(evaluation, &[], |t| holds(&t.naive));
         out += &format!(
             "- No target has ground truth, so no transfer is judged functional; the tables of \
                functional counts are left out (their CSV files are still written).\n\

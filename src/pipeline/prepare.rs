@@ -73,28 +73,28 @@ impl<'a> Caches<'a> {
         shapes: &'a HandShapes,
         units: &[Unit],
     ) -> Self {
-        let count = |f: &dyn Fn(&Unit) -> bool| units.iter().filter(|u| f(u)).count();
-        let (sources, targets) = (0..manifest.sources.len(), 0..manifest.targets.len());
+        // How many of the units need each entry, in one pass.
+        let mut sources = vec![0; manifest.sources.len()];
+        let mut targets = vec![0; manifest.targets.len()];
+        let mut alignments = vec![vec![0; manifest.targets.len()]; manifest.sources.len()];
+        let mut grasps: Vec<Vec<usize>> =
+            manifest.sources.iter().map(|s| vec![0; s.grasps.len()]).collect();
+        for u in units {
+            sources[u.source] += 1;
+            targets[u.target] += 1;
+            alignments[u.source][u.target] += 1;
+            grasps[u.source][u.grasp] += 1;
+        }
         Self {
             manifest,
             hand,
             shapes,
-            sources: sources.clone().map(|s| Shared::new(count(&|u| u.source == s))).collect(),
-            targets: targets.clone().map(|t| Shared::new(count(&|u| u.target == t))).collect(),
-            alignments: sources
-                .clone()
-                .map(|s| {
-                    let users = |t| count(&|u: &Unit| u.source == s && u.target == t);
-                    targets.clone().map(|t| Shared::new(users(t))).collect()
-                })
-                .collect(),
-            sim_objects: targets.map(|t| Shared::new(count(&|u| u.target == t))).collect(),
-            grasps: sources
-                .map(|s| {
-                    let users = |g| count(&|u: &Unit| u.source == s && u.grasp == g);
-                    (0..manifest.sources[s].grasps.len()).map(|g| Shared::new(users(g))).collect()
-                })
-                .collect(),
+            sources: slots(&sources),
+            // The simulated body serves the same units as its target.
+            sim_objects: slots(&targets),
+            targets: slots(&targets),
+            alignments: alignments.iter().map(|users| slots(users)).collect(),
+            grasps: grasps.iter().map(|users| slots(users)).collect(),
         }
     }
 
@@ -205,6 +205,11 @@ impl<'a> Caches<'a> {
             })
         })
     }
+}
+
+/// Empty entries, one per count of the units that need it.
+fn slots<T>(users: &[usize]) -> Vec<Shared<T>> {
+    users.iter().map(|&n| Shared::new(n)).collect()
 }
 
 /// Fewer surflets than this cannot be aligned meaningfully (a patch alone holds 100).

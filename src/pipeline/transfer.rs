@@ -348,16 +348,14 @@ fn validate_until_one_holds(
             },
             || pair.get(1).filter(|_| !first_held.load(Ordering::Acquire)).map(|&i| run(i)),
         );
-        let held = first.pass;
-        done.push((pair[0], first));
-        if held {
-            break;
-        }
-        if let Some(second) = second {
-            let held = second.pass;
-            done.push((pair[1], second));
+        // The second is `None` where the first held without a worker to take it.
+        for (i, validation) in
+            std::iter::once((pair[0], first)).chain(pair.get(1).copied().zip(second))
+        {
+            let held = validation.pass;
+            done.push((i, validation));
             if held {
-                break;
+                return done;
             }
         }
     }
