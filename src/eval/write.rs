@@ -11,23 +11,46 @@ use super::tables::{
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
 use crate::output::StoredRow;
-use crate::pipeline::Catalogue;
+use crate::pipeline::{Catalogue, PHYSICS, Physics};
 
-/// What "holds in simulation" means, for the report.
-const PHYSICS: &str = "\
-A grasp holds when, simulated in rapier with an actuated hand, the object stays with it: the \
-object is a free body with its exact mesh (500 kg/m^3, mu 0.5); the hand is a multibody on the \
-fixed palm whose joints are position-controlled with torques bounded by their efforts (DLR/HIT \
-II: 1 N m at J0 and J1, 0.5 N m at J2, from its 10 N fingertip force), mimic joints coupled. \
-From the grasp the closing joints squeeze with half their effort; then the object's weight \
-pulls it along each axis of the hand frame in turn, for up to 1 s. It holds when neither the \
-squeeze nor any load moves it more than 2 cm or turns it more than 15 degrees; a grasp that \
-starts more than 1 mm inside the object fails. Like DexGraspBench (BODex) the joints are \
-position-controlled and squeeze past the grasp and the load acts on the object along six axes \
-(DexGraspBench: 10 x the weight, 5 cm); DexGraspNet rotates gravity instead and judges by \
-remaining contact. The selected grasp is the best-scored valid candidate that holds, simulating \
-best first (at most 12 per transfer and method), else the best-scored one.
-";
+/// What "holds in simulation" means, for the report, with the protocol's settings from the
+/// database's metadata (the defaults for a database that does not store them).
+fn physics_text(metadata: &[(String, String)]) -> String {
+    let setting = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let physics: Physics =
+        setting(PHYSICS).and_then(|json| serde_json::from_str(json).ok()).unwrap_or_default();
+    let friction = setting("friction").unwrap_or("0.5");
+    let limit = setting("validate_limit").unwrap_or("12");
+    let hand = setting("hand_name").unwrap_or("the hand");
+    let weight = match physics.load_mass {
+        Some(mass) => format!("the weight of {mass} kg (whatever the object's mass)"),
+        None => "the object's weight".to_string(),
+    };
+    let load = match physics.load_factor {
+        0.0 => "no load follows (`load_factor = 0`)".to_string(),
+        1.0 => format!("then {weight} pulls it"),
+        f => format!("then {f} times {weight} pulls it"),
+    };
+    format!(
+        "A grasp holds when, simulated in rapier with an actuated hand, the object stays with it: \
+         the object is a free body with its exact mesh ({density} kg/m^3, mu {friction}); the \
+         hand ({hand}) is a multibody on the fixed palm whose joints are position-controlled \
+         with torques bounded by their efforts (`warpgrasp hand` lists them), mimic joints \
+         coupled. From the grasp the closing joints squeeze with {squeeze} of their effort \
+         (stiffness: effort / {compliance} rad); {load} along each axis of the hand frame in \
+         turn, for up to 1 s. It holds when neither the squeeze nor any load moves it more than \
+         2 cm or turns it more than 15 degrees; a grasp that starts more than 1 mm inside the \
+         object fails. Like DexGraspBench (BODex) the joints are position-controlled and \
+         squeeze past the grasp and the load acts on the object along six axes (DexGraspBench: \
+         1 N, the weight of a fixed 0.1 kg whatever the object, 2 s each, 5 cm); DexGraspNet rotates gravity instead and judges by \
+         remaining contact. The selected grasp is the best-scored valid candidate that holds, \
+         simulating best first (at most {limit} per transfer and method), else the best-scored \
+         one.\n",
+        density = physics.density,
+        squeeze = physics.squeeze,
+        compliance = physics.compliance,
+    )
+}
 
 /// The judge radii of the sensitivity table (m).
 pub const SENSITIVITY_RADII: [f64; 4] = [0.010, 0.015, 0.020, 0.025];
@@ -242,8 +265,51 @@ fn markdown(
     failed.title = "Transfers that did not succeed, and why".into();
     out += &failed.markdown();
     out += "\nEvery transfer is in `transfers.csv`.\n\n## The physics test\n\n";
-    out += PHYSICS;
+    out += &physics_text(metadata);
     out += "\n## The paper\n\n";
     out += PAPER;
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_physics_paragraph_states_the_database_s_protocol() {
+        let physics = Physics {
+            density: 800.0,
+            squeeze: 0.75,
+            compliance: 0.2,
+            load_factor: 0.0,
+            load_mass: None,
+        };
+        let metadata = vec![
+            (PHYSICS.to_string(), serde_json::to_string(&physics).unwrap()),
+            ("friction".to_string(), "0.6".to_string()),
+            ("validate_limit".to_string(), "24".to_string()),
+            ("hand_name".to_string(), "leap_hand".to_string()),
+        ];
+        let text = physics_text(&metadata);
+        for expected in [
+            "800 kg/m^3, mu 0.6",
+            "(leap_hand)",
+            "0.75 of their effort",
+            "effort / 0.2 rad",
+            "no load follows",
+            "at most 24 per transfer",
+        ] {
+            assert!(text.contains(expected), "{expected:?} missing from: {text}");
+        }
+        // A database that stores no protocol was built with the defaults.
+        let text = physics_text(&[]);
+        for expected in ["500 kg/m^3, mu 0.5", "0.5 of their effort", "effort / 0.5 rad"] {
+            assert!(text.contains(expected), "{expected:?} missing from: {text}");
+        }
+        assert!(text.contains("the object's weight pulls it"), "{text}");
+        let fixed = Physics { load_mass: Some(0.1), ..Physics::default() };
+        let metadata = vec![(PHYSICS.to_string(), serde_json::to_string(&fixed).unwrap())];
+        let text = physics_text(&metadata);
+        assert!(text.contains("then the weight of 0.1 kg (whatever"), "{text}");
+    }
 }

@@ -11,6 +11,7 @@ use super::names::unique_names;
 use crate::error::{Error, Result};
 use crate::io::Units;
 use crate::replan::{Pregrasp, Selection};
+use crate::validate::ValidateConfig;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -116,6 +117,9 @@ pub struct Parameters {
     /// `datasets/generate.toml`, 36 % of those with epsilon >= 0.03 hold, 15 % of all).
     /// Default 0: the selection score's order alone.
     pub validate_min_epsilon: f64,
+    /// The physics test's protocol (`[parameters.physics]`): the object's density, the motors'
+    /// squeeze and compliance, the load. Default: `validate::ValidateConfig`'s defaults.
+    pub physics: Physics,
     /// Early termination (`[parameters.early_stop]`, or `--early-stop` for the defaults).
     /// Default: off, the exhaustive database.
     pub early_stop: Option<EarlyStop>,
@@ -169,6 +173,58 @@ impl std::str::FromStr for ValidateMode {
     }
 }
 
+/// The settings of the physics test a manifest may change (`[parameters.physics]`); the rest of
+/// [`ValidateConfig`] keeps its defaults and the friction is `parameters.friction`. A database
+/// built with other values than the defaults says so in its `parameters` metadata; its
+/// `sim_pass` answers this protocol, not the default one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Physics {
+    /// The object's density (kg/m^3). Default 500 ([`ValidateConfig::density`]).
+    pub density: f64,
+    /// The share of its effort each closing joint squeezes with at the grasp. Default 0.5
+    /// ([`ValidateConfig::squeeze`]).
+    pub squeeze: f64,
+    /// How far a revolute joint's motor is from its target when it exerts its full effort
+    /// (rad); each motor's stiffness is its effort over this. Default 0.5
+    /// ([`ValidateConfig::compliance`]).
+    pub compliance: f64,
+    /// The load, as a multiple of the object's weight; 0 tests the squeeze alone. Default 1
+    /// ([`ValidateConfig::load_factor`]).
+    pub load_factor: f64,
+    /// The mass (kg) whose weight the load is instead of the object's; 0.1 is DexGraspBench's
+    /// fixed load. Default none ([`ValidateConfig::load_mass`]).
+    pub load_mass: Option<f64>,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        let d = ValidateConfig::default();
+        Self {
+            density: d.density,
+            squeeze: d.squeeze,
+            compliance: d.compliance,
+            load_factor: d.load_factor,
+            load_mass: d.load_mass,
+        }
+    }
+}
+
+impl Physics {
+    /// The physics test's settings: these, with `friction` (mu) and the other defaults.
+    pub fn config(&self, friction: f64) -> ValidateConfig {
+        ValidateConfig {
+            friction,
+            density: self.density,
+            squeeze: self.squeeze,
+            compliance: self.compliance,
+            load_factor: self.load_factor,
+            load_mass: self.load_mass,
+            ..ValidateConfig::default()
+        }
+    }
+}
+
 /// Early termination of the warped method (the naive baseline always runs in full).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -207,6 +263,7 @@ impl Default for Parameters {
             validate: ValidateMode::Selected,
             validate_limit: 12,
             validate_min_epsilon: 0.0,
+            physics: Physics::default(),
             early_stop: None,
             max_candidates: 100_000_000,
             units: Units::Metres,
@@ -401,6 +458,27 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
     }
     if p.cone_edges < 3 {
         problems.push(format!("parameters.cone_edges = {} must be at least 3", p.cone_edges));
+    }
+    let physics = [
+        ("density", p.physics.density),
+        ("squeeze", p.physics.squeeze),
+        ("compliance", p.physics.compliance),
+    ];
+    for (key, value) in physics {
+        if !(value.is_finite() && value > 0.0) {
+            problems.push(format!("parameters.physics.{key} = {value} must be positive"));
+        }
+    }
+    if let Some(mass) = p.physics.load_mass
+        && !(mass.is_finite() && mass > 0.0)
+    {
+        problems.push(format!("parameters.physics.load_mass = {mass} must be positive"));
+    }
+    if !(p.physics.load_factor.is_finite() && p.physics.load_factor >= 0.0) {
+        problems.push(format!(
+            "parameters.physics.load_factor = {} must be at least 0",
+            p.physics.load_factor
+        ));
     }
     if let Some(e) = &p.early_stop {
         if !(e.f_g.is_finite() && e.f_g >= 0.0) {

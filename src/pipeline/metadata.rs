@@ -83,6 +83,9 @@ impl GenerateManifest {
     }
 }
 
+/// The metadata key of the physics test's protocol (`[parameters.physics]`, JSON).
+pub const PHYSICS: &str = "physics";
+
 /// The metadata `generate` and `transfer` write into every file of a database (`shard` is
 /// [`Shard::ALL`] for a transfer).
 pub fn run_metadata(
@@ -104,6 +107,10 @@ pub fn run_metadata(
         ("parameters", format!("{p:?}")),
         ("selection", p.selection.name().to_string()),
         ("pregrasp", p.pregrasp.name().to_string()),
+        ("friction", p.friction.to_string()),
+        ("validate", p.validate.name().to_string()),
+        ("validate_limit", p.validate_limit.to_string()),
+        (PHYSICS, serde_json::to_string(&p.physics).expect("numbers serialise")),
         ("hand", manifest.hand.display().to_string()),
         ("hand_name", hand.model.name.clone()),
         (JOINT_NAMES, serde_json::to_string(&joint_names(hand)).expect("names serialise")),

@@ -14,10 +14,10 @@ mod truth;
 mod units;
 
 pub use manifest::{
-    EarlyStop, GenerateManifest, Parameters, SourceObject, TargetObject, ValidateMode,
+    EarlyStop, GenerateManifest, Parameters, Physics, SourceObject, TargetObject, ValidateMode,
     load_manifest,
 };
-pub use metadata::{Catalogue, JOINT_NAMES, joint_names, read_catalogue, run_metadata};
+pub use metadata::{Catalogue, JOINT_NAMES, PHYSICS, joint_names, read_catalogue, run_metadata};
 pub use names::unique_names;
 pub use run::{GenerateOptions, PerMethod, Summary, UnitReport, generate};
 pub use transfer::{Transfer, VariantRun, transfer_one};

@@ -18,7 +18,7 @@ use crate::io::{LoadOptions, load_mesh};
 use crate::judge::{CanonicalContact, KeyContact, canonical_source_contacts};
 use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
 use crate::replan::load_source_grasp;
-use crate::validate::{SimObject, ValidateConfig};
+use crate::validate::SimObject;
 use crate::warp::SourceContact;
 
 use super::manifest::{GenerateManifest, Parameters};
@@ -125,11 +125,13 @@ impl<'a> Caches<'a> {
         })
     }
 
-    /// The target's body for the physics validation (its convex decomposition).
+    /// The target's body for the physics validation (its exact mesh, with `[parameters.physics]`'s
+    /// density).
     pub(crate) fn sim_object(&self, t: usize) -> Result<Arc<SimObject>, String> {
         self.sim_objects[t].get(|| {
             let target = self.target(t)?;
-            let config = ValidateConfig::default();
+            let p = &self.manifest.parameters;
+            let config = p.physics.config(p.friction);
             SimObject::new(&target.mesh, &config).map_err(|e| e.to_string())
         })
     }

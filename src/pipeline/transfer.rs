@@ -20,7 +20,7 @@ use crate::replan::{
     Candidate, Method, Reach, ReplanConfig, Scene, Stage, StageTimes, Status, replan, replan_naive,
     selection_order, variant_targets,
 };
-use crate::validate::{ValidateConfig, Validation, validate_grasp};
+use crate::validate::{Validation, validate_grasp};
 use crate::warp::{SourceContact, Variant, WarpConfig, warp_contacts};
 
 /// The replanner's settings for a unit's variant; `early` applies the manifest's early stop.
@@ -284,7 +284,7 @@ fn select_and_validate(
             return;
         }
     };
-    let config = ValidateConfig { friction: p.friction, ..Default::default() };
+    let config = p.physics.config(p.friction);
     // Best first, those with epsilon >= validate_min_epsilon before the others.
     let (mut simulate, rest): (Vec<usize>, Vec<usize>) = order
         .iter()

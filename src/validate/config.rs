@@ -18,10 +18,10 @@ pub struct ValidateConfig {
     /// the grasp, along the closing direction, by this times its compliance, so that at the
     /// grasp it pushes with this share of its torque limit and, as a position controller, pushes
     /// harder when the object moves away and less when it pushes back (a finger follows the
-    /// object). Default 0.5. (At 1, full effort, 14 of 31 sampled warped bottle candidates held
-    /// against 6, but the squeeze alone then rolls the authored bottle wrap by 18 degrees and
-    /// closes a free pad onto a one-sided pinch; not the default until that is understood.)
-    /// Joints that do not close hold the grasp's value.
+    /// object). Default 0.5. What decides is mostly `squeeze * compliance`, how far past the
+    /// grasp the motors aim: on `datasets/generate.toml` 0.1 to 0.15 rad holds the most, the
+    /// default 0.25 fewer, 0.3 and more far fewer (the README's table; a manifest sets both
+    /// under `[parameters.physics]`). Joints that do not close hold the grasp's value.
     pub squeeze: f64,
     /// How the motors squeeze: [`Squeeze::Uniform`] (the default) or [`Squeeze::Balanced`].
     /// Measured on every valid candidate of `datasets/generate.toml` (620): 92 hold with the
@@ -58,6 +58,10 @@ pub struct ValidateConfig {
     /// The load, as a multiple of the object's weight (m g, g = 9.81 m/s^2), applied to the
     /// object in each of the six axis directions of the hand frame in turn. Default 1.
     pub load_factor: f64,
+    /// The mass (kg) whose weight, times `load_factor`, the load is, instead of the object's own:
+    /// `Some(0.1)` is DexGraspBench's fixed load (its `obj_mass: 0.1`, 0.98 N here, 1 N there
+    /// with g = 10) whatever the object weighs. Default `None`: the object's weight.
+    pub load_mass: Option<f64>,
     /// The simulation step (s). Default 1/60, with `substeps` solver substeps (halving it
     /// changes no verdict of the calibration grasps; see the tests).
     pub dt: f64,
@@ -123,6 +127,7 @@ impl Default for ValidateConfig {
             link_density: 1000.0,
             link_mass: 0.005,
             load_factor: 1.0,
+            load_mass: None,
             dt: 1.0 / 60.0,
             substeps: 4,
             squeeze_time: 0.2,

@@ -39,7 +39,8 @@ pub struct Validation {
 /// (its simulation body) and `collider` (for the start penetration): a grasp that starts more
 /// than `config.max_penetration` inside the object fails unsimulated; else the hand squeezes
 /// (the motors' targets past the grasp by `config.squeeze`) and the object's weight times
-/// `config.load_factor` pulls it along each axis of the hand frame in turn.
+/// `config.load_factor` (or of `config.load_mass`, if set) pulls it along each axis of the hand
+/// frame in turn.
 pub fn validate_grasp(
     hand: &Hand,
     shapes: &HandShapes,
@@ -69,7 +70,7 @@ pub fn validate_grasp(
         grasp: q.to_vec(),
         target: squeeze_targets(hand, shapes, collider, &kinematics, q, config),
     };
-    let weight = object.mass() * 9.81 * config.load_factor;
+    let weight = config.load_mass.unwrap_or(object.mass()) * 9.81 * config.load_factor;
     let axes =
         [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y(), Vector3::z(), -Vector3::z()];
     let loads: Vec<Vector3<f64>> = axes.iter().map(|axis| pose.rotation * axis * weight).collect();

@@ -166,6 +166,10 @@ fn a_bad_manifest_reports_every_problem_with_its_key() {
 [parameters]
 friction = -1.0
 cone_edges = 2
+[parameters.physics]
+compliance = 0.0
+load_factor = -1.0
+load_mass = 0.0
 [[source]]
 name = "a"
 category = "mug"
@@ -187,6 +191,9 @@ glob = "nothing_*.ply"
         "no target of category \"mug\"",
         "friction",
         "cone_edges",
+        "parameters.physics.compliance = 0 must be positive",
+        "parameters.physics.load_factor = -1 must be at least 0",
+        "parameters.physics.load_mass = 0 must be positive",
     ] {
         assert!(message.contains(expected), "{expected:?} missing from: {message}");
     }
@@ -341,4 +348,60 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
         some_held |= first_hold.is_some();
     }
     assert!(some_held, "no candidate held: the test would not see a selection by holding");
+}
+
+/// `[parameters.physics]` reaches the simulation and the database says what it was: with every
+/// valid candidate simulated, a load of 30 times the weight (some 90 N on a bottle, against
+/// fingers of about 1 N m), or the weight of 10 kg, lets none hold where the default protocol
+/// has some hold, and the squeeze alone (no load) holds at least every grasp that also survives
+/// the loads.
+#[test]
+fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
+    use warpgrasp::output::{part_files, read_metadata, read_rows};
+    let run = |physics: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let parameters = format!(
+            "variants = 2\npose_samples = 12\nrealignments = 2\nnaive = false\n\
+             validate = \"fc\"\n[parameters.physics]\n{physics}"
+        );
+        let manifest = TestManifest {
+            seed: Some(1),
+            parameters: &parameters,
+            category: "bottle",
+            source: ("demo_bottle", repo_str("datasets/demo/bottle.obj")),
+            grasps: vec![("wrap", repo_str("datasets/demo/bottle_grasp.toml"))],
+            targets: vec![repo_str("datasets/default/bottle_00.ply")],
+        }
+        .write(dir.path());
+        let out = dir.path().join("db");
+        let options = GenerateOptions {
+            out: out.clone(),
+            shard: Shard::ALL,
+            resume: false,
+            threads: Some(2),
+        };
+        generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+        let metadata = read_metadata(&part_files(&out).unwrap()[0]).unwrap();
+        let physics = metadata.iter().find(|(k, _)| k == "physics").unwrap().1.clone();
+        let verdicts: Vec<Option<bool>> =
+            read_rows(&out).unwrap().iter().map(|r| r.sim_pass).collect();
+        (verdicts, physics)
+    };
+    let (default, default_physics) = run("");
+    let (heavy, heavy_physics) = run("load_factor = 30.0");
+    let (unloaded, _) = run("load_factor = 0.0");
+    let (fixed_heavy, fixed_physics) = run("load_mass = 10.0");
+    let holds = |v: &[Option<bool>]| v.iter().filter(|p| **p == Some(true)).count();
+    assert!(default.iter().filter(|p| p.is_some()).count() > 5, "too few simulated: {default:?}");
+    assert!(holds(&default) > 0, "none held with the default protocol");
+    assert_eq!(holds(&heavy), 0, "{heavy:?}");
+    assert_eq!(holds(&fixed_heavy), 0, "{fixed_heavy:?}");
+    for (i, (d, u)) in default.iter().zip(&unloaded).enumerate() {
+        if *d == Some(true) {
+            assert_eq!(*u, Some(true), "row {i} holds under the loads but not without them");
+        }
+    }
+    assert!(default_physics.contains("\"load_factor\":1.0"), "{default_physics}");
+    assert!(heavy_physics.contains("\"load_factor\":30.0"), "{heavy_physics}");
+    assert!(fixed_physics.contains("\"load_mass\":10.0"), "{fixed_physics}");
 }
