@@ -11,16 +11,16 @@ use super::tables::{
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
 use crate::output::StoredRow;
-use crate::pipeline::{Catalogue, PHYSICS, Physics};
+use crate::pipeline::{Catalogue, FRICTION, PHYSICS, Physics, VALIDATE, VALIDATE_LIMIT};
 
 /// What "holds in simulation" means, for the report, with the protocol's settings from the
-/// database's metadata (the defaults for a database that does not store them).
+/// database's metadata; a database that does not store them (written by an older warpgrasp) is
+/// said to, and described with the defaults.
 fn physics_text(metadata: &[(String, String)]) -> String {
     let setting = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
-    let physics: Physics =
-        setting(PHYSICS).and_then(|json| serde_json::from_str(json).ok()).unwrap_or_default();
-    let friction = setting("friction").unwrap_or("0.5");
-    let limit = setting("validate_limit").unwrap_or("12");
+    let stored: Option<Physics> = setting(PHYSICS).and_then(|json| serde_json::from_str(json).ok());
+    let physics = stored.unwrap_or_default();
+    let friction = setting(FRICTION).unwrap_or("0.5");
     let hand = setting("hand_name").unwrap_or("the hand");
     let weight = match physics.load_mass {
         Some(mass) => format!("the weight of {mass} kg (whatever the object's mass)"),
@@ -31,21 +31,39 @@ fn physics_text(metadata: &[(String, String)]) -> String {
         1.0 => format!("then {weight} pulls it"),
         f => format!("then {f} times {weight} pulls it"),
     };
+    let selection = match setting(VALIDATE) {
+        Some("fc") => "Every valid candidate was simulated (`validate = \"fc\"`); the selected \
+                       grasp is the best-scored one that holds, else the best-scored one."
+            .to_string(),
+        Some("none") => "No candidate was simulated (`validate = \"none\"`): the selection is \
+                         by the score alone."
+            .to_string(),
+        _ => format!(
+            "The selected grasp is the best-scored valid candidate that holds, simulating best \
+             first (at most {} per transfer and method), else the best-scored one.",
+            setting(VALIDATE_LIMIT).unwrap_or("12")
+        ),
+    };
+    let unstated = if stored.is_none() {
+        "The database does not state its physics protocol (it was written by an older \
+         warpgrasp); this is the default one. "
+    } else {
+        ""
+    };
     format!(
-        "A grasp holds when, simulated in rapier with an actuated hand, the object stays with it: \
-         the object is a free body with its exact mesh ({density} kg/m^3, mu {friction}); the \
-         hand ({hand}) is a multibody on the fixed palm whose joints are position-controlled \
-         with torques bounded by their efforts (`warpgrasp hand` lists them), mimic joints \
-         coupled. From the grasp the closing joints squeeze with {squeeze} of their effort \
-         (stiffness: effort / {compliance} rad); {load} along each axis of the hand frame in \
-         turn, for up to 1 s. It holds when neither the squeeze nor any load moves it more than \
-         2 cm or turns it more than 15 degrees; a grasp that starts more than 1 mm inside the \
-         object fails. Like DexGraspBench (BODex) the joints are position-controlled and \
-         squeeze past the grasp and the load acts on the object along six axes (DexGraspBench: \
-         1 N, the weight of a fixed 0.1 kg whatever the object, 2 s each, 5 cm); DexGraspNet rotates gravity instead and judges by \
-         remaining contact. The selected grasp is the best-scored valid candidate that holds, \
-         simulating best first (at most {limit} per transfer and method), else the best-scored \
-         one.\n",
+        "{unstated}A grasp holds when, simulated in rapier with an actuated hand, the object \
+         stays with it: the object is a free body with its exact mesh ({density} kg/m^3, mu \
+         {friction}); the hand ({hand}) is a multibody on the fixed palm whose joints are \
+         position-controlled with torques bounded by their efforts (`warpgrasp hand` lists \
+         them), mimic joints coupled. From the grasp the closing joints squeeze with {squeeze} \
+         of their effort (stiffness: effort / {compliance} rad); {load} along each axis of the \
+         hand frame in turn, for up to 1 s. It holds when neither the squeeze nor any load \
+         moves it more than 2 cm or turns it more than 15 degrees; a grasp that starts more \
+         than 1 mm inside the object fails. Like DexGraspBench (BODex) the joints are \
+         position-controlled and squeeze past the grasp and the load acts on the object along \
+         six axes (DexGraspBench: 1 N, the weight of a fixed 0.1 kg whatever the object, 2 s \
+         each, 5 cm); DexGraspNet rotates gravity instead and judges by remaining contact. \
+         {selection}\n",
         density = physics.density,
         squeeze = physics.squeeze,
         compliance = physics.compliance,
@@ -286,8 +304,9 @@ mod tests {
         };
         let metadata = vec![
             (PHYSICS.to_string(), serde_json::to_string(&physics).unwrap()),
-            ("friction".to_string(), "0.6".to_string()),
-            ("validate_limit".to_string(), "24".to_string()),
+            (FRICTION.to_string(), "0.6".to_string()),
+            (VALIDATE.to_string(), "selected".to_string()),
+            (VALIDATE_LIMIT.to_string(), "24".to_string()),
             ("hand_name".to_string(), "leap_hand".to_string()),
         ];
         let text = physics_text(&metadata);
@@ -301,15 +320,27 @@ mod tests {
         ] {
             assert!(text.contains(expected), "{expected:?} missing from: {text}");
         }
-        // A database that stores no protocol was built with the defaults.
+        assert!(!text.contains("does not state"), "{text}");
+        // A database that stores no protocol says so, and is described with the defaults.
         let text = physics_text(&[]);
-        for expected in ["500 kg/m^3, mu 0.5", "0.5 of their effort", "effort / 0.5 rad"] {
+        for expected in [
+            "does not state its physics protocol",
+            "500 kg/m^3, mu 0.5",
+            "0.5 of their effort",
+            "effort / 0.5 rad",
+            "the object's weight pulls it",
+        ] {
             assert!(text.contains(expected), "{expected:?} missing from: {text}");
         }
-        assert!(text.contains("the object's weight pulls it"), "{text}");
         let fixed = Physics { load_mass: Some(0.1), ..Physics::default() };
-        let metadata = vec![(PHYSICS.to_string(), serde_json::to_string(&fixed).unwrap())];
+        let metadata = vec![
+            (PHYSICS.to_string(), serde_json::to_string(&fixed).unwrap()),
+            (VALIDATE.to_string(), "fc".to_string()),
+        ];
         let text = physics_text(&metadata);
         assert!(text.contains("then the weight of 0.1 kg (whatever"), "{text}");
+        assert!(text.contains("Every valid candidate was simulated"), "{text}");
+        let metadata = vec![(VALIDATE.to_string(), "none".to_string())];
+        assert!(physics_text(&metadata).contains("No candidate was simulated"));
     }
 }

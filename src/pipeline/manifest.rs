@@ -189,11 +189,11 @@ pub struct Physics {
     /// (rad); each motor's stiffness is its effort over this. Default 0.5
     /// ([`ValidateConfig::compliance`]).
     pub compliance: f64,
-    /// The load, as a multiple of the object's weight; 0 tests the squeeze alone. Default 1
-    /// ([`ValidateConfig::load_factor`]).
+    /// The load, as a multiple of the object's weight (of `load_mass`'s, if set); 0 tests the
+    /// squeeze alone. Default 1 ([`ValidateConfig::load_factor`]).
     pub load_factor: f64,
-    /// The mass (kg) whose weight the load is instead of the object's; 0.1 is DexGraspBench's
-    /// fixed load. Default none ([`ValidateConfig::load_mass`]).
+    /// The mass (kg) whose weight, times `load_factor`, the load is instead of the object's;
+    /// 0.1 is DexGraspBench's fixed load (0.98 N). Default none ([`ValidateConfig::load_mass`]).
     pub load_mass: Option<f64>,
 }
 

@@ -83,8 +83,18 @@ impl GenerateManifest {
     }
 }
 
-/// The metadata key of the physics test's protocol (`[parameters.physics]`, JSON).
+/// The metadata key of the physics test's protocol (`[parameters.physics]`, JSON of
+/// [`Physics`](super::Physics)).
 pub const PHYSICS: &str = "physics";
+
+/// The metadata key of the friction coefficient mu (`parameters.friction`).
+pub const FRICTION: &str = "friction";
+
+/// The metadata key of which candidates were simulated (`parameters.validate`).
+pub const VALIDATE: &str = "validate";
+
+/// The metadata key of the most candidates simulated per unit (`parameters.validate_limit`).
+pub const VALIDATE_LIMIT: &str = "validate_limit";
 
 /// The metadata `generate` and `transfer` write into every file of a database (`shard` is
 /// [`Shard::ALL`] for a transfer).
@@ -107,9 +117,9 @@ pub fn run_metadata(
         ("parameters", format!("{p:?}")),
         ("selection", p.selection.name().to_string()),
         ("pregrasp", p.pregrasp.name().to_string()),
-        ("friction", p.friction.to_string()),
-        ("validate", p.validate.name().to_string()),
-        ("validate_limit", p.validate_limit.to_string()),
+        (FRICTION, p.friction.to_string()),
+        (VALIDATE, p.validate.name().to_string()),
+        (VALIDATE_LIMIT, p.validate_limit.to_string()),
         (PHYSICS, serde_json::to_string(&p.physics).expect("numbers serialise")),
         ("hand", manifest.hand.display().to_string()),
         ("hand_name", hand.model.name.clone()),

@@ -17,7 +17,10 @@ pub use manifest::{
     EarlyStop, GenerateManifest, Parameters, Physics, SourceObject, TargetObject, ValidateMode,
     load_manifest,
 };
-pub use metadata::{Catalogue, JOINT_NAMES, PHYSICS, joint_names, read_catalogue, run_metadata};
+pub use metadata::{
+    Catalogue, FRICTION, JOINT_NAMES, PHYSICS, VALIDATE, VALIDATE_LIMIT, joint_names,
+    read_catalogue, run_metadata,
+};
 pub use names::unique_names;
 pub use run::{GenerateOptions, PerMethod, Summary, UnitReport, generate};
 pub use transfer::{Transfer, VariantRun, transfer_one};

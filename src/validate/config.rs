@@ -19,9 +19,10 @@ pub struct ValidateConfig {
     /// grasp it pushes with this share of its torque limit and, as a position controller, pushes
     /// harder when the object moves away and less when it pushes back (a finger follows the
     /// object). Default 0.5. What decides is mostly `squeeze * compliance`, how far past the
-    /// grasp the motors aim: on `datasets/generate.toml` 0.1 to 0.15 rad holds the most, the
-    /// default 0.25 fewer, 0.3 and more far fewer (the README's table; a manifest sets both
-    /// under `[parameters.physics]`). Joints that do not close hold the grasp's value.
+    /// grasp the motors aim, given a squeeze of at least half the effort: on
+    /// `datasets/generate.toml` 0.1 to 0.15 rad holds the most, the default 0.25 fewer, 0.3 and
+    /// more far fewer; weaker squeezes hold fewer at any aim (the README's table; a manifest
+    /// sets both under `[parameters.physics]`). Joints that do not close hold the grasp's value.
     pub squeeze: f64,
     /// How the motors squeeze: [`Squeeze::Uniform`] (the default) or [`Squeeze::Balanced`].
     /// Measured on every valid candidate of `datasets/generate.toml` (620): 92 hold with the
@@ -55,8 +56,9 @@ pub struct ValidateConfig {
     /// Mass (kg) added to every link, so that links without shapes (knuckles) have some.
     /// Default 0.005.
     pub link_mass: f64,
-    /// The load, as a multiple of the object's weight (m g, g = 9.81 m/s^2), applied to the
-    /// object in each of the six axis directions of the hand frame in turn. Default 1.
+    /// The load, as a multiple of the object's weight (m g, g = 9.81 m/s^2; of `load_mass`'s
+    /// if that is set), applied to the object in each of the six axis directions of the hand
+    /// frame in turn. Default 1.
     pub load_factor: f64,
     /// The mass (kg) whose weight, times `load_factor`, the load is, instead of the object's own:
     /// `Some(0.1)` is DexGraspBench's fixed load (its `obj_mass: 0.1`, 0.98 N here, 1 N there

@@ -167,6 +167,8 @@ fn a_bad_manifest_reports_every_problem_with_its_key() {
 friction = -1.0
 cone_edges = 2
 [parameters.physics]
+density = nan
+squeeze = -0.5
 compliance = 0.0
 load_factor = -1.0
 load_mass = 0.0
@@ -191,6 +193,8 @@ glob = "nothing_*.ply"
         "no target of category \"mug\"",
         "friction",
         "cone_edges",
+        "parameters.physics.density = NaN must be positive",
+        "parameters.physics.squeeze = -0.5 must be positive",
         "parameters.physics.compliance = 0 must be positive",
         "parameters.physics.load_factor = -1 must be at least 0",
         "parameters.physics.load_mass = 0 must be positive",
@@ -352,9 +356,9 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
 
 /// `[parameters.physics]` reaches the simulation and the database says what it was: with every
 /// valid candidate simulated, a load of 30 times the weight (some 90 N on a bottle, against
-/// fingers of about 1 N m), or the weight of 10 kg, lets none hold where the default protocol
-/// has some hold, and the squeeze alone (no load) holds at least every grasp that also survives
-/// the loads.
+/// fingers of about 1 N m), the weight of 10 kg or a 40 times denser object lets none hold
+/// where the default protocol has some hold, a feeble squeeze or soft motors hold fewer, and
+/// the squeeze alone (no load) holds at least every grasp that also survives the loads.
 #[test]
 fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
     use warpgrasp::output::{part_files, read_metadata, read_rows};
@@ -389,13 +393,23 @@ fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
     };
     let (default, default_physics) = run("");
     let (heavy, heavy_physics) = run("load_factor = 30.0");
-    let (unloaded, _) = run("load_factor = 0.0");
+    let (unloaded, unloaded_physics) = run("load_factor = 0.0");
     let (fixed_heavy, fixed_physics) = run("load_mass = 10.0");
+    // The density reaches the simulated body: 40 times heavier, nothing holds.
+    let (dense, _) = run("density = 20000.0");
+    // The motors' settings reach them: a squeeze of 5 % of the effort, or motors ten times
+    // softer (their aim 2.5 rad past the grasp, fingers swinging through), hold fewer.
+    let (weak, _) = run("squeeze = 0.05");
+    let (soft, _) = run("compliance = 5.0");
     let holds = |v: &[Option<bool>]| v.iter().filter(|p| **p == Some(true)).count();
     assert!(default.iter().filter(|p| p.is_some()).count() > 5, "too few simulated: {default:?}");
     assert!(holds(&default) > 0, "none held with the default protocol");
     assert_eq!(holds(&heavy), 0, "{heavy:?}");
     assert_eq!(holds(&fixed_heavy), 0, "{fixed_heavy:?}");
+    assert_eq!(holds(&dense), 0, "{dense:?}");
+    assert!(holds(&weak) < holds(&default), "{weak:?} against {default:?}");
+    assert!(holds(&soft) < holds(&default), "{soft:?} against {default:?}");
+    assert_eq!(unloaded.len(), default.len());
     for (i, (d, u)) in default.iter().zip(&unloaded).enumerate() {
         if *d == Some(true) {
             assert_eq!(*u, Some(true), "row {i} holds under the loads but not without them");
@@ -404,4 +418,5 @@ fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
     assert!(default_physics.contains("\"load_factor\":1.0"), "{default_physics}");
     assert!(heavy_physics.contains("\"load_factor\":30.0"), "{heavy_physics}");
     assert!(fixed_physics.contains("\"load_mass\":10.0"), "{fixed_physics}");
+    assert!(unloaded_physics.contains("\"load_factor\":0.0"), "{unloaded_physics}");
 }
