@@ -49,6 +49,17 @@ pub struct ObjectCollider {
     /// A fine grid of exact distances near the surface, computed node by node as queries need
     /// them, to skip point queries it proves empty; made once `grid` is.
     exact_grid: OnceLock<LazyGrid>,
+    /// Whether the mesh is closed and consistently oriented (see [`is_closed`](Self::is_closed)).
+    closed: bool,
+}
+
+/// Whether every directed edge of `triangles` appears once and its reverse once.
+fn closed_and_oriented(triangles: &[[u32; 3]]) -> bool {
+    let mut edges: Vec<(u32, u32)> =
+        triangles.iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).collect();
+    edges.sort_unstable();
+    let unique = edges.windows(2).all(|w| w[0] != w[1]);
+    unique && edges.iter().all(|&(a, b)| edges.binary_search(&(b, a)).is_ok())
 }
 
 impl std::fmt::Debug for ObjectCollider {
@@ -99,6 +110,7 @@ impl ObjectCollider {
         })?;
         let bounds = mesh.bounds();
         let (centre, radius) = (bounds.centre(), 0.5 * bounds.diagonal());
+        let closed = closed_and_oriented(trimesh.indices());
         Ok(Self {
             mesh: trimesh,
             points,
@@ -108,7 +120,16 @@ impl ObjectCollider {
             radius,
             grid: OnceLock::new(),
             exact_grid: OnceLock::new(),
+            closed,
         })
+    }
+
+    /// Whether the mesh (its duplicate vertices merged) is closed and consistently oriented:
+    /// every edge is shared by exactly two triangles that run it in opposite directions. Then
+    /// the inside tests give the signed distance to a closed surface, which is 1-Lipschitz, and
+    /// searches may prune by it. Scans with holes are not.
+    pub fn is_closed(&self) -> bool {
+        self.closed
     }
 
     /// The centre of the object's bounding box (object frame, m).

@@ -205,17 +205,37 @@ fn box_penetration(
 /// way out is along the line to the nearest surface point. `None` when no probe is within its
 /// radius of the surface (the shape is clear of it, or its axis is wholly inside). It stops at
 /// the first probe deeper than `enough` (m).
+///
+/// On a closed mesh the whole search (`enough` infinite) measures every [`PROBE_STRIDE`]th
+/// probe first and then only the probes that could be deeper than the deepest of those: the
+/// signed distance to a closed surface is 1-Lipschitz, so a probe's depth exceeds a measured
+/// neighbour's by at most their distance. The answer is the one probe-by-probe search gives:
+/// the first deepest probe in probe order.
 fn probe_penetration(
     shape: &LinkShape,
     kinematics: &Kinematics,
     object: &ObjectCollider,
     enough: f64,
 ) -> Option<Penetration> {
-    let link_pose = kinematics.link_pose(shape.link);
-    let mut deepest: Option<Penetration> = None;
-    for probe in &shape.probes {
+    let measure = probe_measure(shape, kinematics.link_pose(shape.link), object);
+    let probes = &shape.probes;
+    if enough.is_finite() || !object.is_closed() || probes.len() <= PROBE_STRIDE {
+        deepest_in_order(probes, enough, measure)
+    } else {
+        deepest_pruned(probes, measure)
+    }
+}
+
+/// The penetration of one probe of `shape` (its link at `link_pose`, link frame to object
+/// frame) into the object, if the surface is within the probe's inner radius.
+fn probe_measure<'a>(
+    shape: &'a LinkShape,
+    link_pose: &'a Isometry3<f64>,
+    object: &'a ObjectCollider,
+) -> impl Fn(&super::Probe) -> Option<Penetration> + 'a {
+    move |probe| {
         let c = link_pose * probe.centre;
-        let Some(surface) = object.nearest_within(&c, probe.inner) else { continue };
+        let surface = object.nearest_within(&c, probe.inner)?;
         let offset = c - surface.point;
         let d = offset.norm();
         let (depth, direction) = if surface.query_inside {
@@ -223,16 +243,89 @@ fn probe_penetration(
         } else {
             (probe.inner - d, UnitVector3::try_new(offset, 1e-12).unwrap_or(surface.normal))
         };
-        if deepest.is_none_or(|p| depth > p.depth) {
-            let point = c - direction.into_inner() * probe.inner;
-            deepest = Some(Penetration { link: shape.link, point, other: None, direction, depth });
-            if depth > enough {
+        let point = c - direction.into_inner() * probe.inner;
+        Some(Penetration { link: shape.link, point, other: None, direction, depth })
+    }
+}
+
+/// The first deepest of `probes` by `measure`, probe by probe, stopping at the first deeper
+/// than `enough` (m).
+fn deepest_in_order(
+    probes: &[super::Probe],
+    enough: f64,
+    measure: impl Fn(&super::Probe) -> Option<Penetration>,
+) -> Option<Penetration> {
+    let mut deepest: Option<Penetration> = None;
+    for probe in probes {
+        let Some(p) = measure(probe) else { continue };
+        if deepest.is_none_or(|d| p.depth > d.depth) {
+            deepest = Some(p);
+            if p.depth > enough {
                 break;
             }
         }
     }
     deepest
 }
+
+/// [`deepest_in_order`] without a bound, measuring every [`PROBE_STRIDE`]th probe and the last,
+/// then only those that the 1-Lipschitz bound from their measured neighbours cannot rule out.
+/// `measure` must give depths of a 1-Lipschitz signed distance (a closed mesh's).
+fn deepest_pruned(
+    probes: &[super::Probe],
+    measure: impl Fn(&super::Probe) -> Option<Penetration>,
+) -> Option<Penetration> {
+    let n = probes.len();
+    let mut measured: Vec<Option<Option<Penetration>>> = vec![None; n];
+    let mut best = f64::NEG_INFINITY;
+    for k in (0..n).step_by(PROBE_STRIDE).chain(std::iter::once(n - 1)) {
+        if measured[k].is_none() {
+            let p = measure(&probes[k]);
+            if let Some(p) = &p {
+                best = best.max(p.depth);
+            }
+            measured[k] = Some(p);
+        }
+    }
+    if best > f64::NEG_INFINITY {
+        let anchors: Vec<(usize, f64)> =
+            (0..n).filter_map(|k| measured[k].flatten().map(|p| (k, p.depth))).collect();
+        for j in 0..n {
+            if measured[j].is_some() {
+                continue;
+            }
+            // The nearest measured probes on either side that found the surface bound it.
+            let left = anchors.iter().rev().find(|a| a.0 < j);
+            let right = anchors.iter().find(|a| a.0 > j);
+            let bound = [left, right]
+                .into_iter()
+                .flatten()
+                .map(|&(k, depth)| depth + (probes[j].centre - probes[k].centre).norm())
+                .fold(f64::INFINITY, f64::min);
+            // A margin far above rounding: a probe within it of the best is measured.
+            if bound + 1e-9 < best {
+                continue;
+            }
+            measured[j] = Some(measure(&probes[j]));
+        }
+    } else {
+        for j in 0..n {
+            if measured[j].is_none() {
+                measured[j] = Some(measure(&probes[j]));
+            }
+        }
+    }
+    let mut deepest: Option<Penetration> = None;
+    for p in measured.into_iter().flatten().flatten() {
+        if deepest.is_none_or(|d| p.depth > d.depth) {
+            deepest = Some(p);
+        }
+    }
+    deepest
+}
+
+/// How many probes apart [`probe_penetration`] measures first.
+const PROBE_STRIDE: usize = 4;
 
 /// Appends the self-penetrations deeper than `tolerance` (m) between the link pairs of
 /// `shapes.self_pairs`, as of the last `kinematics.update`.
@@ -461,4 +554,77 @@ fn probe_bounds(
         return (0.0, 0.0);
     }
     (lower, upper)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Translation3, UnitQuaternion};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::geometry::primitives::{cuboid, icosphere};
+
+    /// The pruned search for the deepest probe gives exactly the probe-by-probe answer on closed
+    /// meshes, over capsules placed at random across the surface (most of them penetrating),
+    /// and measures fewer probes.
+    #[test]
+    fn the_pruned_deepest_probe_is_the_in_order_one() {
+        let (_, shapes) = crate::hand::collision::dlr_hand();
+        let capsules: Vec<&LinkShape> =
+            shapes.shapes.iter().filter(|s| s.probes_exact && s.probes.len() > 8).collect();
+        assert!(!capsules.is_empty());
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (mut penetrating, mut saved) = (0, 0usize);
+        for mesh in [icosphere(0.05, 4), cuboid([0.06, 0.04, 0.1])] {
+            let object = ObjectCollider::new(&mesh).unwrap();
+            assert!(object.is_closed());
+            for case in 0..400 {
+                let shape = capsules[case % capsules.len()];
+                let offset = Vector3::new(
+                    rng.random_range(-0.06..0.06),
+                    rng.random_range(-0.06..0.06),
+                    rng.random_range(-0.07..0.07),
+                );
+                let turn = UnitQuaternion::from_scaled_axis(Vector3::new(
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                ));
+                // The link pose that puts the shape's centre at `offset`.
+                let centre = shape.centre.coords;
+                let link_pose =
+                    Isometry3::from_parts(Translation3::from(offset - turn * centre), turn);
+                let calls = std::cell::Cell::new(0usize);
+                let measure = probe_measure(shape, &link_pose, &object);
+                let counted = |p: &super::super::Probe| {
+                    calls.set(calls.get() + 1);
+                    measure(p)
+                };
+                let in_order = deepest_in_order(&shape.probes, f64::INFINITY, &measure);
+                let pruned = deepest_pruned(&shape.probes, counted);
+                assert_eq!(pruned, in_order, "case {case}");
+                penetrating += usize::from(in_order.is_some_and(|p| p.depth > 0.0));
+                saved += shape.probes.len() - calls.get();
+            }
+        }
+        assert!(penetrating > 100, "only {penetrating} penetrating cases");
+        assert!(saved > 1000, "only {saved} probes saved");
+    }
+
+    /// A closed cuboid is closed; with a face missing or one triangle turned over it is not.
+    #[test]
+    fn only_closed_consistently_oriented_meshes_are_closed() {
+        let mesh = cuboid([0.1, 0.1, 0.1]);
+        assert!(ObjectCollider::new(&mesh).unwrap().is_closed());
+        let vertices = mesh.vertices().to_vec();
+        let mut open = mesh.triangles().to_vec();
+        open.pop();
+        let open = crate::geometry::Mesh::new(vertices.clone(), open).unwrap();
+        assert!(!ObjectCollider::new(&open).unwrap().is_closed());
+        let mut flipped = mesh.triangles().to_vec();
+        flipped[0].swap(1, 2);
+        let flipped = crate::geometry::Mesh::new(vertices, flipped).unwrap();
+        assert!(!ObjectCollider::new(&flipped).unwrap().is_closed());
+    }
 }
