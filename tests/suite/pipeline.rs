@@ -286,6 +286,27 @@ fn limits_refuse_a_manifest_up_front_with_the_numbers() {
     assert!(load_manifest(&path).is_ok());
 }
 
+/// Generates the demo bottle's wrap onto the default dataset's bottles named in `targets`, with
+/// `parameters` (the `[parameters]` table's lines), seed 1, on two threads; returns the
+/// temporary folder (the database lives as long as it) and the database in it.
+fn bottle_database(parameters: &str, targets: &[&str]) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = TestManifest {
+        seed: Some(1),
+        parameters,
+        category: "bottle",
+        source: ("demo_bottle", repo_str("datasets/demo/bottle.obj")),
+        grasps: vec![("wrap", repo_str("datasets/demo/bottle_grasp.toml"))],
+        targets: targets.iter().map(|t| repo_str(&format!("datasets/default/{t}.ply"))).collect(),
+    }
+    .write(dir.path());
+    let out = dir.path().join("db");
+    let options =
+        GenerateOptions { out: out.clone(), shard: Shard::ALL, resume: false, threads: Some(2) };
+    generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+    (dir, out)
+}
+
 /// Best-first validation, whatever runs on which worker: per unit, the simulated rows are the
 /// valid candidates in the selection's order (lowest f_g first, ties to the earlier row) up to
 /// and including the first that holds (at most `validate_limit`), and the selected row is that
@@ -296,31 +317,11 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
     use warpgrasp::output::read_rows;
     use warpgrasp::replan::Status;
     let run = |mode: &str| {
-        let dir = tempfile::tempdir().unwrap();
         let parameters = format!(
             "variants = 2\npose_samples = 12\nrealignments = 2\nnaive = false\n\
              validate = {mode:?}\nvalidate_limit = 6"
         );
-        let manifest = TestManifest {
-            seed: Some(1),
-            parameters: &parameters,
-            category: "bottle",
-            source: ("demo_bottle", repo_str("datasets/demo/bottle.obj")),
-            grasps: vec![("wrap", repo_str("datasets/demo/bottle_grasp.toml"))],
-            targets: vec![
-                repo_str("datasets/default/bottle_00.ply"),
-                repo_str("datasets/default/bottle_01.ply"),
-            ],
-        }
-        .write(dir.path());
-        let out = dir.path().join("db");
-        let options = GenerateOptions {
-            out: out.clone(),
-            shard: Shard::ALL,
-            resume: false,
-            threads: Some(2),
-        };
-        generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+        let (_dir, out) = bottle_database(&parameters, &["bottle_00", "bottle_01"]);
         read_rows(&out).unwrap()
     };
     let (selected_mode, fc_mode) = (run("selected"), run("fc"));
@@ -363,28 +364,11 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
 fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
     use warpgrasp::output::{part_files, read_metadata, read_rows};
     let run = |physics: &str| {
-        let dir = tempfile::tempdir().unwrap();
         let parameters = format!(
             "variants = 2\npose_samples = 12\nrealignments = 2\nnaive = false\n\
              validate = \"fc\"\n[parameters.physics]\n{physics}"
         );
-        let manifest = TestManifest {
-            seed: Some(1),
-            parameters: &parameters,
-            category: "bottle",
-            source: ("demo_bottle", repo_str("datasets/demo/bottle.obj")),
-            grasps: vec![("wrap", repo_str("datasets/demo/bottle_grasp.toml"))],
-            targets: vec![repo_str("datasets/default/bottle_00.ply")],
-        }
-        .write(dir.path());
-        let out = dir.path().join("db");
-        let options = GenerateOptions {
-            out: out.clone(),
-            shard: Shard::ALL,
-            resume: false,
-            threads: Some(2),
-        };
-        generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
+        let (_dir, out) = bottle_database(&parameters, &["bottle_00"]);
         let metadata = read_metadata(&part_files(&out).unwrap()[0]).unwrap();
         let physics = metadata.iter().find(|(k, _)| k == "physics").unwrap().1.clone();
         let verdicts: Vec<Option<bool>> =
