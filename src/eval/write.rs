@@ -11,13 +11,15 @@ use super::tables::{
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
 use crate::output::StoredRow;
-use crate::pipeline::{Catalogue, FRICTION, PHYSICS, Physics, VALIDATE, VALIDATE_LIMIT};
+use crate::pipeline::{
+    Catalogue, FRICTION, PHYSICS, Physics, VALIDATE, VALIDATE_LIMIT, metadata_value,
+};
 
 /// What "holds in simulation" means, for the report, with the protocol's settings from the
 /// database's metadata; a database that does not store them (written by an older warpgrasp) is
 /// said to, and described with the defaults.
 fn physics_text(metadata: &[(String, String)]) -> String {
-    let setting = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let setting = |key: &str| metadata_value(metadata, key);
     let stored: Option<Physics> = setting(PHYSICS).and_then(|json| serde_json::from_str(json).ok());
     let physics = stored.unwrap_or_default();
     let friction = setting(FRICTION).unwrap_or("0.5");
@@ -200,7 +202,7 @@ fn markdown(
     let (pw, pn, ptotal) = success(evaluation, &PAPER_CATEGORIES);
     let (g, pg) = (generated(evaluation, &[]).0, generated(evaluation, &PAPER_CATEGORIES).0);
     let judge = &evaluation.judge;
-    let setting = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let setting = |key: &str| metadata_value(metadata, key);
     let replanning = match (setting("selection"), setting("pregrasp")) {
         (Some(selection), Some(pregrasp)) => format!(
             "Replanning (from the database's metadata): selection `{selection}`, pre-grasp \

@@ -175,8 +175,8 @@ impl std::str::FromStr for ValidateMode {
 
 /// The settings of the physics test a manifest may change (`[parameters.physics]`); the rest of
 /// [`ValidateConfig`] keeps its defaults and the friction is `parameters.friction`. A database
-/// built with other values than the defaults says so in its `parameters` metadata; its
-/// `sim_pass` answers this protocol, not the default one.
+/// stores these in its `physics` metadata (JSON), and its `sim_pass` answers this protocol,
+/// not the default one.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Physics {

@@ -96,6 +96,11 @@ pub const VALIDATE: &str = "validate";
 /// The metadata key of the most candidates simulated per unit (`parameters.validate_limit`).
 pub const VALIDATE_LIMIT: &str = "validate_limit";
 
+/// The value of `key` in a database's key-value metadata (`output::read_metadata`), if present.
+pub fn metadata_value<'a>(metadata: &'a [(String, String)], key: &str) -> Option<&'a str> {
+    metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+}
+
 /// The metadata `generate` and `transfer` write into every file of a database (`shard` is
 /// [`Shard::ALL`] for a transfer).
 pub fn run_metadata(
@@ -139,7 +144,7 @@ pub fn read_catalogue(db: impl AsRef<Path>) -> Result<Catalogue> {
 fn read_catalogue_at(db: &Path) -> Result<Catalogue> {
     let part = part_files(db)?.swap_remove(0);
     let metadata = read_metadata(&part)?;
-    let value = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let value = |key: &str| metadata_value(&metadata, key);
     if let Some(json) = value(CATALOGUE) {
         return serde_json::from_str(json).map_err(|e| Error::InvalidFile {
             path: part.clone(),

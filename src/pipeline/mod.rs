@@ -19,7 +19,7 @@ pub use manifest::{
 };
 pub use metadata::{
     Catalogue, FRICTION, JOINT_NAMES, PHYSICS, VALIDATE, VALIDATE_LIMIT, joint_names,
-    read_catalogue, run_metadata,
+    metadata_value, read_catalogue, run_metadata,
 };
 pub use names::unique_names;
 pub use run::{GenerateOptions, PerMethod, Summary, UnitReport, generate};

@@ -21,8 +21,9 @@ pub struct ValidateConfig {
     /// object). Default 0.5. What decides is mostly `squeeze * compliance`, how far past the
     /// grasp the motors aim, given a squeeze of at least half the effort: on
     /// `datasets/generate.toml` 0.1 to 0.2 rad holds the most, 0.05 and the default 0.25
-    /// fewer, 0.3 and more far fewer; weaker squeezes hold fewer at any aim (the README's table; a manifest
-    /// sets both under `[parameters.physics]`). Joints that do not close hold the grasp's value.
+    /// fewer, 0.3 and more far fewer; weaker squeezes hold fewer at any aim (the README's
+    /// table; a manifest sets both under `[parameters.physics]`). Joints that do not close hold
+    /// the grasp's value.
     pub squeeze: f64,
     /// How the motors squeeze: [`Squeeze::Uniform`] (the default) or [`Squeeze::Balanced`].
     /// Measured on every valid candidate of `datasets/generate.toml` (620): 92 hold with the

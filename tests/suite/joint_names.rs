@@ -10,7 +10,7 @@ use std::process::Command;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::hand::{Kinematics, load_hand_description};
 use warpgrasp::output::{read_metadata, read_rows};
-use warpgrasp::pipeline::JOINT_NAMES;
+use warpgrasp::pipeline::{JOINT_NAMES, metadata_value};
 
 use crate::common::repo;
 
@@ -76,7 +76,7 @@ fn a_leap_grasp_replayed_by_joint_name_through_the_urdf_gives_the_same_link_pose
         .unwrap();
     assert!(output.status.code().is_some_and(|c| c == 0 || c == 3), "{output:?}");
     let metadata = read_metadata(&out).unwrap();
-    let value = |key: &str| metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+    let value = |key: &str| metadata_value(&metadata, key).map(str::to_string);
     assert_eq!(value("hand_name").as_deref(), Some("leap_right"));
     assert!(value("hand_frame").is_some_and(|f| f.contains("root link")));
     let names: Vec<String> = serde_json::from_str(&value(JOINT_NAMES).unwrap()).unwrap();

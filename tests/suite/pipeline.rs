@@ -363,6 +363,7 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
 #[test]
 fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
     use warpgrasp::output::{part_files, read_metadata, read_rows};
+    use warpgrasp::pipeline::{PHYSICS, metadata_value};
     let run = |physics: &str| {
         let parameters = format!(
             "variants = 2\npose_samples = 12\nrealignments = 2\nnaive = false\n\
@@ -370,7 +371,7 @@ fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
         );
         let (_dir, out) = bottle_database(&parameters, &["bottle_00"]);
         let metadata = read_metadata(&part_files(&out).unwrap()[0]).unwrap();
-        let physics = metadata.iter().find(|(k, _)| k == "physics").unwrap().1.clone();
+        let physics = metadata_value(&metadata, PHYSICS).unwrap().to_string();
         let verdicts: Vec<Option<bool>> =
             read_rows(&out).unwrap().iter().map(|r| r.sim_pass).collect();
         (verdicts, physics)

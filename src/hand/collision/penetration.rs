@@ -255,9 +255,17 @@ fn deepest_in_order(
     enough: f64,
     measure: impl Fn(&super::Probe) -> Option<Penetration>,
 ) -> Option<Penetration> {
+    first_deepest(probes.iter().map(measure), enough)
+}
+
+/// The first deepest of `penetrations` in their order, taking them (lazily) only until one is
+/// deeper than `enough` (m).
+fn first_deepest(
+    penetrations: impl IntoIterator<Item = Option<Penetration>>,
+    enough: f64,
+) -> Option<Penetration> {
     let mut deepest: Option<Penetration> = None;
-    for probe in probes {
-        let Some(p) = measure(probe) else { continue };
+    for p in penetrations.into_iter().flatten() {
         if deepest.is_none_or(|d| p.depth > d.depth) {
             deepest = Some(p);
             if p.depth > enough {
@@ -315,13 +323,7 @@ fn deepest_pruned(
             }
         }
     }
-    let mut deepest: Option<Penetration> = None;
-    for p in measured.into_iter().flatten().flatten() {
-        if deepest.is_none_or(|d| p.depth > d.depth) {
-            deepest = Some(p);
-        }
-    }
-    deepest
+    first_deepest(measured.into_iter().flatten(), f64::INFINITY)
 }
 
 /// How many probes apart [`probe_penetration`] measures first.
