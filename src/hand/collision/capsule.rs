@@ -1,14 +1,16 @@
-//! A closed-form separation test for pairs of capsules (and balls), so that self-collision
-//! checks run parry's GJK only on pairs that may touch.
+//! Closed-form queries between pairs of capsules (and balls), so that self-collision checks
+//! need parry's GJK/EPA only for other shapes: a capsule is a segment grown by its radius, so
+//! two capsules overlap by the radii minus the distance of their axes, along the line joining
+//! the axes' closest points.
 
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, UnitVector3};
 
 use super::convert::to_point;
 use super::shapes::LinkShape;
 
-/// How far beyond touching (m) two capsules must provably be before parry's query is skipped:
-/// far more than rounding, far less than anything that matters.
-const APART_MARGIN: f64 = 1e-6;
+/// Axes closer than this (m) are treated as crossing: the way out is then not the line between
+/// their closest points, and parry's query decides.
+const CROSSING: f64 = 1e-9;
 
 /// The axis segment (object frame) and radius of a capsule or ball shape placed at `frame`
 /// (shape frame to object frame); `None` for other shapes.
@@ -21,31 +23,76 @@ fn axis(shape: &LinkShape, frame: &Isometry3<f64>) -> Option<(Point3<f64>, Point
     }
 }
 
-/// Whether shapes `a` and `b`, placed at `frame_a` and `frame_b`, are both capsules or balls and
-/// provably apart: their axes farther apart than the radii plus a micrometre. parry's contact
-/// query with no prediction finds nothing for such a pair.
-pub(crate) fn capsules_apart(
+/// The contact of two capsules or balls (object frame, m), as parry's contact query with no
+/// prediction reports it: the deepest points of each, the outward normal of the first, and the
+/// signed distance (negative when they overlap).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CapsuleContact {
+    /// The point of the first shape deepest in the second.
+    pub point1: Point3<f64>,
+    /// The point of the second shape deepest in the first.
+    pub point2: Point3<f64>,
+    /// The first shape's outward normal at `point1`, towards the second.
+    pub normal1: UnitVector3<f64>,
+    /// The distance between the shapes (m): negative by the depth of their overlap.
+    pub dist: f64,
+}
+
+/// What the closed form says of a pair of shapes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum CapsulePair {
+    /// Both are capsules or balls, farther apart than touching.
+    Apart,
+    /// Both are capsules or balls, touching or overlapping.
+    Contact(CapsuleContact),
+    /// Not both capsules or balls, or their axes cross: ask parry.
+    Unknown,
+}
+
+/// The contact of shapes `a` and `b`, placed at `frame_a` and `frame_b` (shape frame to object
+/// frame), in closed form where both are capsules or balls whose axes do not cross.
+pub(crate) fn capsule_contact(
     a: &LinkShape,
     frame_a: &Isometry3<f64>,
     b: &LinkShape,
     frame_b: &Isometry3<f64>,
-) -> bool {
-    match (axis(a, frame_a), axis(b, frame_b)) {
-        (Some((p1, q1, r1)), Some((p2, q2, r2))) => {
-            segment_distance(&p1, &q1, &p2, &q2) > r1 + r2 + APART_MARGIN
-        }
-        _ => false,
+) -> CapsulePair {
+    let (Some((p1, q1, r1)), Some((p2, q2, r2))) = (axis(a, frame_a), axis(b, frame_b)) else {
+        return CapsulePair::Unknown;
+    };
+    let (c1, c2) = closest_points(&p1, &q1, &p2, &q2);
+    let gap = c2 - c1;
+    let d = gap.norm();
+    if d > r1 + r2 {
+        return CapsulePair::Apart;
     }
+    if d < CROSSING {
+        return CapsulePair::Unknown;
+    }
+    let normal1 = UnitVector3::new_unchecked(gap / d);
+    CapsulePair::Contact(CapsuleContact {
+        point1: c1 + normal1.into_inner() * r1,
+        point2: c2 - normal1.into_inner() * r2,
+        normal1,
+        dist: d - r1 - r2,
+    })
 }
 
-/// The distance (m) between the segments `p1 q1` and `p2 q2` (Ericson, Real-Time Collision
+/// The distance (m) between the segments `p1 q1` and `p2 q2`.
+#[cfg(test)]
+fn segment_distance(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2: &Point3<f64>) -> f64 {
+    let (c1, c2) = closest_points(p1, q1, p2, q2);
+    (c1 - c2).norm()
+}
+
+/// The closest points of the segments `p1 q1` and `p2 q2` (Ericson, Real-Time Collision
 /// Detection, 5.1.9: the closest parameters, clamped to the segments).
-pub(crate) fn segment_distance(
+fn closest_points(
     p1: &Point3<f64>,
     q1: &Point3<f64>,
     p2: &Point3<f64>,
     q2: &Point3<f64>,
-) -> f64 {
+) -> (Point3<f64>, Point3<f64>) {
     const TINY: f64 = 1e-18;
     let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
     let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
@@ -75,7 +122,7 @@ pub(crate) fn segment_distance(
             }
         }
     };
-    ((p1 + d1 * s) - (p2 + d2 * t)).norm()
+    (p1 + d1 * s, p2 + d2 * t)
 }
 
 #[cfg(test)]
@@ -125,14 +172,16 @@ mod tests {
         assert!((segment_distance(&o, &x, &beyond(o), &beyond(x)) - 2.0).abs() < 1e-15);
     }
 
-    /// Against parry: over random configurations of the DLR/HIT hand, no pair of its
-    /// self-collision shapes called apart has a contact by parry's query.
+    /// Against parry: over random configurations of the DLR/HIT hand, every pair of its
+    /// self-collision capsules called apart has no contact by parry's GJK/EPA query, and every
+    /// contact is at least as deep as parry's (EPA's depth is a lower bound) and separates the
+    /// pair when b moves by it along the normal.
     #[test]
-    fn capsules_called_apart_have_no_parry_contact() {
+    fn capsule_contacts_agree_with_parry() {
         use parry3d_f64::query::contact;
 
         use crate::hand::Kinematics;
-        use crate::hand::collision::convert::to_pose;
+        use crate::hand::collision::convert::{to_nalgebra, to_pose};
 
         let (hand, shapes) = crate::hand::collision::dlr_hand();
         let model = &hand.model;
@@ -153,24 +202,84 @@ mod tests {
                     for sb in shapes.of_link(b) {
                         let frame_b = kinematics.link_pose(b) * sb.origin;
                         pairs += 1;
-                        let found = contact(
-                            &to_pose(&frame_a),
-                            sa.shape.as_ref(),
-                            &to_pose(&frame_b),
-                            sb.shape.as_ref(),
-                            0.0,
-                        )
-                        .unwrap();
-                        touching += usize::from(found.is_some());
-                        if capsules_apart(sa, &frame_a, sb, &frame_b) {
-                            apart += 1;
-                            assert!(found.is_none(), "{a} and {b} called apart: {found:?}");
+                        let parry_contact = |frame_b: &Isometry3<f64>| {
+                            let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(frame_b));
+                            contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
+                                .unwrap()
+                        };
+                        let found = parry_contact(&frame_b);
+                        match capsule_contact(sa, &frame_a, sb, &frame_b) {
+                            CapsulePair::Apart => {
+                                apart += 1;
+                                assert!(found.is_none(), "{a} and {b} called apart: {found:?}");
+                            }
+                            CapsulePair::Contact(c) => {
+                                touching += 1;
+                                let found = found.expect("parry finds the contact too");
+                                // EPA's depth is a lower bound (its polytope grows inside the
+                                // Minkowski difference), within a few micrometres here.
+                                assert!(c.dist <= found.dist + 1e-12, "{c:?} {found:?}");
+                                assert!(c.dist > found.dist - 1e-5, "{c:?} {found:?}");
+                                let normal = to_nalgebra(found.normal1);
+                                assert!(c.normal1.dot(&normal) > 0.999, "{c:?} {found:?}");
+                                // Moving b along the normal by just under the depth leaves
+                                // them just touching; by just over, parry finds them apart.
+                                let moved = |by: f64| {
+                                    let out = c.normal1.into_inner() * (by - c.dist);
+                                    let t = (frame_b.translation.vector + out).into();
+                                    Isometry3::from_parts(t, frame_b.rotation)
+                                };
+                                let CapsulePair::Contact(t) =
+                                    capsule_contact(sa, &frame_a, sb, &moved(-1e-7))
+                                else {
+                                    panic!("moved by less than the depth they should touch");
+                                };
+                                assert!((t.dist + 1e-7).abs() < 1e-12, "{t:?}");
+                                assert!(parry_contact(&moved(1e-6)).is_none(), "{c:?}");
+                            }
+                            CapsulePair::Unknown => {}
                         }
                     }
                 }
             }
         }
-        assert!(touching > 0, "no configuration self-collides");
+        assert!(touching > 20, "only {touching} of {pairs} pairs touch");
         assert!(apart * 2 > pairs, "only {apart} of {pairs} pairs called apart");
+    }
+
+    /// Two capsules of radius 1 cm whose axes cross at right angles 1.5 cm apart overlap by
+    /// 5 mm along the line between the axes; a ball against a capsule's end cap likewise.
+    #[test]
+    fn crossing_capsules_overlap_by_the_radii_minus_the_axis_distance() {
+        use parry3d_f64::shape::{Ball, Capsule, SharedShape};
+
+        let capsule = |a: [f64; 3], b: [f64; 3], r: f64| {
+            let (a, b) = (a.into(), b.into());
+            LinkShape::for_test(SharedShape::new(Capsule::new(a, b, r)))
+        };
+        let x = capsule([-0.05, 0.0, 0.0], [0.05, 0.0, 0.0], 0.01);
+        let y = capsule([0.0, -0.05, 0.015], [0.0, 0.05, 0.015], 0.01);
+        let id = Isometry3::identity();
+        let CapsulePair::Contact(c) = capsule_contact(&x, &id, &y, &id) else {
+            panic!("they overlap");
+        };
+        assert!((c.dist + 0.005).abs() < 1e-15, "{c:?}");
+        assert!((c.normal1.into_inner() - nalgebra::Vector3::z()).norm() < 1e-15);
+        assert!((c.point1 - Point3::new(0.0, 0.0, 0.01)).norm() < 1e-15);
+        assert!((c.point2 - Point3::new(0.0, 0.0, 0.005)).norm() < 1e-15);
+        // Moved 6 mm further apart they do not touch.
+        let up = Isometry3::translation(0.0, 0.0, 0.006);
+        assert_eq!(capsule_contact(&x, &id, &y, &up), CapsulePair::Apart);
+        // A ball of 5 mm 1.2 cm beyond the end cap at x = 5 cm: 3 mm overlap along x.
+        let ball = LinkShape::for_test(SharedShape::new(Ball::new(0.005)));
+        let at = Isometry3::translation(0.062, 0.0, 0.0);
+        let CapsulePair::Contact(c) = capsule_contact(&x, &id, &ball, &at) else {
+            panic!("they overlap");
+        };
+        assert!((c.dist + 0.003).abs() < 1e-15, "{c:?}");
+        assert!((c.point1 - Point3::new(0.06, 0.0, 0.0)).norm() < 1e-15);
+        // Crossing axes are left to parry.
+        let z = capsule([0.0, 0.0, -0.05], [0.0, 0.0, 0.05], 0.01);
+        assert_eq!(capsule_contact(&x, &id, &z, &id), CapsulePair::Unknown);
     }
 }

@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use nalgebra::{Isometry3, Point3, UnitVector3, Vector3};
 use parry3d_f64::query::contact;
 
-use super::capsule::capsules_apart;
+use super::capsule::{CapsulePair, capsule_contact};
 use super::convert::{to_nalgebra, to_point, to_pose, to_vector};
 use super::mesh_contact::shape_mesh_contact;
 use super::object::ObjectCollider;
@@ -350,7 +350,8 @@ pub fn self_penetrations(
 }
 
 /// Calls `visit` with the penetration of each pair of shapes of links `a` and `b` that touch
-/// or overlap, until it breaks.
+/// or overlap, until it breaks: in closed form for capsules and balls, by parry's contact query
+/// for other shapes.
 fn pair_penetrations<B>(
     shapes: &HandShapes,
     kinematics: &Kinematics,
@@ -362,26 +363,33 @@ fn pair_penetrations<B>(
         let (frame_a, centre_a) = placed(kinematics, sa);
         for sb in shapes.of_link(b) {
             let (frame_b, centre_b) = placed(kinematics, sb);
-            if (centre_a - centre_b).norm() > sa.radius + sb.radius
-                || capsules_apart(sa, &frame_a, sb, &frame_b)
-            {
+            if (centre_a - centre_b).norm() > sa.radius + sb.radius {
                 continue;
             }
-            let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
-            let Ok(Some(found)) =
-                contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
-            else {
-                continue;
+            let (point1, point2, normal1, dist) = match capsule_contact(sa, &frame_a, sb, &frame_b)
+            {
+                CapsulePair::Apart => continue,
+                CapsulePair::Contact(c) => (c.point1, c.point2, c.normal1.into_inner(), c.dist),
+                CapsulePair::Unknown => {
+                    let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
+                    let Ok(Some(found)) =
+                        contact(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref(), 0.0)
+                    else {
+                        continue;
+                    };
+                    let (p1, p2) = (to_point(found.point1), to_point(found.point2));
+                    (p1, p2, to_nalgebra(found.normal1), found.dist)
+                }
             };
-            let Some(direction) = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12) else {
+            let Some(direction) = UnitVector3::try_new(-normal1, 1e-12) else {
                 continue;
             };
             let penetration = Penetration {
                 link: a,
-                point: to_point(found.point1),
-                other: Some((b, to_point(found.point2))),
+                point: point1,
+                other: Some((b, point2)),
                 direction,
-                depth: -found.dist,
+                depth: -dist,
             };
             visit(penetration)?;
         }

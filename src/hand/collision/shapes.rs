@@ -148,6 +148,31 @@ impl HandShapes {
     }
 }
 
+#[cfg(test)]
+impl LinkShape {
+    /// `shape` alone on link 0, its frame the link's, for unit tests of shape queries (no
+    /// probes, bounds from parry's AABB).
+    pub(crate) fn for_test(shape: SharedShape) -> Self {
+        let aabb = shape.compute_local_aabb();
+        let (centre, half) = (
+            super::convert::to_point(aabb.center()),
+            super::convert::to_nalgebra(aabb.half_extents()),
+        );
+        Self {
+            link: 0,
+            origin: Isometry3::identity(),
+            centre,
+            radius: half.norm(),
+            probes: Vec::new(),
+            coarse: Vec::new(),
+            probes_exact: false,
+            half_extents: None,
+            bounding_box: (centre, half),
+            shape,
+        }
+    }
+}
+
 /// A parry shape for one URDF geometry and its frame in the link frame; mesh hulls come from
 /// (and go into) `hulls`.
 fn parry_shape(
