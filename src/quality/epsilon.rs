@@ -12,6 +12,12 @@ const EPSILON_RELATIVE_GAP: f64 = 1e-10;
 /// qhull options for the subset hulls.
 const SUBSET_OPTIONS: &str = "QJ";
 
+/// How many of the subset hull's nearest facets have their support wrench added per round. All
+/// of those nearer than the upper bound (as this did before) made larger hulls: on the default
+/// manifest's force-closure candidates 2.1 ms per epsilon, against 1.4 ms with 4 (1.6 with 1,
+/// 1.7 with 16), each round's hull costing more than the rounds saved.
+const GROWTH: usize = 4;
+
 /// The Ferrari-Canny epsilon of the hull of `wrenches` without building the whole hull, or
 /// qhull's message when even a subset hull cannot be built. Equal to
 /// [`hull_quality`](super::hull_quality)`.epsilon` up to rounding; much faster for large wrench sets, whose hulls have
@@ -20,9 +26,11 @@ const SUBSET_OPTIONS: &str = "QJ";
 /// It grows a subset `S` of the wrenches. The hull of `S` lies inside the full hull, so its
 /// smallest facet distance `lower` bounds epsilon from below; for every facet normal `u` of that
 /// hull, the full hull's support value `max_i u . w_i` bounds epsilon from above (`upper`, the
-/// smallest). While `upper - lower` is not negligible, every facet of `hull(S)` nearer than
-/// `upper` gets its support wrench added to `S`. A round that adds nothing has `upper == lower`,
-/// so the loop ends, at the latest when `S` holds every wrench. Subset hulls are built with
+/// smallest). While `upper - lower` is not negligible, the [`GROWTH`] facets of `hull(S)` nearest
+/// the origin, of those nearer than `upper`, get their support wrenches added to `S`. The nearest
+/// facet's support is in `S` only when that facet is one of the full hull's, and then `upper ==
+/// lower` (up to the joggle), so every round that goes on adds a wrench, and the loop ends at the latest when `S`
+/// holds every wrench. Subset hulls are built with
 /// qhull's joggle (`QJ`, which never merges facets and is several times faster here); the result
 /// is then made exact by recomputing the final facets' hyperplanes from the original wrenches.
 pub fn epsilon(wrenches: &[Wrench]) -> Result<f64> {
@@ -86,10 +94,9 @@ fn epsilon_or_message(wrenches: &[Wrench]) -> std::result::Result<f64, String> {
         }
         let before = subset.len();
         if upper - lower > EPSILON_RELATIVE_GAP * upper.abs().max(1e-300) {
-            for &(distance, index) in &candidates {
-                if distance < upper {
-                    add(index, &mut subset);
-                }
+            candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for &(_, index) in candidates.iter().take_while(|c| c.0 < upper).take(GROWTH) {
+                add(index, &mut subset);
             }
         }
         if subset.len() == before {
