@@ -26,11 +26,11 @@ const GROWTH: usize = 4;
 /// It grows a subset `S` of the wrenches. The hull of `S` lies inside the full hull, so its
 /// smallest facet distance `lower` bounds epsilon from below; for every facet normal `u` of that
 /// hull, the full hull's support value `max_i u . w_i` bounds epsilon from above (`upper`, the
-/// smallest). While `upper - lower` is not negligible, the [`GROWTH`] facets of `hull(S)` nearest
-/// the origin, of those nearer than `upper`, get their support wrenches added to `S`. The nearest
+/// smallest). While `upper - lower` is not negligible, the four facets of `hull(S)` nearest the
+/// origin, of those nearer than `upper`, get their support wrenches added to `S`. The nearest
 /// facet's support is in `S` only when that facet is one of the full hull's, and then `upper ==
-/// lower` (up to the joggle), so every round that goes on adds a wrench, and the loop ends at the latest when `S`
-/// holds every wrench. Subset hulls are built with
+/// lower` (up to the joggle), so every round that goes on adds a wrench, and the loop ends at
+/// the latest when `S` holds every wrench. Subset hulls are built with
 /// qhull's joggle (`QJ`, which never merges facets and is several times faster here); the result
 /// is then made exact by recomputing the final facets' hyperplanes from the original wrenches.
 pub fn epsilon(wrenches: &[Wrench]) -> Result<f64> {
