@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::io::write_atomically;
 use crate::output::StoredRow;
 use crate::pipeline::{
-    Catalogue, FRICTION, PHYSICS, Physics, VALIDATE, VALIDATE_LIMIT, metadata_value,
+    Catalogue, FRICTION, PHYSICS, Parameters, Physics, VALIDATE, VALIDATE_LIMIT, metadata_value,
 };
 
 /// What "holds in simulation" means, for the report, with the protocol's settings from the
@@ -20,9 +20,12 @@ use crate::pipeline::{
 /// said to, and described with the defaults.
 fn physics_text(metadata: &[(String, String)]) -> String {
     let setting = |key: &str| metadata_value(metadata, key);
+    let defaults = Parameters::default();
     let stored: Option<Physics> = setting(PHYSICS).and_then(|json| serde_json::from_str(json).ok());
     let physics = stored.unwrap_or_default();
-    let friction = setting(FRICTION).unwrap_or("0.5");
+    let friction = setting(FRICTION).map_or_else(|| defaults.friction.to_string(), str::to_string);
+    // The protocol as the simulation runs it: the stored settings and the fixed ones.
+    let protocol = physics.config(defaults.friction);
     let hand = setting("hand_name").unwrap_or("the hand");
     let weight = match physics.load_mass {
         Some(mass) => format!("the weight of {mass} kg (whatever the object's mass)"),
@@ -43,7 +46,8 @@ fn physics_text(metadata: &[(String, String)]) -> String {
         _ => format!(
             "The selected grasp is the best-scored valid candidate that holds, simulating best \
              first (at most {} per transfer and method), else the best-scored one.",
-            setting(VALIDATE_LIMIT).unwrap_or("12")
+            setting(VALIDATE_LIMIT)
+                .map_or_else(|| defaults.validate_limit.to_string(), str::to_string)
         ),
     };
     let unstated = if stored.is_none() {
@@ -59,16 +63,20 @@ fn physics_text(metadata: &[(String, String)]) -> String {
          position-controlled with torques bounded by their efforts (`warpgrasp hand` lists \
          them), mimic joints coupled. From the grasp the closing joints squeeze with {squeeze} \
          of their effort (stiffness: effort / {compliance} rad); {load} along each axis of the \
-         hand frame in turn, for up to 1 s. It holds when neither the squeeze nor any load \
-         moves it more than 2 cm or turns it more than 15 degrees; a grasp that starts more \
-         than 1 mm inside the object fails. Like DexGraspBench (BODex) the joints are \
-         position-controlled and squeeze past the grasp and the load acts on the object along \
-         six axes (DexGraspBench: 1 N, the weight of a fixed 0.1 kg whatever the object, 2 s \
-         each, 5 cm); DexGraspNet rotates gravity instead and judges by remaining contact. \
-         {selection}\n",
-        density = physics.density,
-        squeeze = physics.squeeze,
-        compliance = physics.compliance,
+         hand frame in turn, for up to {load_time} s. It holds when neither the squeeze nor \
+         any load moves it more than {displacement} cm or turns it more than {rotation} \
+         degrees; a grasp that starts more than {penetration} mm inside the object fails. Like \
+         DexGraspBench (BODex) the joints are position-controlled and squeeze past the grasp \
+         and the load acts on the object along six axes (DexGraspBench: 1 N, the weight of a \
+         fixed 0.1 kg whatever the object, 2 s each, 5 cm); DexGraspNet rotates gravity \
+         instead and judges by remaining contact. {selection}\n",
+        density = protocol.density,
+        squeeze = protocol.squeeze,
+        compliance = protocol.compliance,
+        load_time = protocol.load_time,
+        displacement = protocol.max_displacement * 100.0,
+        rotation = protocol.max_rotation.to_degrees().round(),
+        penetration = protocol.max_penetration * 1000.0,
     )
 }
 
