@@ -13,6 +13,7 @@ mod mesh_contact;
 mod meshes;
 mod object;
 mod penetration;
+mod projection;
 mod shapes;
 
 pub use contact::{SurfaceContact, surface_contact};

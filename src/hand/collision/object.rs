@@ -6,12 +6,13 @@ use std::sync::OnceLock;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, UnitVector3, Vector3};
 use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::query::{PointQuery, PointQueryWithLocation};
+use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
 use super::convert::{to_nalgebra, to_point, to_vector};
 use super::grid::DistanceGrid;
 use super::lazy_grid::LazyGrid;
+use super::projection::project;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 use crate::profile::{Operation, count, measure};
@@ -161,10 +162,13 @@ impl ObjectCollider {
 
     /// The surface point nearest to `point`, its normal, and whether `point` is inside.
     pub fn nearest(&self, point: &Point3<f64>) -> SurfacePoint {
-        let (projection, (triangle, _)) = measure(Operation::PointProjection, || {
-            self.mesh.project_local_point_and_get_location(to_vector(point), false)
-        });
-        self.surface_point(projection.point, triangle, projection.is_inside)
+        let p = to_vector(point);
+        let found = measure(Operation::PointProjection, || project(&self.mesh, p, f64::MAX));
+        // No triangle answers only for a point that is not finite; parry then reports the
+        // point itself on triangle 0.
+        let (projection, triangle) =
+            found.map_or((p, 0), |(projection, triangle, _)| (projection.point, triangle));
+        self.surface_point(projection, triangle, found.is_some_and(|f| f.0.is_inside))
     }
 
     /// [`nearest`](Self::nearest), if the surface is within `max` (m) of `point`.
@@ -173,9 +177,8 @@ impl ObjectCollider {
             return None;
         }
         let p = to_vector(point);
-        let (projection, (triangle, _)) = measure(Operation::PointProjection, || {
-            self.mesh.project_local_point_and_get_location_with_max_dist(p, false, max)
-        })?;
+        let (projection, triangle, _) =
+            measure(Operation::PointProjection, || project(&self.mesh, p, max))?;
         Some(self.surface_point(projection.point, triangle, projection.is_inside))
     }
 
@@ -197,9 +200,7 @@ impl ObjectCollider {
             return None;
         }
         let p = to_vector(point);
-        let projection = measure(Operation::PointProjection, || {
-            self.mesh.project_local_point_with_max_dist(p, false, max)
-        })?;
+        let (projection, ..) = measure(Operation::PointProjection, || project(&self.mesh, p, max))?;
         Some(((projection.point - p).length(), projection.is_inside))
     }
 
@@ -281,10 +282,8 @@ impl ObjectCollider {
             return coarse;
         }
         let p = to_vector(point);
-        measure(Operation::PointProjection, || {
-            self.mesh.project_local_point_with_max_dist(p, false, EXACT_NODES)
-        })
-        .map_or(EXACT_NODES, |projection| (projection.point - p).length())
+        measure(Operation::PointProjection, || project(&self.mesh, p, EXACT_NODES))
+            .map_or(EXACT_NODES, |(projection, ..)| (projection.point - p).length())
     }
 
     /// A lower bound of the distance (m) from `point` to the surface from the nearest surface
