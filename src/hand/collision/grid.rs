@@ -89,30 +89,75 @@ pub(crate) struct DistanceGrid {
     values: Vec<(f64, bool)>,
 }
 
+/// What the coarse grid asks of the object at its nodes.
+pub(crate) trait GridOracle {
+    /// What the bounds of one node tell of its neighbour's, to speed the search there.
+    type Hint: Copy;
+    /// Bounds (m) of the distance from `node` to the surface, a lower and an upper one, and
+    /// the hint they leave for the next node. `hint` is the previous node's (one cell away),
+    /// where there is one; the bounds must not depend on it.
+    fn bounds(&self, node: &Point3<f64>, hint: Option<Self::Hint>) -> (f64, f64, Self::Hint);
+    /// Whether `node` is inside, given that the surface lies within `reach` (m) of it.
+    fn inside(&self, node: &Point3<f64>, reach: f64) -> bool;
+    /// Whether the surface is closed, so that two points with no surface between them are on
+    /// the same side and a node may take its side from a neighbour.
+    fn closed(&self) -> bool;
+}
+
 impl DistanceGrid {
     /// A grid over `lo..hi` grown by `margin` (m), about 48 cells along the box's diagonal and
-    /// no finer than 2 mm; `lower_bound(point)` gives a node's lower bound.
+    /// no finer than 2 mm, with `oracle`'s lower bound at each node and, where that is positive,
+    /// the node's side. On a closed surface a node takes its side from an earlier neighbour
+    /// when the ball of either one's lower bound holds the other (no surface lies between
+    /// them), and asks the oracle only otherwise: that skips the inside test at most nodes far
+    /// from the surface, the slowest ones, with the same answer.
     pub(crate) fn new(
         lo: Point3<f64>,
         hi: Point3<f64>,
         margin: f64,
-        lower_bound: impl Fn(&Point3<f64>) -> f64,
-        inside: impl Fn(&Point3<f64>) -> bool,
+        oracle: &impl GridOracle,
     ) -> Self {
         let layout = GridLayout::new(lo, hi, margin, |size| (size.norm() / 48.0).max(0.002));
         let [ni, nj, nk] = layout.dims;
-        let mut values = Vec::with_capacity(layout.len());
+        let cell = layout.cell;
+        let mut values: Vec<(f64, bool)> = Vec::with_capacity(layout.len());
+        let mut hint = None;
         for i in 0..ni {
             for j in 0..nj {
                 for k in 0..nk {
                     let node = layout.node([i, j, k]);
-                    let bound = lower_bound(&node);
-                    // The side matters only where the bound can be positive.
-                    values.push((bound, bound > 0.0 && inside(&node)));
+                    // The previous node (along k) lies one cell away.
+                    let (bound, far, next) = oracle.bounds(&node, hint.filter(|_| k > 0));
+                    hint = Some(next);
+                    // The side from an earlier neighbour with no surface between the two.
+                    let carried = || {
+                        let earlier = [
+                            i.checked_sub(1).map(|i| [i, j, k]),
+                            j.checked_sub(1).map(|j| [i, j, k]),
+                            k.checked_sub(1).map(|k| [i, j, k]),
+                        ];
+                        earlier.into_iter().flatten().find_map(|index| {
+                            let (other, side) = values[layout.flat(index)];
+                            (other > 0.0 && other.max(bound) > cell).then_some(side)
+                        })
+                    };
+                    let inside = bound > 0.0
+                        && oracle
+                            .closed()
+                            .then(carried)
+                            .flatten()
+                            .unwrap_or_else(|| oracle.inside(&node, far));
+                    values.push((bound, inside));
                 }
             }
         }
         Self { layout, values }
+    }
+
+    /// Every node's lower bound and side, in node order.
+    #[cfg(test)]
+    pub(crate) fn values(&self) -> &[(f64, bool)] {
+        &self.values
     }
 
     /// A lower bound of the distance from `point` to the surface and, where it is positive,

@@ -10,9 +10,9 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
 use super::convert::{to_nalgebra, to_point, to_vector};
-use super::grid::DistanceGrid;
+use super::grid::{DistanceGrid, GridOracle};
 use super::lazy_grid::LazyGrid;
-use super::projection::project;
+use super::projection::{contains, project};
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 use crate::profile::{Operation, count, measure};
@@ -78,6 +78,28 @@ pub struct SurfacePoint {
     pub normal: UnitVector3<f64>,
     /// Whether the query point is inside the object (by the pseudo-normals).
     pub query_inside: bool,
+}
+
+/// The coarse grid's node values: the lower bound from the nearest surface sample (less the
+/// largest distance from a sample to the surface it stands for), and parry's inside test,
+/// searching only as far as that sample (which lies on the surface).
+impl GridOracle for ObjectCollider {
+    type Hint = u32;
+
+    fn bounds(&self, node: &Point3<f64>, hint: Option<u32>) -> (f64, f64, u32) {
+        let (distance, sample) = self.nearest_sample(node, hint);
+        ((distance - self.sample_gap).max(0.0), distance, sample)
+    }
+
+    fn inside(&self, node: &Point3<f64>, reach: f64) -> bool {
+        // A hair more than `reach` for rounding; a miss searches the whole mesh.
+        contains(&self.mesh, to_vector(node), reach * (1.0 + 1e-9) + 1e-12)
+            .unwrap_or_else(|| self.contains_by_query(node))
+    }
+
+    fn closed(&self) -> bool {
+        self.closed
+    }
 }
 
 impl ObjectCollider {
@@ -241,9 +263,7 @@ impl ObjectCollider {
     /// [`distance_lower_bound`](Self::distance_lower_bound) and, where it is positive, whether
     /// `point` is inside (where it is 0 the side is unknown and reported as outside).
     pub fn clearance(&self, point: &Point3<f64>) -> (f64, bool) {
-        let grid = self.grid.get_or_init(|| {
-            self.build_grid(|p| self.sample_distance_lower_bound(p), |p| self.contains_by_query(p))
-        });
+        let grid = self.grid.get_or_init(|| self.build_grid());
         grid.nearest_node_bound(point).unwrap_or_else(|| (self.box_distance(point), false))
     }
 
@@ -255,21 +275,10 @@ impl ObjectCollider {
         outside.norm()
     }
 
-    /// A grid over the bounding box grown by [`GRID_MARGIN`], with `lower_bound` and `inside`
-    /// evaluated at its nodes.
-    fn build_grid(
-        &self,
-        lower_bound: impl Fn(&Point3<f64>) -> f64,
-        inside: impl Fn(&Point3<f64>) -> bool,
-    ) -> DistanceGrid {
+    /// The coarse grid over the bounding box grown by [`GRID_MARGIN`] (see [`GridOracle`]).
+    fn build_grid(&self) -> DistanceGrid {
         let aabb = self.mesh.local_aabb();
-        DistanceGrid::new(
-            to_point(aabb.mins),
-            to_point(aabb.maxs),
-            GRID_MARGIN,
-            lower_bound,
-            inside,
-        )
+        DistanceGrid::new(to_point(aabb.mins), to_point(aabb.maxs), GRID_MARGIN, self)
     }
 
     /// The distance (m) from a node of the exact grid to the surface where that is below
@@ -286,12 +295,25 @@ impl ObjectCollider {
             .map_or(EXACT_NODES, |(projection, ..)| (projection.point - p).length())
     }
 
-    /// A lower bound of the distance (m) from `point` to the surface from the nearest surface
-    /// sample (one k-d tree query).
-    fn sample_distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
-        let nearest =
-            self.tree.query(&point.coords.into()).nearest_one::<SquaredEuclidean<f64>>().execute();
-        (nearest.distance.sqrt() - self.sample_gap).max(0.0)
+    /// The distance (m) from `point` to the nearest surface sample (one k-d tree query), an
+    /// upper bound of its distance to the surface, and that sample. With `near`, a sample near
+    /// `point`, the search looks only as far as that one: the same distance, sooner.
+    fn nearest_sample(&self, point: &Point3<f64>, near: Option<u32>) -> (f64, u32) {
+        let coordinates: [f64; 3] = point.coords.into();
+        let within = near.and_then(|item| {
+            // A hair more than the distance to `near`, for rounding.
+            let r = (self.points[item as usize] - point).norm() * (1.0 + 1e-9) + 1e-12;
+            let query = self.tree.query(&coordinates);
+            let one = std::num::NonZeroUsize::MIN;
+            let found = query.nearest_n::<SquaredEuclidean<f64>>(one).within(r * r).execute();
+            found.first().map(|n| (n.distance, n.item))
+        });
+        let (squared, item) = within.unwrap_or_else(|| {
+            let query = self.tree.query(&coordinates);
+            let nearest = query.nearest_one::<SquaredEuclidean<f64>>().execute();
+            (nearest.distance, nearest.item)
+        });
+        (squared.sqrt(), item)
     }
 
     /// Calls `visit` with every surface sample (vertices and triangle centroids) within
@@ -312,5 +334,64 @@ impl ObjectCollider {
     /// The object's pose in its own frame (the identity), for parry's pairwise queries.
     pub(crate) fn pose() -> Pose {
         Pose::IDENTITY
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::primitives;
+
+    /// The grid as queried node by node: parry's inside test everywhere, no hints.
+    struct Plain<'a>(&'a ObjectCollider);
+
+    impl GridOracle for Plain<'_> {
+        type Hint = ();
+
+        fn bounds(&self, node: &Point3<f64>, _: Option<()>) -> (f64, f64, ()) {
+            let coordinates: [f64; 3] = node.coords.into();
+            let d = self
+                .0
+                .tree
+                .query(&coordinates)
+                .nearest_one::<SquaredEuclidean<f64>>()
+                .execute()
+                .distance
+                .sqrt();
+            ((d - self.0.sample_gap).max(0.0), d, ())
+        }
+
+        fn inside(&self, node: &Point3<f64>, _: f64) -> bool {
+            self.0.mesh.contains_local_point(to_vector(node))
+        }
+
+        fn closed(&self) -> bool {
+            false
+        }
+    }
+
+    /// The coarse grid, with its hints, carried sides and bounded inside tests, equals the one
+    /// queried node by node, on closed meshes (a sphere, a default bottle) and an open scan.
+    #[test]
+    fn the_coarse_grid_is_the_one_queried_node_by_node() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut meshes = vec![(primitives::icosphere(0.05, 3), true)];
+        let bottle = root.join("datasets/default/bottle_00.ply");
+        meshes.push((crate::io::load_mesh(&bottle, &Default::default()).unwrap(), true));
+        let scan = root.join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+        if let Ok(mesh) = crate::io::load_mesh(&scan, &Default::default()) {
+            meshes.push((mesh, false));
+        }
+        for (mesh, closed) in &meshes {
+            let object = ObjectCollider::new(mesh).unwrap();
+            assert_eq!(object.is_closed(), *closed);
+            let aabb = object.mesh.local_aabb();
+            let (lo, hi) = (to_point(aabb.mins), to_point(aabb.maxs));
+            let reference = DistanceGrid::new(lo, hi, GRID_MARGIN, &Plain(&object));
+            let grid = object.build_grid();
+            assert_eq!(grid.values(), reference.values());
+            let inside = grid.values().iter().filter(|v| v.1).count();
+            let outside = grid.values().iter().filter(|v| v.0 > 0.0 && !v.1).count();
+            assert!(inside > 100 && outside > 1000, "{inside} inside, {outside} outside");
+        }
     }
 }

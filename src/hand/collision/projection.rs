@@ -25,6 +25,25 @@ pub(crate) fn project(
     point: Vector,
     max: f64,
 ) -> Option<(PointProjection, u32, TrianglePointLocation)> {
+    search(mesh, point, max, false)
+}
+
+/// Whether `point` (mesh frame) is inside `mesh` by the pseudo-normals, if the surface is within
+/// `max` (m) of it: parry's `mesh.contains_local_point(point)` where the surface lies nearer
+/// than `max`, by the search of [`project`] bounded by `max`; `None` where it lies farther.
+/// (parry searches the whole mesh; a bound that a surface point gives saves most of it.)
+pub(crate) fn contains(mesh: &TriMesh, point: Vector, max: f64) -> Option<bool> {
+    search(mesh, point, max, true).map(|(projection, ..)| projection.is_inside)
+}
+
+/// [`project`], with parry's `solid` flag: with it a point in a triangle's plane inside the
+/// triangle projects onto itself, as parry's inside test asks.
+fn search(
+    mesh: &TriMesh,
+    point: Vector,
+    max: f64,
+    solid: bool,
+) -> Option<(PointProjection, u32, TrianglePointLocation)> {
     let (id, (_, (mut projection, location))) = mesh.bvh().find_best(
         max * max,
         |node, _| {
@@ -32,7 +51,7 @@ pub(crate) fn project(
             (aabb.mins - point).max(point - aabb.maxs).max(Vector::ZERO).length_squared()
         },
         |triangle, _| {
-            let found = mesh.triangle(triangle).project_local_point_and_get_location(point, false);
+            let found = mesh.triangle(triangle).project_local_point_and_get_location(point, solid);
             let distance = (found.0.point - point).length();
             Some((distance * distance, found))
         },
