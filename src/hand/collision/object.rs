@@ -317,18 +317,19 @@ impl ObjectCollider {
     }
 
     /// Calls `visit` with every surface sample (vertices and triangle centroids) within
-    /// `radius` (m) of `point`.
+    /// `radius` (m) of `point`, and its number (samples are numbered from 0, vertices first),
+    /// in no particular order.
     pub fn visit_surface_within(
         &self,
         point: &Point3<f64>,
         radius: f64,
-        mut visit: impl FnMut(&Point3<f64>),
+        mut visit: impl FnMut(&Point3<f64>, u32),
     ) {
         self.tree
             .query(&point.coords.into())
             .within::<SquaredEuclidean<f64>>(radius * radius)
             .unsorted()
-            .visit(|r| visit(&self.points[r.item as usize]));
+            .visit(|r| visit(&self.points[r.item as usize], r.item));
     }
 
     /// The object's pose in its own frame (the identity), for parry's pairwise queries.

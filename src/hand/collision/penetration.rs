@@ -153,7 +153,13 @@ pub(crate) fn shape_penetration(
         return None;
     }
     if let (Some(half_extents), Exactness::Sampled) = (shape.half_extents, exactness) {
-        return box_penetration(shape, &frame, &half_extents, object);
+        return box_penetration(
+            shape,
+            &frame,
+            kinematics.link_pose(shape.link),
+            &half_extents,
+            object,
+        );
     }
     let found = shape_mesh_contact(shape, &frame, object, 0.0)?;
     let direction = UnitVector3::try_new(-to_nalgebra(found.normal1), 1e-12)?;
@@ -169,28 +175,36 @@ pub(crate) fn shape_penetration(
 /// The deepest penetration of a box whose centre is outside, from the object's surface samples
 /// inside it: each is pushed out through the nearest face. parry's contact query would run
 /// GJK and EPA on every triangle the box overlaps, thousands for a palm on a dense mesh.
-/// `frame` is the box's frame (shape frame to object frame).
+/// `frame` is the box's frame (shape frame to object frame), `link_pose` its link's. The
+/// samples are gathered from the balls of the box's probes (cells about as thick as the box,
+/// which together hold it) rather than from the one ball about the whole box, which holds five
+/// times its volume for the DLR/HIT hand's palm; a sample in two cells' balls is seen twice,
+/// which changes nothing, since of equally deep samples the lowest-numbered one wins.
 fn box_penetration(
     shape: &LinkShape,
     frame: &Isometry3<f64>,
+    link_pose: &Isometry3<f64>,
     half_extents: &Vector3<f64>,
     object: &ObjectCollider,
 ) -> Option<Penetration> {
     let inverse = frame.inverse();
-    let mut deepest: Option<(f64, Vector3<f64>, Point3<f64>)> = None;
-    object.visit_surface_within(&(frame * Point3::origin()), shape.radius, |p| {
-        let local = inverse * p;
-        let slack = half_extents - local.coords.abs();
-        let (k, depth) = slack.argmin();
-        if depth > 0.0 && deepest.is_none_or(|d| depth > d.0) {
-            let mut face = local;
-            face[k] = half_extents[k].copysign(local[k]);
-            let mut out = Vector3::zeros();
-            out[k] = -local[k].signum();
-            deepest = Some((depth, out, face));
-        }
-    });
-    let (depth, out, face) = deepest?;
+    let mut deepest: Option<(f64, u32, Vector3<f64>, Point3<f64>)> = None;
+    for probe in &shape.probes {
+        object.visit_surface_within(&(link_pose * probe.centre), probe.outer, |p, sample| {
+            let local = inverse * p;
+            let slack = half_extents - local.coords.abs();
+            let (k, depth) = slack.argmin();
+            let deeper = |d: &(f64, u32, _, _)| depth > d.0 || (depth == d.0 && sample < d.1);
+            if depth > 0.0 && deepest.as_ref().is_none_or(deeper) {
+                let mut face = local;
+                face[k] = half_extents[k].copysign(local[k]);
+                let mut out = Vector3::zeros();
+                out[k] = -local[k].signum();
+                deepest = Some((depth, sample, out, face));
+            }
+        });
+    }
+    let (depth, _, out, face) = deepest?;
     Some(Penetration {
         link: shape.link,
         point: frame * face,
