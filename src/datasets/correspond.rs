@@ -115,22 +115,16 @@ impl GroundTruth {
             .query(&canonical.coords.into())
             .nearest_n::<SquaredEuclidean<f64>>(k)
             .execute();
+        let vertices = nearest.iter().map(|n| n.item as usize);
         let mut best: Option<(f64, SurfacePoint)> = None;
-        for n in nearest {
-            let v = n.item as usize;
-            if self.part[v] as usize != part {
-                continue;
-            }
-            let (start, end) = (self.face_start[v] as usize, self.face_start[v + 1] as usize);
-            for &f in &self.faces[start..end] {
-                let t = self.triangles[f as usize];
-                let corners = t.map(|i| &self.canonical[i as usize]);
-                let (q, barycentric) = closest_point_on_triangle(canonical, corners);
-                let distance = (q - canonical).norm();
-                if best.as_ref().is_none_or(|(d, _)| distance < *d) {
-                    let point = self.interpolate(t, barycentric);
-                    best = Some((distance, SurfacePoint { face: f, barycentric, point }));
-                }
+        for f in self.fans(vertices.filter(|&v| self.part[v] as usize == part)) {
+            let t = self.triangles[f as usize];
+            let corners = t.map(|i| &self.canonical[i as usize]);
+            let (q, barycentric) = closest_point_on_triangle(canonical, corners);
+            let distance = (q - canonical).norm();
+            if best.as_ref().is_none_or(|(d, _)| distance < *d) {
+                let point = self.interpolate(t, barycentric);
+                best = Some((distance, SurfacePoint { face: f, barycentric, point }));
             }
         }
         best.map(|(_, p)| p)
@@ -167,20 +161,31 @@ impl GroundTruth {
             .nearest_n::<SquaredEuclidean<f64>>(k)
             .execute();
         let mut best: Option<(f64, u32, [f64; 3])> = None;
-        for n in nearest {
-            let v = n.item as usize;
-            let (start, end) = (self.face_start[v] as usize, self.face_start[v + 1] as usize);
-            for &f in &self.faces[start..end] {
-                let corners = self.triangles[f as usize].map(|i| &self.vertices[i as usize]);
-                let (q, barycentric) = closest_point_on_triangle(point, corners);
-                let distance = (q - point).norm();
-                if best.is_none_or(|(d, ..)| distance < d) {
-                    best = Some((distance, f, barycentric));
-                }
+        for f in self.fans(nearest.iter().map(|n| n.item as usize)) {
+            let corners = self.triangles[f as usize].map(|i| &self.vertices[i as usize]);
+            let (q, barycentric) = closest_point_on_triangle(point, corners);
+            let distance = (q - point).norm();
+            if best.is_none_or(|(d, ..)| distance < d) {
+                best = Some((distance, f, barycentric));
             }
         }
         let (_, face, barycentric) = best.expect("a mesh has faces");
         self.canonical_at(face, barycentric)
+    }
+
+    /// The faces around `vertices`, each once, in the order the vertices' fans first name them
+    /// (a face shared by several of them is measured once; the first nearest still wins).
+    fn fans(&self, vertices: impl Iterator<Item = usize>) -> Vec<u32> {
+        let mut faces = Vec::with_capacity(8 * LOOKUP_VERTICES);
+        for v in vertices {
+            let (start, end) = (self.face_start[v] as usize, self.face_start[v + 1] as usize);
+            for &f in &self.faces[start..end] {
+                if !faces.contains(&f) {
+                    faces.push(f);
+                }
+            }
+        }
+        faces
     }
 
     fn interpolate(&self, t: [u32; 3], barycentric: [f64; 3]) -> Point3<f64> {
