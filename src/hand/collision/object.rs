@@ -253,8 +253,9 @@ impl ObjectCollider {
     }
 
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
-    /// coarse grid (built on the first call: about 35k k-d tree queries and inside tests over the
-    /// bounding box grown by 3 cm), or from the bounding box beyond it. It is loose (by up to a
+    /// coarse grid (built on the first call: 15k to 35k nodes over the bounding box grown by
+    /// 3 cm, a k-d tree query at each and an inside test where no neighbour gives the side,
+    /// 0.05 to 0.2 s), or from the bounding box beyond it. It is loose (by up to a
     /// grid cell, about 1/48 of the box's diagonal) near the surface.
     pub fn distance_lower_bound(&self, point: &Point3<f64>) -> f64 {
         self.clearance(point).0
@@ -337,6 +338,7 @@ impl ObjectCollider {
         Pose::IDENTITY
     }
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
