@@ -6,7 +6,6 @@ use std::sync::OnceLock;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, UnitVector3, Vector3};
 use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
 use super::convert::{to_nalgebra, to_point, to_vector};
@@ -54,6 +53,12 @@ pub struct ObjectCollider {
     closed: bool,
 }
 
+/// `r` (m) and a hair more for rounding: a search bound that must not fall short of a distance
+/// computed another way.
+fn loosened(r: f64) -> f64 {
+    r * (1.0 + 1e-9) + 1e-12
+}
+
 /// Whether every directed edge of `triangles` appears once and its reverse once.
 fn closed_and_oriented(triangles: &[[u32; 3]]) -> bool {
     let mut edges: Vec<(u32, u32)> =
@@ -92,9 +97,7 @@ impl GridOracle for ObjectCollider {
     }
 
     fn inside(&self, node: &Point3<f64>, reach: f64) -> bool {
-        // A hair more than `reach` for rounding; a miss searches the whole mesh.
-        contains(&self.mesh, to_vector(node), reach * (1.0 + 1e-9) + 1e-12)
-            .unwrap_or_else(|| self.contains_by_query(node))
+        self.contains_by_query(node, reach)
     }
 
     fn closed(&self) -> bool {
@@ -174,12 +177,19 @@ impl ObjectCollider {
         {
             return inside;
         }
-        self.contains_by_query(point)
+        self.contains_by_query(point, f64::MAX)
     }
 
-    /// [`contains`](Self::contains) by parry's query alone.
-    fn contains_by_query(&self, point: &Point3<f64>) -> bool {
-        measure(Operation::PointProjection, || self.mesh.contains_local_point(to_vector(point)))
+    /// [`contains`](Self::contains) by parry's inside test alone, its search bounded by `reach`
+    /// (m), which must not be less than the distance to the surface (a hair more is allowed for
+    /// rounding; should the bounded search still find nothing, the whole mesh is searched).
+    fn contains_by_query(&self, point: &Point3<f64>, reach: f64) -> bool {
+        let p = to_vector(point);
+        measure(Operation::PointProjection, || {
+            contains(&self.mesh, p, loosened(reach))
+                .or_else(|| contains(&self.mesh, p, f64::MAX))
+                .unwrap_or(false)
+        })
     }
 
     /// The surface point nearest to `point`, its normal, and whether `point` is inside.
@@ -302,8 +312,7 @@ impl ObjectCollider {
     fn nearest_sample(&self, point: &Point3<f64>, near: Option<u32>) -> (f64, u32) {
         let coordinates: [f64; 3] = point.coords.into();
         let within = near.and_then(|item| {
-            // A hair more than the distance to `near`, for rounding.
-            let r = (self.points[item as usize] - point).norm() * (1.0 + 1e-9) + 1e-12;
+            let r = loosened((self.points[item as usize] - point).norm());
             let query = self.tree.query(&coordinates);
             let one = std::num::NonZeroUsize::MIN;
             let found = query.nearest_n::<SquaredEuclidean<f64>>(one).within(r * r).execute();
@@ -341,6 +350,8 @@ impl ObjectCollider {
 
 #[cfg(test)]
 mod tests {
+    use parry3d_f64::query::PointQuery;
+
     use super::*;
     use crate::geometry::primitives;
 

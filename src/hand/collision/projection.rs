@@ -81,6 +81,7 @@ fn search(
 
 #[cfg(test)]
 mod tests {
+    use parry3d_f64::query::PointQuery;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -124,6 +125,8 @@ mod tests {
                     }
                     (ours, parrys) => panic!("at {point:?} within {max}: {ours:?} vs {parrys:?}"),
                 }
+                let inside = contains(&object.mesh, point, f64::MAX);
+                assert_eq!(inside, Some(object.mesh.contains_local_point(point)), "at {point:?}");
             }
             assert!(found > 1000 && inside > 100, "{found} found, {inside} inside");
         }
