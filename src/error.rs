@@ -5,6 +5,7 @@
 //! [`MeshError`]s; the loaders wrap them with the path into [`Error::InvalidMesh`].
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use crate::io::MeshFormat;
 
@@ -119,6 +120,40 @@ pub enum Error {
         detail: String,
     },
 
+    /// A file read fine but its content cannot serve: an object too large or too small for a
+    /// hand, a grasp whose closed hand touches nothing, a label its category lacks.
+    #[error("{}: {source}", path.display())]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        #[source]
+        source: Box<Error>,
+    },
+
+    /// A problem with an input's content, in words (the file is named by the error around it).
+    #[error("{0}")]
+    Content(String),
+
+    /// A stage of one transfer failed; the transfer becomes a `failed` row with this message.
+    #[error("{stage} failed: {source}")]
+    Stage {
+        /// The stage, as the message names it ("alignment", "warping").
+        stage: &'static str,
+        /// Why.
+        #[source]
+        source: Arc<Error>,
+    },
+
+    /// Warping gave no contact variant to replan.
+    #[error("warping gave no contact variant")]
+    NoVariant,
+
+    /// An error of an object shared by several transfers (a mesh that does not load, a grasp
+    /// that touches nothing), kept once and reported by each of them.
+    #[error(transparent)]
+    Shared(Arc<Error>),
+
     /// A parameter is out of its valid range.
     #[error("invalid {name}: {detail}")]
     InvalidParameter {
@@ -130,6 +165,16 @@ pub enum Error {
 }
 
 impl Error {
+    /// An [`Error::Input`]: `path`'s content has the problem `detail`.
+    pub(crate) fn input(path: impl Into<PathBuf>, detail: impl Into<String>) -> Self {
+        Error::Input { path: path.into(), source: Box::new(Error::Content(detail.into())) }
+    }
+
+    /// An [`Error::Input`] of `path` wrapping `error`.
+    pub(crate) fn in_file(path: impl Into<PathBuf>, error: Error) -> Self {
+        Error::Input { path: path.into(), source: Box::new(error) }
+    }
+
     /// An [`Error::Write`] of `path`, the reason on one line.
     pub(crate) fn write(path: impl Into<PathBuf>, reason: impl std::fmt::Display) -> Self {
         Error::Write { path: path.into(), detail: one_line(reason) }

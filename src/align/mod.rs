@@ -11,9 +11,11 @@ mod mean_shift;
 mod overlap;
 mod pose;
 mod refine;
+mod seeds;
 
 pub use config::AlignConfig;
 pub use estimate::{AlignStats, Alignment, Mode, align};
 pub use feature::PairFeature;
 pub use overlap::overlap;
 pub use pose::pair_transform;
+pub use seeds::AlignSeeds;

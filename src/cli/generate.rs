@@ -9,8 +9,8 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use warpgrasp::pipeline::{
-    EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Shard, UnitReport, ValidateMode,
-    all_units, generate, load_manifest,
+    EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Plan, Shard, UnitReport, ValidateMode,
+    generate, load_manifest,
 };
 use warpgrasp::profile::{self, Measured};
 use warpgrasp::replan::{Pregrasp, Selection};
@@ -92,7 +92,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         resume: args.resume,
         threads: args.threads,
     };
-    let total = all_units(&manifest).iter().filter(|u| args.shard.takes(u, &manifest)).count();
+    let total = Plan::new(&manifest).shard(args.shard).units.len();
     let bar = (!output.quiet && std::io::stderr().is_terminal()).then(|| {
         let bar = ProgressBar::new(total as u64);
         bar.set_style(

@@ -1,26 +1,37 @@
-//! One database row: a candidate with the ids that make it unique and the context it came from.
+//! One database row: a candidate with the ids that make it unique and the context it came from,
+//! made by one of three constructors: a replanned candidate, a transfer that failed, a variant
+//! the early stop skipped.
 
-use nalgebra::{Point3, UnitVector3};
+use nalgebra::{Isometry3, Point3, UnitVector3};
 use serde::Serialize;
 
-use crate::replan::{Candidate, Method};
+use super::key::TransferKey;
+use crate::replan::{Candidate, Stage, Status};
 
-/// The ids of a row (see ARCHITECTURE.md, "Changes from the data model"): together with
-/// `candidate.stage` and `candidate.sample` they make it unique.
+/// The ids of a row (see ARCHITECTURE.md, "Changes from the data model"): the transfer's key and
+/// the contact variant; with `candidate.stage` and `candidate.sample` they make it unique.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct RowIds {
-    /// The object category.
-    pub category: String,
-    /// The source object's name.
-    pub source_object: String,
-    /// The source grasp's name.
-    pub source_grasp: String,
-    /// The target object's name.
-    pub target_object: String,
-    /// How the grasp was transferred.
-    pub method: Method,
+    /// The transfer.
+    pub key: TransferKey,
     /// The contact variant (0 for the naive method).
     pub variant: u32,
+}
+
+/// What every candidate row of one contact variant shares: the alignment's overlap, the
+/// variant's total distance and warped contacts, the source grasp's epsilon.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariantContext {
+    /// The rows' ids.
+    pub ids: RowIds,
+    /// Omega, the overlap score of the alignment used.
+    pub overlap: f64,
+    /// Total D of the variant (warped method only).
+    pub warp_distance: Option<f64>,
+    /// Epsilon of the source grasp on its source object.
+    pub source_epsilon: Option<f64>,
+    /// The warped contacts the variant reached for (empty for the naive method).
+    pub warped: Vec<(String, Point3<f64>, UnitVector3<f64>)>,
 }
 
 /// A candidate row as written to Parquet.
@@ -49,6 +60,80 @@ pub struct CandidateRow {
     /// The warped contacts the variant reached for (warped method only): link, target point
     /// (m) and outward normal, as the replanner's targets.
     pub warped: Vec<(String, Point3<f64>, UnitVector3<f64>)>,
+}
+
+impl CandidateRow {
+    /// The row of a replanned `candidate` of the variant `context` (not yet selected or
+    /// validated), with its contacts' link names and the ground truth's verdict.
+    pub fn candidate(
+        context: &VariantContext,
+        candidate: Candidate,
+        contact_links: Vec<String>,
+        truth: Truth,
+    ) -> Self {
+        Self {
+            ids: context.ids.clone(),
+            candidate,
+            contact_links,
+            message: None,
+            selected: false,
+            overlap: context.overlap,
+            warp_distance: context.warp_distance,
+            source_epsilon: context.source_epsilon,
+            truth,
+            validation: None,
+            warped: context.warped.clone(),
+        }
+    }
+
+    /// The one row of a transfer that could not run (status `failed`), `error` its message.
+    pub fn failed(ids: RowIds, error: &dyn std::fmt::Display) -> Self {
+        let candidate = Candidate::unclosed(
+            Stage::Feasibility,
+            0,
+            Isometry3::identity(),
+            Vec::new(),
+            f64::NAN,
+            Status::Failed,
+        );
+        Self::empty(ids, candidate, f64::NAN, None, error.to_string())
+    }
+
+    /// The one row of a contact variant that the early stop skipped (status `skipped`), with
+    /// the alignment's `overlap`, the variant's total distance and the `reason`.
+    pub fn skipped(ids: RowIds, overlap: f64, warp_distance: f64, reason: String) -> Self {
+        let candidate = Candidate::unclosed(
+            Stage::Feasibility,
+            0,
+            Isometry3::identity(),
+            Vec::new(),
+            f64::NAN,
+            Status::Skipped,
+        );
+        Self::empty(ids, candidate, overlap, Some(warp_distance), reason)
+    }
+
+    fn empty(
+        ids: RowIds,
+        candidate: Candidate,
+        overlap: f64,
+        warp_distance: Option<f64>,
+        message: String,
+    ) -> Self {
+        Self {
+            ids,
+            candidate,
+            contact_links: Vec::new(),
+            message: Some(message),
+            selected: false,
+            overlap,
+            warp_distance,
+            source_epsilon: None,
+            truth: Truth::default(),
+            validation: None,
+            warped: Vec::new(),
+        }
+    }
 }
 
 /// What the ground truth says about a row (every field empty when the objects carry none).

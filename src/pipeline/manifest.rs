@@ -73,8 +73,9 @@ struct MeshTable {
     parts: Option<String>,
 }
 
-/// Stage parameters of a run, with defaults.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+/// Stage parameters of a run, with defaults. Serialised (JSON) into every database's metadata,
+/// which reads back into the same value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Parameters {
     /// The most contact variants replanned per (grasp, target). Default 8.
@@ -139,7 +140,7 @@ pub struct Parameters {
 }
 
 /// Which candidates the physics validation simulates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ValidateMode {
     /// Best first until one holds: the selected grasp of each (grasp, target, method) holds
@@ -226,7 +227,7 @@ impl Physics {
 }
 
 /// Early termination of the warped method (the naive baseline always runs in full).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EarlyStop {
     /// Stop a variant at a valid candidate with a selection score (the `f_g` column) at most
@@ -333,7 +334,11 @@ impl GenerateManifest {
         seed: u64,
         parameters: Parameters,
     ) -> Self {
-        let text = format!("{hand:?} {source:?} {target:?} {seed} {parameters:?}");
+        let text = serde_json::json!({
+            "hand": hand, "source": source, "target": target, "seed": seed,
+            "parameters": parameters,
+        })
+        .to_string();
         Self {
             path: PathBuf::new(),
             hand,
@@ -341,9 +346,15 @@ impl GenerateManifest {
             parameters,
             sources: vec![source],
             targets: vec![target],
-            hash: format!("{:016x}", super::units::stable_hash(&[&text])),
+            hash: format!("{:016x}", super::hash::stable_hash(&[&text])),
         }
     }
+}
+
+/// A mesh's path resolved (links and `..` followed) where it exists, as given otherwise: one
+/// file is one object, however a manifest or a command line spells it.
+pub(crate) fn resolve_path(path: PathBuf) -> PathBuf {
+    path.canonicalize().unwrap_or(path)
 }
 
 /// Reads and validates a manifest. Every missing file, duplicate name, empty glob, category
@@ -364,8 +375,7 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
             problems.push(format!("{key}: {} does not exist", p.display()));
         }
     };
-    // Meshes by their resolved paths: one file is one object, however the manifest spells it.
-    let resolve = |p: PathBuf| p.canonicalize().unwrap_or(p);
+    let resolve = resolve_path;
     let hand = folder.join(&file.hand);
     exists(&mut problems, "hand".into(), &hand);
     let mut sources = Vec::new();
@@ -540,7 +550,7 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
         parameters: file.parameters,
         sources,
         targets,
-        hash: format!("{:016x}", super::units::stable_hash(&[&String::from_utf8_lossy(&text)])),
+        hash: format!("{:016x}", super::hash::stable_hash(&[&String::from_utf8_lossy(&text)])),
     })
 }
 

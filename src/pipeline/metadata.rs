@@ -1,24 +1,61 @@
-//! What a database's Parquet metadata says about the run that wrote it: the version, manifest,
-//! seed, shard and settings, and the catalogue of its objects (hand, meshes and grasp files, by
-//! the names its rows use), so that a database can be drawn or re-judged without its manifest.
+//! What a database's Parquet metadata says about the run that wrote it ([`RunMetadata`]): the
+//! version, manifest, seed, shard and parameters (JSON that reads back into the same
+//! [`Parameters`]), and the catalogue of its objects (hand, meshes and grasp files, by the names
+//! its rows use), so that a database can be drawn, re-judged or resumed without its manifest.
+//! Every key is a constant of [`keys`]; nothing else spells one.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::manifest::{GenerateManifest, SourceObject, TargetObject};
-use super::units::Shard;
+use super::manifest::{GenerateManifest, Parameters, SourceObject, TargetObject};
+use super::plan::Shard;
 use crate::error::{Error, Result};
 use crate::hand::Hand;
 use crate::io::Units;
 use crate::output::{part_files, read_metadata};
 
-/// The metadata key of the catalogue (JSON).
-const CATALOGUE: &str = "objects";
+/// The metadata's keys.
+pub mod keys {
+    /// The warpgrasp version that wrote the file.
+    pub const VERSION: &str = "warpgrasp_version";
+    /// The manifest's path (absent for `transfer`'s one-transfer manifests).
+    pub const MANIFEST: &str = "manifest";
+    /// A hash of the manifest's text (hex).
+    pub const MANIFEST_HASH: &str = "manifest_hash";
+    /// The run seed.
+    pub const SEED: &str = "seed";
+    /// The shard, `I/N`.
+    pub const SHARD: &str = "shard";
+    /// Every stage parameter (JSON of [`Parameters`](crate::pipeline::Parameters)).
+    pub const PARAMETERS: &str = "parameters";
+    /// `parameters.selection`'s name.
+    pub const SELECTION: &str = "selection";
+    /// `parameters.pregrasp`'s name.
+    pub const PREGRASP: &str = "pregrasp";
+    /// The friction coefficient mu (`parameters.friction`).
+    pub const FRICTION: &str = "friction";
+    /// Which candidates were simulated (`parameters.validate`).
+    pub const VALIDATE: &str = "validate";
+    /// The most candidates simulated per unit (`parameters.validate_limit`).
+    pub const VALIDATE_LIMIT: &str = "validate_limit";
+    /// The physics test's protocol (`[parameters.physics]`, JSON of
+    /// [`Physics`](crate::pipeline::Physics)).
+    pub const PHYSICS: &str = "physics";
+    /// The hand description's path.
+    pub const HAND: &str = "hand";
+    /// The hand model's name (the URDF's robot name).
+    pub const HAND_NAME: &str = "hand_name";
+    /// The actuated joints' URDF names, in the order of the `joints` column (JSON list).
+    pub const JOINT_NAMES: &str = "joint_names";
+    /// What the `hand_pose` and `joints` columns mean.
+    pub const HAND_FRAME: &str = "hand_frame";
+    /// The catalogue of the objects (JSON of [`Catalogue`](crate::pipeline::Catalogue)).
+    pub const CATALOGUE: &str = "objects";
+}
 
-/// The metadata key of the actuated joints' URDF names, in the order of the `joints` column
-/// (JSON list).
-pub const JOINT_NAMES: &str = "joint_names";
+use keys::CATALOGUE;
+pub use keys::{FRICTION, JOINT_NAMES, PHYSICS, VALIDATE, VALIDATE_LIMIT};
 
 /// What the `hand_pose` and `joints` columns mean, stored with every database.
 const HAND_FRAME: &str = "hand_pose: the pose of the hand model's root link (the URDF's root, \
@@ -83,56 +120,92 @@ impl GenerateManifest {
     }
 }
 
-/// The metadata key of the physics test's protocol (`[parameters.physics]`, JSON of
-/// [`Physics`](super::Physics)).
-pub const PHYSICS: &str = "physics";
-
-/// The metadata key of the friction coefficient mu (`parameters.friction`).
-pub const FRICTION: &str = "friction";
-
-/// The metadata key of which candidates were simulated (`parameters.validate`).
-pub const VALIDATE: &str = "validate";
-
-/// The metadata key of the most candidates simulated per unit (`parameters.validate_limit`).
-pub const VALIDATE_LIMIT: &str = "validate_limit";
-
 /// The value of `key` in a database's key-value metadata (`output::read_metadata`), if present.
 pub fn metadata_value<'a>(metadata: &'a [(String, String)], key: &str) -> Option<&'a str> {
     metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
 }
 
-/// The metadata `generate` and `transfer` write into every file of a database (`shard` is
-/// [`Shard::ALL`] for a transfer).
-pub fn run_metadata(
-    manifest: &GenerateManifest,
-    hand: &Hand,
-    shard: Shard,
-) -> Vec<(String, String)> {
-    let catalogue =
-        serde_json::to_string(&manifest.catalogue()).expect("paths and names serialise");
-    let p = &manifest.parameters;
-    let mut metadata = vec![("warpgrasp_version", env!("CARGO_PKG_VERSION").to_string())];
-    if !manifest.path.as_os_str().is_empty() {
-        metadata.push(("manifest", manifest.path.display().to_string()));
+/// What `generate` and `transfer` write into the metadata of every file of a database.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunMetadata {
+    /// The manifest's path (`None` for a one-transfer manifest, which has no file).
+    pub manifest: Option<PathBuf>,
+    /// A hash of the manifest's text.
+    pub manifest_hash: String,
+    /// The run seed.
+    pub seed: u64,
+    /// The shard ([`Shard::ALL`] for a transfer).
+    pub shard: Shard,
+    /// Every stage parameter.
+    pub parameters: Parameters,
+    /// The hand description.
+    pub hand: PathBuf,
+    /// The hand model's name.
+    pub hand_name: String,
+    /// The actuated joints' URDF names, in the order of the `joints` column.
+    pub joint_names: Vec<String>,
+    /// The objects behind the rows' names.
+    pub catalogue: Catalogue,
+}
+
+impl RunMetadata {
+    /// The metadata of the run of `manifest`'s `shard` with `hand`.
+    pub fn new(manifest: &GenerateManifest, hand: &Hand, shard: Shard) -> Self {
+        Self {
+            manifest: Some(manifest.path.clone()).filter(|p| !p.as_os_str().is_empty()),
+            manifest_hash: manifest.hash.clone(),
+            seed: manifest.seed,
+            shard,
+            parameters: manifest.parameters.clone(),
+            hand: manifest.hand.clone(),
+            hand_name: hand.model.name.clone(),
+            joint_names: joint_names(hand),
+            catalogue: manifest.catalogue(),
+        }
     }
-    metadata.extend([
-        ("manifest_hash", manifest.hash.clone()),
-        ("seed", manifest.seed.to_string()),
-        ("shard", format!("{}/{}", shard.index, shard.count)),
-        ("parameters", format!("{p:?}")),
-        ("selection", p.selection.name().to_string()),
-        ("pregrasp", p.pregrasp.name().to_string()),
-        (FRICTION, p.friction.to_string()),
-        (VALIDATE, p.validate.name().to_string()),
-        (VALIDATE_LIMIT, p.validate_limit.to_string()),
-        (PHYSICS, serde_json::to_string(&p.physics).expect("numbers serialise")),
-        ("hand", manifest.hand.display().to_string()),
-        ("hand_name", hand.model.name.clone()),
-        (JOINT_NAMES, serde_json::to_string(&joint_names(hand)).expect("names serialise")),
-        ("hand_frame", HAND_FRAME.to_string()),
-        (CATALOGUE, catalogue),
-    ]);
-    metadata.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+
+    /// The key-value pairs written (each key of [`keys`]): the settings a reader without
+    /// warpgrasp wants as plain values (selection, friction, ...) beside the JSON of them all.
+    pub fn pairs(&self) -> Vec<(String, String)> {
+        let p = &self.parameters;
+        let mut pairs = vec![(keys::VERSION, env!("CARGO_PKG_VERSION").to_string())];
+        if let Some(manifest) = &self.manifest {
+            pairs.push((keys::MANIFEST, manifest.display().to_string()));
+        }
+        pairs.extend([
+            (keys::MANIFEST_HASH, self.manifest_hash.clone()),
+            (keys::SEED, self.seed.to_string()),
+            (keys::SHARD, format!("{}/{}", self.shard.index, self.shard.count)),
+            (keys::PARAMETERS, json(p)),
+            (keys::SELECTION, p.selection.name().to_string()),
+            (keys::PREGRASP, p.pregrasp.name().to_string()),
+            (keys::FRICTION, p.friction.to_string()),
+            (keys::VALIDATE, p.validate.name().to_string()),
+            (keys::VALIDATE_LIMIT, p.validate_limit.to_string()),
+            (keys::PHYSICS, json(&p.physics)),
+            (keys::HAND, self.hand.display().to_string()),
+            (keys::HAND_NAME, self.hand_name.clone()),
+            (keys::JOINT_NAMES, json(&self.joint_names)),
+            (keys::HAND_FRAME, HAND_FRAME.to_string()),
+            (keys::CATALOGUE, json(&self.catalogue)),
+        ]);
+        pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+    }
+
+    /// Whether a file with the metadata `pairs` was written by the same manifest with the same
+    /// parameters (by value: the parameters' JSON read back and compared): what `--resume`
+    /// asks of a checkpoint before it reuses it.
+    pub fn same_run(&self, pairs: &[(String, String)]) -> bool {
+        let hash = metadata_value(pairs, keys::MANIFEST_HASH);
+        let parameters = metadata_value(pairs, keys::PARAMETERS)
+            .and_then(|json| serde_json::from_str::<Parameters>(json).ok());
+        hash == Some(self.manifest_hash.as_str()) && parameters.as_ref() == Some(&self.parameters)
+    }
+}
+
+/// JSON of one of the metadata's values, which are plain data that always serialise.
+fn json<T: Serialize + ?Sized>(value: &T) -> String {
+    serde_json::to_string(value).expect("plain data serialises")
 }
 
 /// The catalogue a database (an output folder or a part file) stores; for one written before
@@ -152,7 +225,7 @@ fn read_catalogue_at(db: &Path) -> Result<Catalogue> {
             detail: format!("metadata {CATALOGUE:?}: {e}"),
         });
     }
-    match value("manifest") {
+    match value(keys::MANIFEST) {
         Some(manifest) => Ok(super::load_manifest(manifest)?.catalogue()),
         None => Err(Error::InvalidFile {
             path: part.clone(),

@@ -1,7 +1,7 @@
 //! Per-object and per-pair work computed once and shared by every unit that needs it: meshes,
 //! surflet clouds and colliders, alignments, and source grasps' contacts. Each is computed
 //! lazily by whichever thread asks first, and dropped when the last unit that needs it is done
-//! ([`Shared`]); a failure is kept as its message.
+//! ([`Shared`]); a failure is kept as its [`Error`], shared by every unit that asks.
 
 use crate::io::load_labelled_mesh;
 use crate::judge::PartMap;
@@ -10,20 +10,21 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Rotation3};
 
-use crate::align::{AlignConfig, Alignment, align};
+use crate::align::{Alignment, align};
 use crate::datasets::GroundTruth;
+use crate::error::{Error, Result};
 use crate::geometry::{Mesh, PAPER_DENSITY, SamplingConfig, SurfletCloud, sample_surface};
-use crate::hand::{ClosingConfig, Hand, HandShapes, ObjectCollider};
-use crate::io::{LoadOptions, load_mesh};
+use crate::hand::{Hand, HandShapes, ObjectCollider};
+use crate::io::load_mesh;
 use crate::judge::{CanonicalContact, KeyContact, canonical_source_contacts};
-use crate::quality::{Contact, QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
+use crate::quality::{Contact, QualityEvaluator, WrenchFrame};
 use crate::replan::load_source_grasp;
 use crate::validate::SimObject;
 use crate::warp::SourceContact;
 
-use super::manifest::{GenerateManifest, Parameters};
+use super::configs::StageConfigs;
+use super::plan::{Plan, Unit};
 use super::shared::Shared;
-use super::units::Unit;
 
 /// An object ready for every stage.
 pub(crate) struct Prepared {
@@ -54,7 +55,7 @@ pub(crate) struct PreparedGrasp {
 
 /// The shared caches of a run.
 pub(crate) struct Caches<'a> {
-    manifest: &'a GenerateManifest,
+    plan: &'a Plan,
     hand: &'a Hand,
     shapes: &'a HandShapes,
     sources: Vec<Shared<Prepared>>,
@@ -65,28 +66,23 @@ pub(crate) struct Caches<'a> {
 }
 
 impl<'a> Caches<'a> {
-    /// Empty caches for the run of `units`: each entry is dropped once the last of the units
-    /// that need it is [released](Self::release).
-    pub(crate) fn new(
-        manifest: &'a GenerateManifest,
-        hand: &'a Hand,
-        shapes: &'a HandShapes,
-        units: &[Unit],
-    ) -> Self {
+    /// Empty caches for the run of the plan's units: each entry is dropped once the last of the
+    /// units that need it is [released](Self::release).
+    pub(crate) fn new(plan: &'a Plan, hand: &'a Hand, shapes: &'a HandShapes) -> Self {
         // How many of the units need each entry, in one pass.
-        let mut sources = vec![0; manifest.sources.len()];
-        let mut targets = vec![0; manifest.targets.len()];
-        let mut alignments = vec![vec![0; manifest.targets.len()]; manifest.sources.len()];
+        let mut sources = vec![0; plan.sources.len()];
+        let mut targets = vec![0; plan.targets.len()];
+        let mut alignments = vec![vec![0; plan.targets.len()]; plan.sources.len()];
         let mut grasps: Vec<Vec<usize>> =
-            manifest.sources.iter().map(|s| vec![0; s.grasps.len()]).collect();
-        for u in units {
+            plan.sources.iter().map(|s| vec![0; s.grasps.len()]).collect();
+        for u in plan.units.iter().map(Unit::slots) {
             sources[u.source] += 1;
             targets[u.target] += 1;
             alignments[u.source][u.target] += 1;
             grasps[u.source][u.grasp] += 1;
         }
         Self {
-            manifest,
+            plan,
             hand,
             shapes,
             sources: slots(&sources),
@@ -100,6 +96,7 @@ impl<'a> Caches<'a> {
 
     /// `unit` is done (or resumed from its checkpoint): what only it still needed is dropped.
     pub(crate) fn release(&self, unit: &Unit) {
+        let unit = unit.slots();
         self.sources[unit.source].release();
         self.targets[unit.target].release();
         self.alignments[unit.source][unit.target].release();
@@ -111,102 +108,101 @@ impl<'a> Caches<'a> {
         self.shapes
     }
 
-    pub(crate) fn source(&self, s: usize) -> Result<Arc<Prepared>, String> {
-        let path = &self.manifest.sources[s].mesh;
-        self.sources[s].get(|| prepare(path, None, self.manifest.seed, &self.manifest.parameters))
+    fn configs(&self) -> &'a StageConfigs {
+        &self.plan.configs
     }
 
-    pub(crate) fn target(&self, t: usize) -> Result<Arc<Prepared>, String> {
-        let target = &self.manifest.targets[t];
+    pub(crate) fn source(&self, s: usize) -> Result<Arc<Prepared>> {
+        let (path, seed) = (&self.plan.sources[s].mesh, self.configs().seeds.source);
+        self.sources[s].get(|| prepare(path, None, seed, self.configs()))
+    }
+
+    pub(crate) fn target(&self, t: usize) -> Result<Arc<Prepared>> {
+        let target = &self.plan.targets[t];
         self.targets[t].get(|| {
             let parts = target.parts.as_deref().map(|file| (file, target.category.as_str()));
-            let seed = self.manifest.seed.wrapping_add(1);
-            prepare(&target.mesh, parts, seed, &self.manifest.parameters)
+            prepare(&target.mesh, parts, self.configs().seeds.target, self.configs())
         })
     }
 
     /// The target's body for the physics validation (its exact mesh, with `[parameters.physics]`'s
     /// density).
-    pub(crate) fn sim_object(&self, t: usize) -> Result<Arc<SimObject>, String> {
-        self.sim_objects[t].get(|| {
-            let target = self.target(t)?;
-            let p = &self.manifest.parameters;
-            let config = p.physics.config(p.friction);
-            SimObject::new(&target.mesh, &config).map_err(|e| e.to_string())
-        })
+    pub(crate) fn sim_object(&self, t: usize) -> Result<Arc<SimObject>> {
+        self.sim_objects[t].get(|| SimObject::new(&self.target(t)?.mesh, &self.configs().validate))
     }
 
-    pub(crate) fn alignment(&self, s: usize, t: usize) -> Result<Arc<Alignment>, String> {
+    pub(crate) fn alignment(&self, s: usize, t: usize) -> Result<Arc<Alignment>> {
         self.alignments[s][t].get(|| {
             let (source, target) = (self.source(s)?, self.target(t)?);
-            let config = AlignConfig { seed: self.manifest.seed, ..Default::default() };
-            measure(Operation::Alignment, || align(&source.cloud, &target.cloud, &config))
-                .map_err(|e| e.to_string())
+            let config = &self.configs().align;
+            measure(Operation::Alignment, || align(&source.cloud, &target.cloud, config))
         })
     }
 
-    pub(crate) fn grasp(&self, s: usize, g: usize) -> Result<Arc<PreparedGrasp>, String> {
+    pub(crate) fn grasp(&self, s: usize, g: usize) -> Result<Arc<PreparedGrasp>> {
         self.grasps[s][g].get(|| {
             let source = self.source(s)?;
-            let file = &self.manifest.sources[s].grasps[g].1;
-            let grasp = load_source_grasp(file).map_err(|e| e.to_string())?;
-            let (q, contacts) = grasp
-                .contacts(self.hand, self.shapes, &source.collider, &ClosingConfig::default())
-                .map_err(|e| format!("{}: {e}", file.display()))?;
-            if contacts.is_empty() {
-                return Err(format!(
-                    "{}: the closed hand touches the source object nowhere",
-                    file.display()
-                ));
-            }
-            let p = &self.manifest.parameters;
-            let quality = QualityConfig {
-                friction: p.friction,
-                cone_edges: p.cone_edges,
-                measures: QualityMeasures::Epsilon,
-            };
-            let frame = WrenchFrame::of(&source.mesh.mass_properties());
-            let points: Vec<Contact> =
-                contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
-            let epsilon = QualityEvaluator::new(frame, quality).evaluate(&points).epsilon;
-            let category = crate::datasets::category(&self.manifest.sources[s].category).ok();
-            // Key parts resolve through the category; a source outside the dataset
-            // categories is not judged.
-            let keys: Vec<KeyContact> = match category {
-                Some(category) => grasp
-                    .key
-                    .iter()
-                    .map(|(link, part)| {
-                        let part = category.part(part).ok_or_else(|| {
-                            format!(
-                                "{}: key {link} = {part:?}: {} has no such part (its parts: \
-                                     {:?})",
-                                file.display(),
-                                category.name,
-                                category.parts
-                            )
-                        })?;
-                        Ok(KeyContact { link: link.clone(), part })
-                    })
-                    .collect::<Result<_, String>>()?,
-                None => Vec::new(),
-            };
-            let reference = source
-                .truth
-                .as_ref()
-                .filter(|_| category.is_some())
-                .map(|truth| canonical_source_contacts(truth, &contacts));
-            Ok(PreparedGrasp {
-                pose: grasp.pose,
-                q,
-                contacts,
-                epsilon,
-                reference,
-                keys,
-                symmetries: category.map_or_else(Vec::new, |c| c.symmetry.rotations()),
-            })
+            let object = &self.plan.sources[s];
+            prepare_grasp(&object.grasps[g].1, &object.category, &source, self)
         })
     }
+}
+
+/// Closes a source grasp's hand onto its prepared source object and measures what the judge
+/// and the quality ratios need of it.
+fn prepare_grasp(
+    file: &std::path::Path,
+    category: &str,
+    source: &Prepared,
+    caches: &Caches<'_>,
+) -> Result<PreparedGrasp> {
+    let configs = caches.configs();
+    let grasp = load_source_grasp(file)?;
+    let (q, contacts) = grasp
+        .contacts(caches.hand, caches.shapes, &source.collider, &configs.source_closing)
+        .map_err(|e| Error::in_file(file, e))?;
+    if contacts.is_empty() {
+        return Err(Error::input(file, "the closed hand touches the source object nowhere"));
+    }
+    let frame = WrenchFrame::of(&source.mesh.mass_properties());
+    let points: Vec<Contact> = contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
+    let epsilon = QualityEvaluator::new(frame, configs.source_quality).evaluate(&points).epsilon;
+    let category = crate::datasets::category(category).ok();
+    // Key parts resolve through the category; a source outside the dataset categories is not
+    // judged.
+    let keys: Vec<KeyContact> = match category {
+        Some(category) => grasp
+            .key
+            .iter()
+            .map(|(link, part)| {
+                let part = category.part(part).ok_or_else(|| {
+                    Error::input(
+                        file,
+                        format!(
+                            "key {link} = {part:?}: {} has no such part (its parts: {:?})",
+                            category.name, category.parts
+                        ),
+                    )
+                })?;
+                Ok(KeyContact { link: link.clone(), part })
+            })
+            .collect::<Result<_>>()?,
+        None => Vec::new(),
+    };
+    let reference = source
+        .truth
+        .as_ref()
+        .filter(|_| category.is_some())
+        .map(|truth| canonical_source_contacts(truth, &contacts));
+    Ok(PreparedGrasp {
+        pose: grasp.pose,
+        q,
+        contacts,
+        epsilon,
+        reference,
+        keys,
+        symmetries: category.map_or_else(Vec::new, |c| c.symmetry.rotations()),
+    })
 }
 
 /// Empty entries, one per count of the units that need it.
@@ -223,29 +219,28 @@ fn prepare(
     path: &std::path::Path,
     parts: Option<(&std::path::Path, &str)>,
     seed: u64,
-    limits: &Parameters,
-) -> Result<Prepared, String> {
-    let options = LoadOptions { units: limits.units, ..Default::default() };
+    configs: &StageConfigs,
+) -> Result<Prepared> {
     let mesh = match parts {
-        None => load_mesh(path, &options).map_err(|e| e.to_string())?,
+        None => load_mesh(path, &configs.load)?,
         Some((file, category)) => {
-            let (mut mesh, labels) =
-                load_labelled_mesh(path, file, &options).map_err(|e| e.to_string())?;
-            let category = crate::datasets::category(category).map_err(|e| e.to_string())?;
+            let (mut mesh, labels) = load_labelled_mesh(path, file, &configs.load)?;
+            let category = crate::datasets::category(category)?;
             let index: Vec<f64> = labels
                 .parts
                 .iter()
                 .map(|name| {
                     category.part(name).map(|p| p as f64).ok_or_else(|| {
-                        format!(
-                            "{}: part {name:?} is not a part of {} (its parts: {:?})",
-                            file.display(),
-                            category.name,
-                            category.parts
+                        Error::input(
+                            file,
+                            format!(
+                                "part {name:?} is not a part of {} (its parts: {:?})",
+                                category.name, category.parts
+                            ),
                         )
                     })
                 })
-                .collect::<Result<_, String>>()?;
+                .collect::<Result<_>>()?;
             let part: Vec<f64> = mesh
                 .attribute("part")
                 .expect("labelled")
@@ -259,28 +254,32 @@ fn prepare(
     let area = mesh.area();
     let extent = mesh.bounds().size().max();
     let needed = PAPER_DENSITY * area;
-    if needed > limits.max_surflets as f64 {
-        return Err(format!(
-            "{}: its surface of {area:.1} m^2 ({extent:.2} m across) needs {needed:.0} surflets, \
-             over parameters.max_surflets = {}; a hand-sized object is under 1 m across (is the \
-             mesh in millimetres?), else raise the limit",
-            path.display(),
-            limits.max_surflets
+    if needed > configs.max_surflets as f64 {
+        return Err(Error::input(
+            path,
+            format!(
+                "its surface of {area:.1} m^2 ({extent:.2} m across) needs {needed:.0} surflets, \
+                 over parameters.max_surflets = {}; a hand-sized object is under 1 m across (is \
+                 the mesh in millimetres?), else raise the limit",
+                configs.max_surflets
+            ),
         ));
     }
     if needed < MIN_SURFLETS {
-        return Err(format!(
-            "{}: its surface of {:.1} mm^2 ({:.1} mm across) gives only {needed:.0} surflets at \
-             the paper's density, fewer than the {MIN_SURFLETS} needed to align it: too small for a \
-             hand, or its units are wrong",
-            path.display(),
-            area * 1e6,
-            extent * 1e3,
+        return Err(Error::input(
+            path,
+            format!(
+                "its surface of {:.1} mm^2 ({:.1} mm across) gives only {needed:.0} surflets at \
+                 the paper's density, fewer than the {MIN_SURFLETS} needed to align it: too small \
+                 for a hand, or its units are wrong",
+                area * 1e6,
+                extent * 1e3,
+            ),
         ));
     }
     let samples = sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    let collider = ObjectCollider::new(&mesh).map_err(|e| format!("{}: {e}", path.display()))?;
+        .map_err(|e| Error::in_file(path, e))?;
+    let collider = ObjectCollider::new(&mesh).map_err(|e| Error::in_file(path, e))?;
     let truth = GroundTruth::new(&mesh).ok();
     // Part labels without ground truth: the key-contact judge.
     let labels = if truth.is_none() { PartMap::new(&mesh) } else { None };

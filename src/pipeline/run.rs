@@ -14,13 +14,15 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::manifest::GenerateManifest;
-use super::metadata::run_metadata;
+use super::metadata::RunMetadata;
+use super::plan::{Plan, Shard, Unit};
 use super::prepare::Caches;
 use super::transfer::transfer_unit;
-use super::units::{Shard, Unit, all_units};
 use crate::error::{Error, Result};
 use crate::hand::{HandShapes, load_hand_description};
-use crate::output::{CandidateRow, merge_candidate_files, read_metadata, write_candidates};
+use crate::output::{
+    CandidateRow, TransferKey, merge_candidate_files, read_metadata, write_candidates,
+};
 use crate::replan::{Method, Status};
 
 /// What the writer counts: units done, and of them resumed from checkpoints.
@@ -42,8 +44,8 @@ pub struct GenerateOptions {
 /// What a finished unit reports, for progress display.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct UnitReport {
-    /// The unit's key (ids and hash).
-    pub key: String,
+    /// The unit.
+    pub key: TransferKey,
     /// Its rows.
     pub rows: usize,
     /// Rows with status ok.
@@ -114,8 +116,8 @@ pub fn generate(
     let hand = load_hand_description(&manifest.hand)?;
     let shapes = HandShapes::new(&hand)?;
     let shard = options.shard;
-    let units: Vec<Unit> =
-        all_units(manifest).into_iter().filter(|u| shard.takes(u, manifest)).collect();
+    let plan = Plan::new(manifest).shard(shard);
+    let units = &plan.units;
     let checkpoints =
         options.out.join(".units").join(format!("{}-of-{}", shard.index, shard.count));
     fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
@@ -125,8 +127,9 @@ pub fn generate(
         std::fs::remove_dir_all(&checkpoints).map_err(io(&checkpoints))?;
     }
     std::fs::create_dir_all(&checkpoints).map_err(io(&checkpoints))?;
-    let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.key(manifest)));
-    let metadata = run_metadata(manifest, &hand, shard);
+    let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.checkpoint()));
+    let run = RunMetadata::new(manifest, &hand, shard);
+    let metadata = run.pairs();
     let threads = options
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -134,14 +137,14 @@ pub fn generate(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::InvalidParameter { name: "threads", detail: e.to_string() })?;
-    let caches = Caches::new(manifest, &hand, &shapes, &units);
+    let caches = Caches::new(&plan, &hand, &shapes);
     // Units are worked on target by target (the rows still go out in `units`' order), so that
     // an object's caches are dropped soon after its first unit starts, not at the end of its
     // category: memory follows the units in flight, not the manifest's size.
     let mut order: Vec<usize> = (0..units.len()).collect();
     order.sort_by_key(|&i| {
-        let u = &units[i];
-        (&u.category, u.target, u.source, u.grasp, u.method)
+        let (key, slots) = (&units[i].key, units[i].slots());
+        (&key.category, slots.target, slots.source, slots.grasp, key.method)
     });
     let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
     let total = units.len();
@@ -149,10 +152,9 @@ pub fn generate(
     let stopped = AtomicBool::new(false);
     let tally = std::thread::scope(|scope| -> Result<Tally> {
         // The writer: one checkpoint per unit, as units finish.
-        let (stopped, units, metadata, checkpoint) = (&stopped, &units, &metadata, &checkpoint);
+        let (stopped, metadata, checkpoint) = (&stopped, &metadata, &checkpoint);
         let writer = scope.spawn(move || -> Result<Tally> {
-            let written =
-                write_checkpoints(receiver, units, manifest, checkpoint, metadata, progress);
+            let written = write_checkpoints(receiver, units, checkpoint, metadata, progress);
             if written.is_err() {
                 stopped.store(true, Ordering::Relaxed);
             }
@@ -166,18 +168,16 @@ pub fn generate(
                 }
                 // A checkpoint counts only if written with this manifest and these parameters.
                 let reusable = |path: &Path| {
-                    path.is_file()
-                        && read_metadata(path).is_ok_and(|found| {
-                            ["manifest_hash", "parameters"].iter().all(|key| {
-                                let wanted = metadata.iter().find(|(k, _)| k == key);
-                                found.iter().find(|(k, _)| k == key) == wanted
-                            })
-                        })
+                    path.is_file() && read_metadata(path).is_ok_and(|found| run.same_run(&found))
                 };
                 let rows = if options.resume && reusable(&checkpoint(unit)) {
                     None
                 } else {
-                    Some(transfer_unit(unit, manifest, &hand, &caches).rows)
+                    // A unit that cannot run is one `failed` row saying why.
+                    Some(match transfer_unit(unit, &hand, &caches) {
+                        Ok(transfer) => transfer.rows,
+                        Err(error) => vec![CandidateRow::failed(unit.row_ids(0), &error)],
+                    })
                 };
                 caches.release(unit);
                 // The writer only stops receiving after an error, which it reports itself.
@@ -211,7 +211,6 @@ pub fn generate(
 fn write_checkpoints(
     receiver: Receiver<(usize, Option<Vec<CandidateRow>>)>,
     units: &[Unit],
-    manifest: &GenerateManifest,
     checkpoint: &dyn Fn(&Unit) -> PathBuf,
     metadata: &[(String, String)],
     progress: &(dyn Fn(&UnitReport) + Sync),
@@ -232,7 +231,7 @@ fn write_checkpoints(
         };
         resumed += usize::from(from_checkpoint);
         let report = UnitReport {
-            key: unit.key(manifest),
+            key: unit.key.clone(),
             rows,
             valid,
             failed,

@@ -5,10 +5,12 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
-/// A lazily built value with a count of the units that still need it. A failure is kept as its
-/// message, like a value.
+use crate::error::Error;
+
+/// A lazily built value with a count of the units that still need it. A failure is kept, like a
+/// value, and given to every unit that asks ([`Error::Shared`] wraps it for each).
 pub(crate) struct Shared<T> {
-    value: Mutex<Option<Result<Arc<T>, String>>>,
+    value: Mutex<Option<Result<Arc<T>, Arc<Error>>>>,
     users: AtomicUsize,
 }
 
@@ -21,9 +23,10 @@ impl<T> Shared<T> {
     /// The value, built by `init` if no unit has built it yet (or since it was dropped: a unit
     /// beyond the count gets it rebuilt, the same as before, only later). Callers asking while
     /// it is being built wait for it.
-    pub(crate) fn get(&self, init: impl FnOnce() -> Result<T, String>) -> Result<Arc<T>, String> {
+    pub(crate) fn get(&self, init: impl FnOnce() -> Result<T, Error>) -> Result<Arc<T>, Error> {
         let mut value = self.value.lock().unwrap_or_else(PoisonError::into_inner);
-        value.get_or_insert_with(|| init().map(Arc::new)).clone()
+        let value = value.get_or_insert_with(|| init().map(Arc::new).map_err(Arc::new));
+        value.clone().map_err(Error::Shared)
     }
 
     /// One unit that needed the value is done; after the last, the slot lets go of it (units
@@ -55,7 +58,7 @@ mod tests {
         let builds = AtomicUsize::new(0);
         let build = || {
             builds.fetch_add(1, Ordering::Relaxed);
-            Ok::<_, String>(vec![1.0; 4])
+            Ok::<_, Error>(vec![1.0; 4])
         };
         let slot = Shared::new(2);
         assert!(!slot.holds());
@@ -73,17 +76,21 @@ mod tests {
         assert_eq!(builds.load(Ordering::Relaxed), 2);
     }
 
-    /// A failure is kept and given to every caller, built once.
+    /// A failure is kept and given to every caller, built once: the same error, not a copy.
     #[test]
-    fn a_failure_is_kept_as_its_message() {
+    fn a_failure_is_kept_and_shared() {
         let slot: Shared<u8> = Shared::new(1);
         let builds = AtomicUsize::new(0);
         let fail = || {
             builds.fetch_add(1, Ordering::Relaxed);
-            Err("no such mesh".to_string())
+            Err(Error::Content("no such mesh".into()))
         };
-        assert_eq!(slot.get(fail).unwrap_err(), "no such mesh");
-        assert_eq!(slot.get(fail).unwrap_err(), "no such mesh");
+        let (Err(Error::Shared(a)), Err(Error::Shared(b))) = (slot.get(fail), slot.get(fail))
+        else {
+            panic!("a failure is shared");
+        };
+        assert!(Arc::ptr_eq(&a, &b));
+        assert_eq!(a.to_string(), "no such mesh");
         assert_eq!(builds.load(Ordering::Relaxed), 1);
     }
 
@@ -99,7 +106,7 @@ mod tests {
                         .get(|| {
                             builds.fetch_add(1, Ordering::Relaxed);
                             std::thread::sleep(std::time::Duration::from_millis(20));
-                            Ok::<_, String>(7)
+                            Ok::<_, Error>(7)
                         })
                         .unwrap();
                     assert_eq!(*v, 7);

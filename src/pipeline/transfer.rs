@@ -6,57 +6,36 @@ use crate::profile::{self, Operation, measure};
 use nalgebra::Isometry3;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use super::configs::ValidationPlan;
 use super::manifest::{GenerateManifest, ValidateMode};
-use super::prepare::Caches;
+use super::plan::{Plan, Unit};
+use super::prepare::{Caches, Prepared, PreparedGrasp};
 use super::truth::{alignment_error, judge_candidate, warp_error};
-use super::units::Unit;
-use crate::error::Result;
+use crate::align::Alignment;
+use crate::error::{Error, Result};
 use crate::hand::{Hand, HandShapes, load_hand_description};
-use crate::output::{CandidateRow, RowIds, Truth};
-use crate::quality::{QualityConfig, QualityMeasures, WrenchFrame};
+use crate::output::{CandidateRow, Truth, VariantContext};
+use crate::quality::WrenchFrame;
 use crate::replan::{
-    Candidate, Method, Reach, ReplanConfig, Scene, Stage, StageTimes, Status, replan, replan_naive,
+    Candidate, Method, Reach, ReachTarget, Scene, StageTimes, Status, replan, replan_naive,
     selection_order, variant_targets,
 };
 use crate::validate::{Validation, validate_grasp};
-use crate::warp::{SourceContact, Variant, WarpConfig, warp_contacts};
-
-/// The replanner's settings for a unit's variant; `early` applies the manifest's early stop.
-fn replan_config(manifest: &GenerateManifest, seed: u64, early: bool) -> ReplanConfig {
-    let p = &manifest.parameters;
-    ReplanConfig {
-        pose_samples: p.pose_samples,
-        realignments: p.realignments,
-        quality: QualityConfig {
-            friction: p.friction,
-            cone_edges: p.cone_edges,
-            measures: if p.volume {
-                QualityMeasures::EpsilonAndVolume
-            } else {
-                QualityMeasures::Epsilon
-            },
-        },
-        selection: p.selection,
-        pregrasp: p.pregrasp,
-        stop_below_f_g: p.early_stop.filter(|_| early).map(|e| e.f_g),
-        skip_above_f_c: p.early_stop.filter(|_| early).and_then(|e| e.f_c),
-        seed,
-        ..ReplanConfig::default()
-    }
-}
+use crate::warp::{SourceContact, Variant, warp_contacts};
 
 /// A transfer's outcome: every candidate as a database row, and what the replanner reports of
 /// each replanned variant beyond its candidates.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Transfer {
-    /// The rows, sorted by (variant, stage, sample); one `failed` row where the transfer could
-    /// not run, one `skipped` row per variant left out by the early stop.
+    /// The rows, sorted by (variant, stage, sample); one `skipped` row per variant left out by
+    /// the early stop.
     pub rows: Vec<CandidateRow>,
     /// Per replanned variant (one for the naive method), in variant order.
     pub runs: Vec<VariantRun>,
-    /// The source grasp's contacts on its object (empty where the transfer failed before).
+    /// The source grasp's contacts on its object.
     pub source_contacts: Vec<SourceContact>,
 }
 
@@ -71,52 +50,45 @@ pub struct VariantRun {
     pub times: StageTimes,
 }
 
-/// Transfers `unit` of `manifest` on its own (the hand, objects and alignment prepared for it
-/// alone): the rows `generate` writes for the unit, from the same seeds. `unit` need not be one
-/// of [`all_units`](super::all_units) (a grasp onto its own object is allowed here).
-pub fn transfer_one(manifest: &GenerateManifest, unit: &Unit) -> Result<Transfer> {
-    let hand = load_hand_description(&manifest.hand)?;
+/// Transfers the one grasp of a manifest of one transfer ([`GenerateManifest::single`]) onto its
+/// target by `method`, with the hand, objects and alignment prepared for it alone: the rows
+/// `generate` writes for the same grasp, target and method, from the same seeds (a grasp onto
+/// its own object is allowed here).
+pub fn transfer_one(manifest: &GenerateManifest, method: Method) -> Result<Transfer> {
+    let plan = Plan::single(manifest, method)?;
+    let hand = load_hand_description(&plan.hand)?;
     let shapes = HandShapes::new(&hand)?;
-    let caches = Caches::new(manifest, &hand, &shapes, std::slice::from_ref(unit));
-    Ok(transfer_unit(unit, manifest, &hand, &caches))
+    let caches = Caches::new(&plan, &hand, &shapes);
+    transfer_unit(&plan.units[0], &hand, &caches)
 }
 
-/// Runs `unit` with the run's shared `caches`. A unit that cannot run gives one row with status
-/// `failed` and the reason.
-pub(crate) fn transfer_unit(
-    unit: &Unit,
-    manifest: &GenerateManifest,
-    hand: &Hand,
-    caches: &Caches,
-) -> Transfer {
-    let ids = unit.ids(manifest);
-    let row_ids = |variant: u32| RowIds {
-        category: ids[0].to_string(),
-        source_object: ids[1].to_string(),
-        source_grasp: ids[2].to_string(),
-        target_object: ids[3].to_string(),
-        method: unit.method,
-        variant,
-    };
-    let failed = |message: String| Transfer {
-        rows: vec![failure_row(row_ids(0), message)],
-        runs: Vec::new(),
-        source_contacts: Vec::new(),
-    };
-    let (source, target) = match (caches.source(unit.source), caches.target(unit.target)) {
-        (Err(e), _) | (_, Err(e)) => return failed(e),
-        (Ok(s), Ok(t)) => (s, t),
-    };
-    let alignment = match caches.alignment(unit.source, unit.target) {
-        Ok(a) => a,
-        Err(e) => return failed(format!("alignment failed: {e}")),
-    };
-    let grasp = match caches.grasp(unit.source, unit.grasp) {
-        Ok(g) => g,
-        Err(e) => return failed(e),
-    };
-    // Held for the unit's whole run: the caches may drop their own handles meanwhile.
-    let (source, target, alignment, grasp) = (&*source, &*target, &*alignment, &*grasp);
+/// What a unit reads, prepared: its objects, alignment and source grasp, held for its whole run
+/// (the caches may drop their own handles meanwhile).
+struct Inputs {
+    source: Arc<Prepared>,
+    target: Arc<Prepared>,
+    alignment: Arc<Alignment>,
+    grasp: Arc<PreparedGrasp>,
+}
+
+impl Inputs {
+    fn of(unit: &Unit, caches: &Caches) -> Result<Self> {
+        let slots = unit.slots();
+        let (source, target) = (caches.source(slots.source)?, caches.target(slots.target)?);
+        let alignment = caches
+            .alignment(slots.source, slots.target)
+            .map_err(|e| Error::Stage { stage: "alignment", source: Arc::new(e) })?;
+        let grasp = caches.grasp(slots.source, slots.grasp)?;
+        Ok(Self { source, target, alignment, grasp })
+    }
+}
+
+/// Runs `unit` with the run's shared `caches`: its rows, selected and validated. An error is a
+/// unit that could not run (an object that does not load or align, a grasp that touches
+/// nothing); the caller writes it as one `failed` row.
+pub(crate) fn transfer_unit(unit: &Unit, hand: &Hand, caches: &Caches) -> Result<Transfer> {
+    let inputs = Inputs::of(unit, caches)?;
+    let Inputs { source, target, alignment, grasp } = &inputs;
     let scene = Scene {
         hand,
         shapes: caches.shapes(),
@@ -125,134 +97,126 @@ pub(crate) fn transfer_unit(
     };
     let start: Isometry3<f64> = alignment.transform * grasp.pose;
     let align_error = alignment_error(source, target, grasp, &alignment.transform);
-    let link_names = |c: &Candidate| {
-        c.contacts.iter().map(|k| hand.model.links[k.link].clone()).collect::<Vec<_>>()
+    let configs = unit.configs();
+    // A candidate's row in its variant's context.
+    let row = |context: &VariantContext, c: Candidate, warp_error: Option<f64>| {
+        let links = c.contacts.iter().map(|k| hand.model.links[k.link].clone()).collect();
+        let truth = Truth { align_error, warp_error, ..judge_candidate(hand, target, grasp, &c) };
+        CandidateRow::candidate(context, c, links, truth)
     };
-    let mut rows: Vec<CandidateRow> = Vec::new();
-    let mut runs: Vec<VariantRun> = Vec::new();
-    match unit.method {
+    let context = |variant: u32, warp_distance, warped| VariantContext {
+        ids: unit.row_ids(variant),
+        overlap: alignment.overlap,
+        warp_distance,
+        source_epsilon: grasp.epsilon,
+        warped,
+    };
+    let (mut rows, mut runs) = (Vec::new(), Vec::new());
+    match unit.key.method {
         Method::Naive => {
-            let result = replan_naive(
-                &scene,
-                &start,
-                &grasp.q,
-                &replan_config(manifest, unit.seed(manifest, 0), false),
-            );
+            let config = configs.replan(unit.variant_seed(0), false);
+            let result = replan_naive(&scene, &start, &grasp.q, &config);
             runs.push(VariantRun { variant: 0, reach: None, times: result.times });
-            rows.extend(result.candidates.into_iter().map(|c| CandidateRow {
-                ids: row_ids(0),
-                contact_links: link_names(&c),
-                message: None,
-                selected: false,
-                overlap: alignment.overlap,
-                warp_distance: None,
-                source_epsilon: grasp.epsilon,
-                truth: Truth { align_error, ..judge_candidate(hand, target, grasp, &c) },
-                validation: None,
-                warped: Vec::new(),
-                candidate: c,
-            }));
+            let context = context(0, None, Vec::new());
+            rows.extend(result.candidates.into_iter().map(|c| row(&context, c, None)));
         }
         Method::Warped => {
-            let warp = match measure(Operation::Warp, || {
+            let warp = measure(Operation::Warp, || {
                 warp_contacts(
                     &source.cloud,
                     &target.cloud,
                     &alignment.transform,
                     &grasp.contacts,
-                    &WarpConfig::default(),
+                    &configs.warp,
                 )
-            }) {
-                Ok(w) => w,
-                Err(e) => return failed(format!("warping failed: {e}")),
-            };
+            })
+            .map_err(|e| Error::Stage { stage: "warping", source: Arc::new(e) })?;
             let variants: Vec<_> =
-                warp.variants.iter().take(manifest.parameters.variants).enumerate().collect();
+                warp.variants.iter().take(configs.variants).enumerate().collect();
             if variants.is_empty() {
-                return failed("warping gave no contact variant".into());
+                return Err(Error::NoVariant);
             }
-            // A variant's rows and its run report (none where the early stop skipped it).
-            type Replanned = (Vec<CandidateRow>, Option<VariantRun>);
+            // A variant's rows and its run report.
             let replan_variant = |&(k, variant): &(usize, &Variant)| -> Replanned {
                 let targets = variant_targets(hand, &warp, variant);
                 let warp_error = warp_error(source, target, grasp, &warp, variant);
-                let config = replan_config(manifest, unit.seed(manifest, k), true);
-                let result = replan(&scene, &targets, &start, &config);
+                let result =
+                    replan(&scene, &targets, &start, &configs.replan(unit.variant_seed(k), true));
                 profile::flush();
                 let run =
                     VariantRun { variant: k as u32, reach: result.reach, times: result.times };
-                let warped: Vec<_> = targets
-                    .iter()
-                    .map(|t| {
-                        let link = hand.reference_points[t.reference_point].link;
-                        (hand.model.links[link].clone(), t.point, t.normal)
-                    })
-                    .collect();
-                let rows = result
-                    .candidates
-                    .into_iter()
-                    .map(|c| CandidateRow {
-                        ids: row_ids(k as u32),
-                        contact_links: link_names(&c),
-                        message: None,
-                        selected: false,
-                        overlap: alignment.overlap,
-                        warp_distance: Some(variant.total_distance),
-                        source_epsilon: grasp.epsilon,
-                        truth: Truth {
-                            align_error,
-                            warp_error,
-                            ..judge_candidate(hand, target, grasp, &c)
-                        },
-                        validation: None,
-                        warped: warped.clone(),
-                        candidate: c,
-                    })
-                    .collect();
+                let warped = warped_contacts(hand, &targets);
+                let context = context(k as u32, Some(variant.total_distance), warped);
+                let rows =
+                    result.candidates.into_iter().map(|c| row(&context, c, warp_error)).collect();
                 (rows, Some(run))
             };
-            let per_variant: Vec<Replanned> = match manifest.parameters.early_stop {
-                None => variants.par_iter().map(replan_variant).collect(),
-                // Best total D first, one after the other, until `after` variants got a
-                // candidate within f_g; the rest become one skipped row each.
-                Some(early) => {
-                    let mut reached = 0;
-                    variants
-                        .iter()
-                        .map(|v| {
-                            if reached >= early.after {
-                                let mut row = failure_row(
-                                    row_ids(v.0 as u32),
-                                    format!(
-                                        "early stop: {reached} variant(s) before this one reached \
-                                         f_g <= {}",
-                                        early.f_g
-                                    ),
-                                );
-                                row.candidate.status = Status::Skipped;
-                                row.overlap = alignment.overlap;
-                                row.warp_distance = Some(v.1.total_distance);
-                                return (vec![row], None);
-                            }
-                            let replanned = replan_variant(v);
-                            let good = |r: &CandidateRow| {
-                                r.candidate.status == Status::Ok && r.candidate.f_g <= early.f_g
-                            };
-                            reached += usize::from(replanned.0.iter().any(good));
-                            replanned
-                        })
-                        .collect()
-                }
-            };
+            let per_variant = replan_variants(unit, &variants, alignment.overlap, &replan_variant);
             for (variant_rows, run) in per_variant {
                 rows.extend(variant_rows);
                 runs.extend(run);
             }
         }
     }
-    select_and_validate(&mut rows, unit, manifest, hand, caches, target);
+    select_and_validate(&mut rows, unit, hand, caches, target);
     profile::flush();
-    Transfer { rows, runs, source_contacts: grasp.contacts.clone() }
+    Ok(Transfer { rows, runs, source_contacts: grasp.contacts.clone() })
+}
+
+/// A variant's rows and its run report (none where the early stop skipped it).
+type Replanned = (Vec<CandidateRow>, Option<VariantRun>);
+
+/// A variant's reach targets as the rows store them: the reference point's link, the target
+/// point and normal.
+fn warped_contacts(
+    hand: &Hand,
+    targets: &[ReachTarget],
+) -> Vec<(String, nalgebra::Point3<f64>, nalgebra::UnitVector3<f64>)> {
+    targets
+        .iter()
+        .map(|t| {
+            let link = hand.reference_points[t.reference_point].link;
+            (hand.model.links[link].clone(), t.point, t.normal)
+        })
+        .collect()
+}
+
+/// Replans the unit's `variants`: all in parallel without an early stop; with one, best total D
+/// first, one after the other, until `after` variants got a candidate within f_g, the rest
+/// becoming one skipped row each.
+fn replan_variants(
+    unit: &Unit,
+    variants: &[(usize, &Variant)],
+    overlap: f64,
+    replan_variant: &(dyn Fn(&(usize, &Variant)) -> Replanned + Sync),
+) -> Vec<Replanned> {
+    let Some(early) = unit.configs().early_stop else {
+        return variants.par_iter().map(replan_variant).collect();
+    };
+    let mut reached = 0;
+    variants
+        .iter()
+        .map(|v| {
+            if reached >= early.after {
+                let reason = format!(
+                    "early stop: {reached} variant(s) before this one reached f_g <= {}",
+                    early.f_g
+                );
+                let row = CandidateRow::skipped(
+                    unit.row_ids(v.0 as u32),
+                    overlap,
+                    v.1.total_distance,
+                    reason,
+                );
+                return (vec![row], None);
+            }
+            let replanned = replan_variant(v);
+            let good =
+                |r: &CandidateRow| r.candidate.status == Status::Ok && r.candidate.f_g <= early.f_g;
+            reached += usize::from(replanned.0.iter().any(good));
+            replanned
+        })
+        .collect()
 }
 
 /// Marks the selected row: without validation the valid candidate with the lowest selection
@@ -262,34 +226,31 @@ pub(crate) fn transfer_unit(
 fn select_and_validate(
     rows: &mut [CandidateRow],
     unit: &Unit,
-    manifest: &GenerateManifest,
     hand: &Hand,
     caches: &Caches,
-    target: &super::prepare::Prepared,
+    target: &Prepared,
 ) {
     // The valid candidates in the selection's order: lowest score first, ties to the earlier.
     let order = selection_order(rows.iter().map(|r| &r.candidate));
     let Some(&best) = order.first() else { return };
     rows[best].selected = true;
-    let p = &manifest.parameters;
-    let limit = match p.validate {
-        ValidateMode::None => return,
-        ValidateMode::Selected => p.validate_limit,
-        ValidateMode::Fc => usize::MAX,
-    };
-    let object = match caches.sim_object(unit.target) {
+    let ValidationPlan { mode, limit, min_epsilon } = unit.configs().validation;
+    if mode == ValidateMode::None {
+        return;
+    }
+    let object = match caches.sim_object(unit.slots().target) {
         Ok(object) => object,
         Err(e) => {
-            tracing::warn!("{}: not validated: {e}", unit.key(manifest));
+            tracing::warn!("{}: not validated: {e}", unit.key);
             return;
         }
     };
-    let config = p.physics.config(p.friction);
+    let config = &unit.configs().validate;
     // Best first, those with epsilon >= validate_min_epsilon before the others.
     let (mut simulate, rest): (Vec<usize>, Vec<usize>) = order
         .iter()
         .copied()
-        .partition(|&i| rows[i].candidate.epsilon.unwrap_or(0.0) >= p.validate_min_epsilon);
+        .partition(|&i| rows[i].candidate.epsilon.unwrap_or(0.0) >= min_epsilon);
     simulate.extend(rest);
     let queue: Vec<usize> = simulate.into_iter().take(limit).collect();
     let validations = {
@@ -304,14 +265,14 @@ fn select_and_validate(
                     &target.collider,
                     &c.pose,
                     &c.q,
-                    &config,
+                    config,
                 )
             });
             // It may have run on a worker that steals nothing more: count it now.
             profile::flush();
             validation
         };
-        match p.validate {
+        match mode {
             ValidateMode::Selected => validate_until_one_holds(&queue, &run),
             _ => queue.par_iter().map(|&i| (i, run(i))).collect(),
         }
@@ -360,36 +321,4 @@ fn validate_until_one_holds(
         }
     }
     done
-}
-
-/// A row standing for a unit that could not run.
-fn failure_row(ids: RowIds, message: String) -> CandidateRow {
-    CandidateRow {
-        ids,
-        candidate: Candidate {
-            stage: Stage::Feasibility,
-            sample: 0,
-            pose: Isometry3::identity(),
-            q: Vec::new(),
-            contacts: Vec::new(),
-            fc: false,
-            epsilon: None,
-            volume: None,
-            f_c: f64::NAN,
-            f_g: f64::NAN,
-            removal_translation: 0.0,
-            removal_rotation: 0.0,
-            status: Status::Failed,
-            time_us: 0,
-        },
-        contact_links: Vec::new(),
-        message: Some(message),
-        selected: false,
-        overlap: f64::NAN,
-        warp_distance: None,
-        source_epsilon: None,
-        truth: Truth::default(),
-        validation: None,
-        warped: Vec::new(),
-    }
 }

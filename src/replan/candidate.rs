@@ -169,3 +169,33 @@ pub struct Candidate {
     /// Wall time spent on it (microseconds).
     pub time_us: u64,
 }
+
+impl Candidate {
+    /// A candidate that was never closed (skipped, or standing for a transfer that could not
+    /// run): at `pose` with joints `q`, no contacts, no quality, scored `f_g`.
+    pub fn unclosed(
+        stage: Stage,
+        sample: usize,
+        pose: Isometry3<f64>,
+        q: Vec<f64>,
+        f_g: f64,
+        status: Status,
+    ) -> Self {
+        Self {
+            stage,
+            sample,
+            pose,
+            q,
+            contacts: Vec::new(),
+            fc: false,
+            epsilon: None,
+            volume: None,
+            f_c: f64::NAN,
+            f_g,
+            removal_translation: 0.0,
+            removal_rotation: 0.0,
+            status,
+            time_us: 0,
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! Settings of the replanner, with the paper's values as defaults where it gives them.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::select::Selection;
 use crate::hand::{ClosingConfig, RemovalConfig};
@@ -86,7 +86,7 @@ impl Default for ReplanConfig {
 /// hand reaches the pose without collision (Sec. III-A, "feasibility of the hand motion") and
 /// closes the fingers "starting from G_o", the optimised configuration freed of collisions
 /// (Algorithm 1, steps 2-4); [`Pregrasp::Preshaped`] does both.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Pregrasp {
     /// The hand's open configuration: the hand reaches the pose open and closes from there,

@@ -2,7 +2,7 @@
 //! choice of the best candidate.
 
 use nalgebra::{Point3, UnitVector3};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::candidate::{Candidate, Status};
 use super::target::ReachTarget;
@@ -11,7 +11,7 @@ use crate::hand::{Hand, HandContact, Kinematics};
 
 /// How candidates are scored against the warped contacts: the paper's f_g (eq. 9), or the
 /// distances from the warped contacts to the links' actual contacts, capped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Selection {
     /// Eq. 9 as printed: per target, the surflet distance from the warped contact to the

@@ -348,22 +348,7 @@ fn run_stages(
 }
 
 fn skipped(stage: Stage, sample: usize, pose: &Isometry3<f64>, q: &[f64]) -> Candidate {
-    Candidate {
-        stage,
-        sample,
-        pose: *pose,
-        q: q.to_vec(),
-        contacts: Vec::new(),
-        fc: false,
-        epsilon: None,
-        volume: None,
-        f_c: f64::NAN,
-        f_g: f64::INFINITY,
-        removal_translation: 0.0,
-        removal_rotation: 0.0,
-        status: Status::Skipped,
-        time_us: 0,
-    }
+    Candidate::unclosed(stage, sample, *pose, q.to_vec(), f64::INFINITY, Status::Skipped)
 }
 
 /// The random stream of one candidate, from the seed and the candidate's identity only.

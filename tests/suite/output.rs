@@ -7,7 +7,7 @@ use arrow_array::types::{Float64Type, UInt32Type};
 use arrow_array::{Array, DictionaryArray};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use warpgrasp::output::{CandidateRow, CandidateWriter, RowIds, write_candidates};
+use warpgrasp::output::{CandidateRow, CandidateWriter, RowIds, TransferKey, write_candidates};
 use warpgrasp::replan::{Candidate, CandidateContact, Stage, Status};
 
 fn row(sample: usize, fc: bool) -> CandidateRow {
@@ -24,11 +24,13 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
         .collect::<Vec<_>>();
     CandidateRow {
         ids: RowIds {
-            category: "mug".into(),
-            source_object: "mug_00".into(),
-            source_grasp: "handle".into(),
-            target_object: format!("mug_0{}", 1 + sample % 2),
-            method: warpgrasp::replan::Method::Warped,
+            key: TransferKey {
+                category: "mug".into(),
+                source_object: "mug_00".into(),
+                source_grasp: "handle".into(),
+                target_object: format!("mug_0{}", 1 + sample % 2),
+                method: warpgrasp::replan::Method::Warped,
+            },
             variant: 3,
         },
         contact_links: contacts.iter().map(|c| format!("link{}", c.link)).collect(),
@@ -82,7 +84,7 @@ fn rows_read_back_with_their_values_types_and_metadata() {
     };
     assert_eq!(
         strings("target_object"),
-        rows.iter().map(|r| r.ids.target_object.clone()).collect::<Vec<_>>()
+        rows.iter().map(|r| r.ids.key.target_object.clone()).collect::<Vec<_>>()
     );
     assert_eq!(strings("status")[..2], ["not_fc".to_string(), "ok".to_string()]);
     assert_eq!(strings("stage")[0], "feasibility");

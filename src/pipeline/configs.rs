@@ -1,0 +1,116 @@
+//! Every stage's settings for a run, built once from the manifest's [`Parameters`] and seed:
+//! what the units of a [`Plan`](super::Plan) share, so that no stage assembles its own config
+//! from the parameters at a call site.
+
+use crate::align::{AlignConfig, AlignSeeds};
+use crate::hand::ClosingConfig;
+use crate::io::LoadOptions;
+use crate::quality::{QualityConfig, QualityMeasures};
+use crate::replan::ReplanConfig;
+use crate::validate::ValidateConfig;
+use crate::warp::WarpConfig;
+
+use super::manifest::{EarlyStop, Parameters, ValidateMode};
+
+/// The settings of every stage of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageConfigs {
+    /// Reading the meshes (their length unit).
+    pub load: LoadOptions,
+    /// The seeds of the source and target surflets and of the alignment.
+    pub seeds: AlignSeeds,
+    /// The alignment.
+    pub align: AlignConfig,
+    /// The warp.
+    pub warp: WarpConfig,
+    /// Closing the source grasp's fingers onto its source object.
+    pub source_closing: ClosingConfig,
+    /// The source grasp's own quality on its source object (epsilon only).
+    pub source_quality: QualityConfig,
+    /// The replanner, without early termination and with seed 0: [`replan`](Self::replan) gives
+    /// a variant's.
+    pub replan: ReplanConfig,
+    /// The most contact variants replanned per warped unit.
+    pub variants: usize,
+    /// The warped method's early termination, where the manifest asks for it.
+    pub early_stop: Option<EarlyStop>,
+    /// The physics test's protocol.
+    pub validate: ValidateConfig,
+    /// Which candidates the physics test simulates, and in which order.
+    pub validation: ValidationPlan,
+    /// The most surflets one object may need (`parameters.max_surflets`).
+    pub max_surflets: usize,
+}
+
+/// Which of a unit's candidates the physics test simulates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidationPlan {
+    /// `parameters.validate`.
+    pub mode: ValidateMode,
+    /// The most candidates simulated per unit: `parameters.validate_limit` for
+    /// [`ValidateMode::Selected`], every valid one for [`ValidateMode::Fc`], none for
+    /// [`ValidateMode::None`].
+    pub limit: usize,
+    /// Candidates with at least this epsilon are simulated first
+    /// (`parameters.validate_min_epsilon`).
+    pub min_epsilon: f64,
+}
+
+impl StageConfigs {
+    /// The settings a manifest with `parameters` and run seed `seed` asks for.
+    pub fn new(parameters: &Parameters, seed: u64) -> Self {
+        let p = parameters;
+        let seeds = AlignSeeds::new(seed);
+        let quality =
+            |measures| QualityConfig { friction: p.friction, cone_edges: p.cone_edges, measures };
+        let replan = ReplanConfig {
+            pose_samples: p.pose_samples,
+            realignments: p.realignments,
+            quality: quality(if p.volume {
+                QualityMeasures::EpsilonAndVolume
+            } else {
+                QualityMeasures::Epsilon
+            }),
+            selection: p.selection,
+            pregrasp: p.pregrasp,
+            stop_below_f_g: None,
+            skip_above_f_c: None,
+            seed: 0,
+            ..ReplanConfig::default()
+        };
+        Self {
+            load: LoadOptions { units: p.units, ..Default::default() },
+            seeds,
+            align: AlignConfig { seed: seeds.align, ..Default::default() },
+            warp: WarpConfig::default(),
+            source_closing: ClosingConfig::default(),
+            source_quality: quality(QualityMeasures::Epsilon),
+            replan,
+            variants: p.variants,
+            early_stop: p.early_stop,
+            validate: p.physics.config(p.friction),
+            validation: ValidationPlan {
+                mode: p.validate,
+                limit: match p.validate {
+                    ValidateMode::None => 0,
+                    ValidateMode::Selected => p.validate_limit,
+                    ValidateMode::Fc => usize::MAX,
+                },
+                min_epsilon: p.validate_min_epsilon,
+            },
+            max_surflets: p.max_surflets,
+        }
+    }
+
+    /// The replanner's settings for a variant seeded `seed`; `early` applies the manifest's
+    /// early stop (the warped method's variants; the naive baseline always runs in full).
+    pub fn replan(&self, seed: u64, early: bool) -> ReplanConfig {
+        let early = self.early_stop.filter(|_| early);
+        ReplanConfig {
+            seed,
+            stop_below_f_g: early.map(|e| e.f_g),
+            skip_above_f_c: early.and_then(|e| e.f_c),
+            ..self.replan.clone()
+        }
+    }
+}
