@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use warpgrasp::align::{AlignConfig, align};
+use warpgrasp::align::{AlignConfig, AlignSeeds, align};
 use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
 use warpgrasp::io::{LoadOptions, Units, load_mesh};
 
@@ -33,13 +33,15 @@ pub struct Args {
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let options = LoadOptions { units: args.units, ..Default::default() };
     let start = Instant::now();
+    // The seeds `generate` uses for the same run seed.
+    let seeds = AlignSeeds::new(args.seed);
     let cloud = |path: &PathBuf, seed: u64| -> anyhow::Result<SurfletCloud> {
         let mesh = load_mesh(path, &options)?;
         let samples = sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })?;
         Ok(SurfletCloud::new(samples.surflets))
     };
-    let (source, target) = (cloud(&args.source, args.seed)?, cloud(&args.target, args.seed + 1)?);
-    let mut config = AlignConfig { seed: args.seed, ..Default::default() };
+    let (source, target) = (cloud(&args.source, seeds.source)?, cloud(&args.target, seeds.target)?);
+    let mut config = AlignConfig { seed: seeds.align, ..Default::default() };
     if args.no_refine {
         config.refine_iterations = 0;
     }

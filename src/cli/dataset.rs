@@ -4,9 +4,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::bail;
-use warpgrasp::datasets::{CATEGORIES, DatasetManifest, DatasetSet, InstanceInfo, category};
+use warpgrasp::datasets::{CATEGORIES, DatasetManifest, DatasetSet, category, load_dataset_folder};
 use warpgrasp::geometry::Mesh;
-use warpgrasp::io::{LoadOptions, load_mesh};
 use warpgrasp::render::{contact_sheet, palette};
 
 use super::Output;
@@ -125,25 +124,8 @@ fn generate(args: GenerateArgs, output: Output) -> anyhow::Result<ExitCode> {
 }
 
 fn sheet(args: SheetArgs, output: Output) -> anyhow::Result<ExitCode> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.dir)
-        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", args.dir.display()))?
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "ply"))
-        .collect();
-    files.sort();
-    // Rows in category order; each instance turned back into its canonical pose.
-    let mut rows: Vec<(String, Vec<Mesh>)> = Vec::new();
-    for path in &files {
-        let mesh = load_mesh(path, &LoadOptions::default())?;
-        let info = InstanceInfo::load(path.with_extension("json"))?;
-        let mesh = mesh.transformed(&info.pose().inverse());
-        match rows.iter_mut().find(|(c, _)| *c == info.category) {
-            Some((_, row)) => row.push(mesh),
-            None => rows.push((info.category.clone(), vec![mesh])),
-        }
-    }
-    rows.sort_by_key(|(c, _)| CATEGORIES.iter().position(|k| k.name == c).unwrap_or(usize::MAX));
-    let grid: Vec<Vec<&Mesh>> = rows.iter().map(|(_, row)| row.iter().collect()).collect();
+    let (rows, instances) = load_dataset_folder(&args.dir)?;
+    let grid: Vec<Vec<&Mesh>> = rows.iter().map(|row| row.meshes.iter().collect()).collect();
     let image = contact_sheet(&grid, args.tile, |mesh, f| {
         let part = mesh.attribute("part").map_or(0.0, |p| p[mesh.triangles()[f][0] as usize]);
         palette(part as usize)
@@ -152,10 +134,10 @@ fn sheet(args: SheetArgs, output: Output) -> anyhow::Result<ExitCode> {
     if output.json {
         outln!(
             "{}",
-            serde_json::json!({ "out": args.out, "instances": files.len(), "rows": rows.len() })
+            serde_json::json!({ "out": args.out, "instances": instances, "rows": rows.len() })
         );
     } else {
-        outln!("wrote {} ({} instances in {} rows)", args.out.display(), files.len(), rows.len());
+        outln!("wrote {} ({instances} instances in {} rows)", args.out.display(), rows.len());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -4,10 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use nalgebra::Isometry3;
-use warpgrasp::hand::{
-    Hand, HandShapes, Kinematics, Segment, load_hand, load_hand_description, self_penetrations,
-};
+use warpgrasp::hand::{Hand, Segment, SelfCollision, load_hand, load_hand_description, self_collisions};
 
 use super::Output;
 
@@ -33,21 +30,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         None => load_hand(&args.hand)?,
     };
     // The open configuration must not self-collide (all zeros without a description).
-    let self_collisions: Vec<(String, String, f64)> = match &hand {
-        Some(hand) => {
-            let shapes = HandShapes::new(hand)?;
-            let mut kinematics = Kinematics::new(&hand.model);
-            kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
-            let mut found = Vec::new();
-            self_penetrations(&shapes, &kinematics, 0.0, &mut found);
-            found
-                .iter()
-                .map(|p| {
-                    let other = p.other.map_or(0, |o| o.0);
-                    (model.links[p.link].clone(), model.links[other].clone(), p.depth)
-                })
-                .collect()
-        }
+    let self_collisions: Vec<SelfCollision> = match &hand {
+        Some(hand) => self_collisions(hand, &hand.open, 0.0)?,
         None => Vec::new(),
     };
     if output.json {
@@ -127,8 +111,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             outln!("  open configuration: free of self-collision");
         } else {
             outln!("  open configuration SELF-COLLIDES (fix [open] or self_collision_ignore):");
-            for (a, b, depth) in &self_collisions {
-                outln!("    {a} and {b}, {:.1} mm deep", depth * 1000.0);
+            for c in &self_collisions {
+                outln!("    {} and {}, {:.1} mm deep", c.link, c.other, c.depth * 1000.0);
             }
             return Ok(ExitCode::FAILURE);
         }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use warpgrasp::align::{AlignConfig, align};
+use warpgrasp::align::{AlignConfig, AlignSeeds, align};
 use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
 use warpgrasp::io::{LoadOptions, Units, load_mesh};
 use warpgrasp::warp::{WarpConfig, load_source_contacts, warp_contacts};
@@ -35,19 +35,21 @@ pub struct Args {
 /// Prints every contact's alternatives and the best variants.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let options = LoadOptions { units: args.units, ..Default::default() };
+    // The seeds `generate` uses for the same run seed.
+    let seeds = AlignSeeds::new(args.seed);
     let cloud = |path: &PathBuf, seed: u64| -> anyhow::Result<SurfletCloud> {
         let mesh = load_mesh(path, &options)?;
         Ok(SurfletCloud::new(
             sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })?.surflets,
         ))
     };
-    let (source, target) = (cloud(&args.source, args.seed)?, cloud(&args.target, args.seed + 1)?);
+    let (source, target) = (cloud(&args.source, seeds.source)?, cloud(&args.target, seeds.target)?);
     let mut contacts = load_source_contacts(&args.contacts)?;
     for c in &mut contacts {
         c.point.coords *= args.units.metres_per_unit();
     }
     let alignment =
-        align(&source, &target, &AlignConfig { seed: args.seed, ..Default::default() })?;
+        align(&source, &target, &AlignConfig { seed: seeds.align, ..Default::default() })?;
     let result =
         warp_contacts(&source, &target, &alignment.transform, &contacts, &WarpConfig::default())?;
     if output.json {

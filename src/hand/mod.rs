@@ -39,6 +39,7 @@ mod model;
 mod preshape;
 mod removal;
 mod roles;
+mod self_check;
 
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
@@ -52,3 +53,4 @@ pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKi
 pub use preshape::preshape_fingers;
 pub use removal::{Push, Removal, RemovalConfig, remove_collisions};
 pub use roles::{Role, RoleLink, Segment};
+pub use self_check::{SelfCollision, self_collisions};
