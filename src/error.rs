@@ -175,6 +175,11 @@ impl Error {
         Error::Input { path: path.into(), source: Box::new(error) }
     }
 
+    /// An [`Error::Hull`], qhull's or our reason on one line.
+    pub(crate) fn hull(reason: impl std::fmt::Display) -> Self {
+        Error::Hull { detail: one_line(reason) }
+    }
+
     /// An [`Error::Write`] of `path`, the reason on one line.
     pub(crate) fn write(path: impl Into<PathBuf>, reason: impl std::fmt::Display) -> Self {
         Error::Write { path: path.into(), detail: one_line(reason) }

@@ -57,6 +57,7 @@ pub mod inspect;
 pub mod io;
 pub mod judge;
 mod named;
+pub use named::UnknownName;
 pub mod output;
 pub mod pipeline;
 pub mod profile;

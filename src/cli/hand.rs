@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use warpgrasp::hand::{Hand, Segment, SelfCollision, load_hand, load_hand_description, self_collisions};
+use warpgrasp::hand::{
+    Hand, Segment, SelfCollision, load_hand, load_hand_description, self_collisions,
+};
 
 use super::Output;
 

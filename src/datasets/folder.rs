@@ -22,7 +22,8 @@ pub struct CategoryInstances {
 /// by category in the order of [`CATEGORIES`] (unknown categories last), each in its canonical
 /// pose; and the number of instances read.
 pub fn load_dataset_folder(dir: &Path) -> Result<(Vec<CategoryInstances>, usize)> {
-    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
+    let entries =
+        std::fs::read_dir(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(|entry| entry.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "ply"))
@@ -35,7 +36,9 @@ pub fn load_dataset_folder(dir: &Path) -> Result<(Vec<CategoryInstances>, usize)
         let mesh = mesh.transformed(&info.pose().inverse());
         match rows.iter_mut().find(|r| r.category == info.category) {
             Some(row) => row.meshes.push(mesh),
-            None => rows.push(CategoryInstances { category: info.category.clone(), meshes: vec![mesh] }),
+            None => {
+                rows.push(CategoryInstances { category: info.category.clone(), meshes: vec![mesh] })
+            }
         }
     }
     let rank = |c: &str| CATEGORIES.iter().position(|k| k.name == c).unwrap_or(usize::MAX);

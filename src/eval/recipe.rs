@@ -127,7 +127,9 @@ fn load_recipe_at(path: &Path) -> Result<Recipe> {
             (Some(link), None, None) => ContactLink::Link(link),
             (None, Some(finger), Some(segment)) => {
                 let segment: Segment =
-                    segment.parse().map_err(|e: String| bad(format!("contact {}: {e}", i + 1)))?;
+                    segment.parse().map_err(|e: crate::hand::UnknownSegment| {
+                        bad(format!("contact {}: {e}", i + 1))
+                    })?;
                 ContactLink::Role(Role { finger, segment })
             }
             _ => {

@@ -166,8 +166,9 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
         let joints = f.joints.iter().map(|j| joint(j, &key)).collect::<Result<Vec<_>>>()?;
         let mut segments = derived_segments(&model, &joints, &f.closing);
         for (segment, name) in &f.segments {
-            let segment: Segment =
-                segment.parse().map_err(|e: String| bad(format!("{key}: segments: {e}")))?;
+            let segment: Segment = segment
+                .parse()
+                .map_err(|e: super::roles::UnknownSegment| bad(format!("{key}: segments: {e}")))?;
             segments[segment as usize] = Some(link(name, &format!("{key}: segments"))?);
         }
         if fingers.iter().any(|g: &Finger| g.name == f.name) {

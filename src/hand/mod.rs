@@ -52,5 +52,5 @@ pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};
 pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKind, load_hand};
 pub use preshape::preshape_fingers;
 pub use removal::{Push, Removal, RemovalConfig, remove_collisions};
-pub use roles::{Role, RoleLink, Segment};
+pub use roles::{Role, RoleLink, Segment, UnknownSegment};
 pub use self_check::{SelfCollision, self_collisions};

@@ -331,7 +331,7 @@ fn pose(origin: &urdf_rs::Pose) -> Isometry3<f64> {
 fn collision_shape(
     collision: &urdf_rs::Collision,
     folder: &Path,
-) -> std::result::Result<CollisionShape, String> {
+) -> std::result::Result<CollisionShape, MissingMesh> {
     let geometry = match &collision.geometry {
         urdf_rs::Geometry::Box { size } => {
             CollisionGeometry::Box { half_extents: Vector3::from(size.0) * 0.5 }
@@ -355,18 +355,28 @@ fn collision_shape(
 /// Finds a URDF mesh file: a plain or `file://` path relative to the URDF's folder, or a
 /// `package://NAME/REST` path looked up as `REST` and `NAME/REST` in the URDF's folder and
 /// each of its parents.
-fn resolve_mesh(filename: &str, folder: &Path) -> std::result::Result<PathBuf, String> {
+fn resolve_mesh(filename: &str, folder: &Path) -> std::result::Result<PathBuf, MissingMesh> {
     let candidates: Vec<PathBuf> = if let Some(rest) = filename.strip_prefix("package://") {
         let inside = rest.split_once('/').map_or(rest, |(_, inside)| inside);
         folder.ancestors().flat_map(|dir| [dir.join(inside), dir.join(rest)]).collect()
     } else {
         vec![folder.join(filename.strip_prefix("file://").unwrap_or(filename))]
     };
-    candidates.iter().find(|c| c.is_file()).cloned().ok_or_else(|| {
-        format!(
-            "collision mesh {filename:?} not found (looked for {}); put the mesh there or fix \
-             the filename",
-            candidates[0].display()
-        )
-    })
+    candidates
+        .iter()
+        .find(|c| c.is_file())
+        .cloned()
+        .ok_or_else(|| MissingMesh { filename: filename.into(), looked_for: candidates[0].clone() })
+}
+
+/// A URDF collision mesh that is not where its filename says.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "collision mesh {filename:?} not found (looked for {}); put the mesh there or fix the \
+     filename",
+    looked_for.display()
+)]
+struct MissingMesh {
+    filename: String,
+    looked_for: PathBuf,
 }

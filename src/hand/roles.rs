@@ -46,13 +46,19 @@ impl fmt::Display for Segment {
     }
 }
 
-impl FromStr for Segment {
-    type Err = String;
+/// A word that names no segment.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown segment {0:?}; the segments are proximal, medial and distal")]
+pub struct UnknownSegment(pub String);
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL.into_iter().find(|segment| segment.name() == s).ok_or_else(|| {
-            format!("unknown segment {s:?}; the segments are proximal, medial and distal")
-        })
+impl FromStr for Segment {
+    type Err = UnknownSegment;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|segment| segment.name() == s)
+            .ok_or_else(|| UnknownSegment(s.into()))
     }
 }
 

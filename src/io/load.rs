@@ -47,6 +47,23 @@ pub(super) fn parse_mesh(path: &Path, options: &LoadOptions) -> Result<RawMesh> 
     parse_bytes(&bytes, format, path, options)
 }
 
+/// What a mesh reader found malformed, in the parser's words (on one line where it is a
+/// third-party message).
+#[derive(Debug)]
+pub(super) struct Malformed(pub(super) String);
+
+impl From<String> for Malformed {
+    fn from(detail: String) -> Self {
+        Self(detail)
+    }
+}
+
+impl From<&str> for Malformed {
+    fn from(detail: &str) -> Self {
+        Self(detail.into())
+    }
+}
+
 fn parse_bytes(
     bytes: &[u8],
     format: MeshFormat,
@@ -58,8 +75,11 @@ fn parse_bytes(
         MeshFormat::Stl => stl::read(bytes),
         MeshFormat::Ply => ply::read(bytes),
     };
-    let mut raw =
-        parsed.map_err(|detail| Error::Malformed { path: name.into(), format, detail })?;
+    let mut raw = parsed.map_err(|Malformed(detail)| Error::Malformed {
+        path: name.into(),
+        format,
+        detail,
+    })?;
     let scale = options.units.metres_per_unit();
     if scale != 1.0 {
         for p in &mut raw.positions {

@@ -3,10 +3,11 @@
 
 use std::io::Cursor;
 
+use super::load::Malformed;
 use crate::geometry::RawMesh;
 
 /// Parses OBJ text into raw mesh data, or says what is malformed.
-pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
+pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, Malformed> {
     let options = tobj::LoadOptions {
         triangulate: true,
         ignore_points: true,

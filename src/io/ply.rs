@@ -9,10 +9,11 @@ use std::io::Cursor;
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{DefaultElement, Property};
 
+use super::load::Malformed;
 use crate::geometry::RawMesh;
 
 /// Parses PLY bytes into raw mesh data, or says what is malformed.
-pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
+pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, Malformed> {
     let ply = Parser::<DefaultElement>::new()
         .read_ply(&mut Cursor::new(bytes))
         .map_err(crate::error::one_line)?;
@@ -22,10 +23,12 @@ pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
             return Err(format!(
                 "the header declares {} {name} elements but the data holds {found}",
                 element.count
-            ));
+            )
+            .into());
         }
     }
-    let vertices = ply.payload.get("vertex").ok_or("there is no vertex element")?;
+    let vertices =
+        ply.payload.get("vertex").ok_or(Malformed::from("there is no vertex element"))?;
     let mut raw = RawMesh::default();
     raw.positions.reserve(vertices.len());
     for (index, vertex) in vertices.iter().enumerate() {
@@ -49,7 +52,8 @@ pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
             "vertex property {name:?} is present on {} of {} vertices",
             values.len(),
             vertices.len()
-        ));
+        )
+        .into());
     }
     for (index, face) in ply.payload.get("face").into_iter().flatten().enumerate() {
         let list = face
@@ -61,7 +65,8 @@ pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
             return Err(format!(
                 "face {index} has {} vertices; a face needs at least 3",
                 list.len()
-            ));
+            )
+            .into());
         }
         raw.faces.extend((1..list.len() - 1).map(|k| [list[0], list[k], list[k + 1]]));
     }

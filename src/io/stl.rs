@@ -3,10 +3,11 @@
 
 use std::io::Cursor;
 
+use super::load::Malformed;
 use crate::geometry::RawMesh;
 
 /// Parses STL bytes into raw mesh data, or says what is malformed.
-pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, String> {
+pub(super) fn read(bytes: &[u8]) -> Result<RawMesh, Malformed> {
     let mesh = stl_io::read_stl(&mut Cursor::new(bytes)).map_err(|e| match e.kind() {
         std::io::ErrorKind::UnexpectedEof => format!("the data ends early ({e})"),
         _ => e.to_string(),

@@ -12,6 +12,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::named::UnknownName;
 use crate::replan::{Method, Stage, Status};
 
 impl StoredRow {
@@ -148,29 +149,41 @@ fn read_rows_at(path: &Path) -> Result<Vec<StoredRow>> {
             .map_err(|e| bad(e.to_string()))?;
         for batch in reader {
             let batch = batch.map_err(|e| bad(e.to_string()))?;
-            read_batch(&batch, &mut rows).map_err(bad)?;
+            read_batch(&batch, &mut rows).map_err(|e| bad(e.to_string()))?;
         }
     }
     Ok(rows)
 }
 
-/// Row `i` of a dictionary column of enum names (`Method`, `Stage`, `Status`), parsed back.
-fn parsed<T: std::str::FromStr<Err = String>>(
-    column: &str,
-    values: &[Option<String>],
-    i: usize,
-) -> std::result::Result<T, String> {
-    let name = values[i].as_deref().unwrap_or_default();
-    name.parse().map_err(|e| format!("row {i}, column {column}: {e}"))
+/// What is wrong with a record batch of a database.
+#[derive(Debug, thiserror::Error)]
+enum BatchError {
+    /// A column the reader needs is missing.
+    #[error("no column {0:?}: written by an older warpgrasp? regenerate the database")]
+    MissingColumn(String),
+    /// An enum column holds a name that is none of the enum's.
+    #[error("row {row}, column {column}: {source}")]
+    BadName { row: usize, column: &'static str, source: UnknownName },
 }
 
-fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Result<(), String> {
+/// Row `i` of a dictionary column of enum names (`Method`, `Stage`, `Status`), parsed back.
+fn parsed<T: std::str::FromStr<Err = UnknownName>>(
+    column: &'static str,
+    values: &[Option<String>],
+    i: usize,
+) -> std::result::Result<T, BatchError> {
+    let name = values[i].as_deref().unwrap_or_default();
+    name.parse().map_err(|source| BatchError::BadName { row: i, column, source })
+}
+
+fn read_batch(
+    batch: &RecordBatch,
+    rows: &mut Vec<StoredRow>,
+) -> std::result::Result<(), BatchError> {
     let column = |name: &str| {
-        batch.column_by_name(name).ok_or_else(|| {
-            format!("no column {name:?}: written by an older warpgrasp? regenerate the database")
-        })
+        batch.column_by_name(name).ok_or_else(|| BatchError::MissingColumn(name.to_string()))
     };
-    let text = |name: &str| -> std::result::Result<Vec<Option<String>>, String> {
+    let text = |name: &str| -> std::result::Result<Vec<Option<String>>, BatchError> {
         let c = column(name)?;
         Ok(match c.data_type() {
             arrow_schema::DataType::Dictionary(..) => {
@@ -181,22 +194,22 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
             _ => c.as_string::<i32>().iter().map(|v| v.map(str::to_string)).collect(),
         })
     };
-    let float = |name: &str| -> std::result::Result<Vec<Option<f64>>, String> {
+    let float = |name: &str| -> std::result::Result<Vec<Option<f64>>, BatchError> {
         Ok(column(name)?.as_primitive::<Float64Type>().iter().collect())
     };
-    let boolean = |name: &str| -> std::result::Result<Vec<Option<bool>>, String> {
+    let boolean = |name: &str| -> std::result::Result<Vec<Option<bool>>, BatchError> {
         Ok(column(name)?.as_boolean().iter().collect())
     };
-    let uint = |name: &str| -> std::result::Result<Vec<u32>, String> {
+    let uint = |name: &str| -> std::result::Result<Vec<u32>, BatchError> {
         Ok(column(name)?.as_primitive::<UInt32Type>().iter().map(|v| v.unwrap_or(0)).collect())
     };
-    let floats = |name: &str| -> std::result::Result<Vec<Vec<Option<f64>>>, String> {
+    let floats = |name: &str| -> std::result::Result<Vec<Vec<Option<f64>>>, BatchError> {
         let list = column(name)?.as_list::<i32>();
         Ok((0..list.len())
             .map(|i| list.value(i).as_primitive::<Float64Type>().iter().collect())
             .collect())
     };
-    let strings = |name: &str| -> std::result::Result<Vec<Vec<String>>, String> {
+    let strings = |name: &str| -> std::result::Result<Vec<Vec<String>>, BatchError> {
         let list = column(name)?.as_list::<i32>();
         Ok((0..list.len())
             .map(|i| {
@@ -208,7 +221,7 @@ fn read_batch(batch: &RecordBatch, rows: &mut Vec<StoredRow>) -> std::result::Re
             })
             .collect())
     };
-    let triples = |name: &str| -> std::result::Result<Vec<Vec<[f64; 3]>>, String> {
+    let triples = |name: &str| -> std::result::Result<Vec<Vec<[f64; 3]>>, BatchError> {
         let list = column(name)?.as_list::<i32>();
         Ok((0..list.len())
             .map(|i| {

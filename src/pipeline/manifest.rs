@@ -168,8 +168,8 @@ impl ValidateMode {
 }
 
 impl std::str::FromStr for ValidateMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = crate::named::UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
         crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }

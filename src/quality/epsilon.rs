@@ -34,12 +34,15 @@ const GROWTH: usize = 4;
 /// qhull's joggle (`QJ`, which never merges facets and is several times faster here); the result
 /// is then made exact by recomputing the final facets' hyperplanes from the original wrenches.
 pub fn epsilon(wrenches: &[Wrench]) -> Result<f64> {
-    epsilon_or_message(wrenches).map_err(|detail| Error::Hull { detail })
+    epsilon_of(wrenches)
 }
 
-fn epsilon_or_message(wrenches: &[Wrench]) -> std::result::Result<f64, String> {
+fn epsilon_of(wrenches: &[Wrench]) -> Result<f64> {
     if wrenches.len() < 7 {
-        return Err(format!("{} wrenches cannot span a 6-D hull (7 needed)", wrenches.len()));
+        return Err(Error::hull(format!(
+            "{} wrenches cannot span a 6-D hull (7 needed)",
+            wrenches.len()
+        )));
     }
     let support = |u: &[f64]| {
         let mut best = (f64::NEG_INFINITY, 0);
@@ -85,7 +88,9 @@ fn epsilon_or_message(wrenches: &[Wrench]) -> std::result::Result<f64, String> {
         let (mut lower, mut upper) = (f64::INFINITY, f64::INFINITY);
         let mut candidates = Vec::new();
         for facet in qh.facets() {
-            let normal = facet.normal().ok_or("qhull returned a facet without a normal")?;
+            let normal = facet
+                .normal()
+                .ok_or_else(|| Error::hull("qhull returned a facet without a normal"))?;
             let distance = -facet.offset();
             let (value, index) = support(normal);
             lower = lower.min(distance);
@@ -152,11 +157,11 @@ fn halton_direction(index: u64) -> [f64; 6] {
     u
 }
 
-fn subset_hull(wrenches: &[Wrench], subset: &[usize]) -> std::result::Result<Qh<'static>, String> {
+fn subset_hull(wrenches: &[Wrench], subset: &[usize]) -> Result<Qh<'static>> {
     Qh::builder()
         .qhull_args([SUBSET_OPTIONS])
-        .map_err(|e| e.to_string())?
+        .map_err(Error::hull)?
         .compute(true)
         .build_from_iter(subset.iter().map(|&i| wrenches[i].iter().copied().collect::<Vec<_>>()))
-        .map_err(crate::error::one_line)
+        .map_err(Error::hull)
 }

@@ -26,19 +26,22 @@ pub struct HullQuality {
 /// The epsilon and volume of the hull of `wrenches`, or qhull's message when it cannot build one
 /// (fewer than 7 points, or all in a hyperplane).
 pub fn hull_quality(wrenches: &[Wrench]) -> Result<HullQuality> {
-    hull_or_message(wrenches).map_err(|detail| Error::Hull { detail })
+    hull_of(wrenches)
 }
 
-fn hull_or_message(wrenches: &[Wrench]) -> std::result::Result<HullQuality, String> {
+fn hull_of(wrenches: &[Wrench]) -> Result<HullQuality> {
     if wrenches.len() < 7 {
-        return Err(format!("{} wrenches cannot span a 6-D hull (7 needed)", wrenches.len()));
+        return Err(Error::hull(format!(
+            "{} wrenches cannot span a 6-D hull (7 needed)",
+            wrenches.len()
+        )));
     }
     let qh = Qh::builder()
         .qhull_args(["Qt"])
-        .map_err(|e| e.to_string())?
+        .map_err(Error::hull)?
         .compute(true)
         .build_from_iter(wrenches.iter().map(|w| w.iter().copied().collect::<Vec<_>>()))
-        .map_err(crate::error::one_line)?;
+        .map_err(Error::hull)?;
     let centroid: Wrench = wrenches.iter().sum::<Wrench>() / wrenches.len() as f64;
     let mut epsilon = f64::INFINITY;
     let mut volume = 0.0;
@@ -46,18 +49,24 @@ fn hull_or_message(wrenches: &[Wrench]) -> std::result::Result<HullQuality, Stri
     for facet in qh.facets() {
         facets += 1;
         epsilon = epsilon.min(-facet.offset());
-        let vertices = facet.vertices().ok_or("qhull returned a facet without vertices")?;
+        let vertices = facet
+            .vertices()
+            .ok_or_else(|| Error::hull("qhull returned a facet without vertices"))?;
         let mut simplex = Matrix6::zeros();
         let mut count = 0;
         for (column, vertex) in vertices.iter().enumerate().take(6) {
-            let point = vertex.point().ok_or("qhull returned a vertex without coordinates")?;
+            let point = vertex
+                .point()
+                .ok_or_else(|| Error::hull("qhull returned a vertex without coordinates"))?;
             for row in 0..6 {
                 simplex[(row, column)] = point[row] - centroid[row];
             }
             count += 1;
         }
         if count != 6 {
-            return Err(format!("qhull returned a facet with {count} vertices; 6 expected"));
+            return Err(Error::hull(format!(
+                "qhull returned a facet with {count} vertices; 6 expected"
+            )));
         }
         volume += simplex.determinant().abs();
     }

@@ -125,8 +125,8 @@ impl Pregrasp {
 }
 
 impl std::str::FromStr for Pregrasp {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = crate::named::UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
         crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }

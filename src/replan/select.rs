@@ -47,8 +47,8 @@ impl Selection {
 }
 
 impl std::str::FromStr for Selection {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = crate::named::UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
         crate::named::parse_named(s, &Self::ALL, Self::name)
     }
 }
