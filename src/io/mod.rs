@@ -24,6 +24,6 @@ pub(crate) use files::{load_json, load_toml};
 pub use files::{partial_path, write_atomically};
 pub use format::MeshFormat;
 pub use load::{load_mesh, load_mesh_from_bytes};
-pub use options::{LoadOptions, Orientation, Units};
+pub use options::{LoadOptions, Orientation, Units, UnknownUnit};
 pub use parts::{PartLabels, load_labelled_mesh, load_part_labels};
 pub use ply_write::write_ply;

@@ -47,8 +47,13 @@ impl Units {
     }
 }
 
+/// A word that names no length unit.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown length unit {0:?}; use m, cm, mm or in")]
+pub struct UnknownUnit(pub String);
+
 impl FromStr for Units {
-    type Err = String;
+    type Err = UnknownUnit;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim().to_ascii_lowercase().as_str() {
@@ -56,7 +61,7 @@ impl FromStr for Units {
             "cm" | "centimetres" | "centimeters" => Ok(Self::Centimetres),
             "mm" | "millimetres" | "millimeters" => Ok(Self::Millimetres),
             "in" | "inch" | "inches" => Ok(Self::Inches),
-            other => Err(format!("unknown length unit {other:?}; use m, cm, mm or in")),
+            other => Err(UnknownUnit(other.into())),
         }
     }
 }
@@ -100,6 +105,6 @@ mod tests {
             assert_eq!(unit.symbol().parse::<Units>().unwrap(), unit);
         }
         assert_eq!(Units::Millimetres.metres_per_unit(), 0.001);
-        assert!("furlong".parse::<Units>().unwrap_err().contains("m, cm, mm or in"));
+        assert!("furlong".parse::<Units>().unwrap_err().to_string().contains("m, cm, mm or in"));
     }
 }
