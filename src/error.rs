@@ -4,10 +4,11 @@
 //! user can act on. Problems with a mesh's content that do not depend on where it was read from are
 //! [`MeshError`]s; the loaders wrap them with the path into [`Error::InvalidMesh`].
 
+use std::fmt;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::io::MeshFormat;
+use serde::Serialize;
 
 /// A third-party message on one line: runs of whitespace (newlines, tabs) become one space.
 pub(crate) fn one_line(message: impl std::fmt::Display) -> String {
@@ -237,4 +238,26 @@ pub enum MeshError {
         /// How many vertices the mesh has.
         vertex_count: usize,
     },
+}
+
+/// A mesh file format warpgrasp reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshFormat {
+    /// Wavefront OBJ (polygons are triangulated as fans).
+    Obj,
+    /// STL, binary or ASCII (told apart by content).
+    Stl,
+    /// Stanford PLY, ASCII or binary of either endianness.
+    Ply,
+}
+
+impl fmt::Display for MeshFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Obj => "OBJ",
+            Self::Stl => "STL",
+            Self::Ply => "PLY",
+        })
+    }
 }

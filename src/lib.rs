@@ -67,4 +67,4 @@ pub mod replan;
 pub mod validate;
 pub mod warp;
 
-pub use error::{Error, MeshError, Result};
+pub use error::{Error, MeshError, MeshFormat, Result};

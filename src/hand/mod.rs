@@ -31,6 +31,7 @@
 //! # Ok::<(), warpgrasp::Error>(())
 //! ```
 
+mod anatomy;
 mod closing;
 mod collision;
 mod description;
@@ -41,13 +42,14 @@ mod removal;
 mod roles;
 mod self_check;
 
+pub use anatomy::{Finger, Hand, ReferencePoint};
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
     Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration,
     Probe, SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
     object_penetrations, self_penetrations, surface_contact,
 };
-pub use description::{Finger, Hand, ReferencePoint, load_hand_description};
+pub use description::load_hand_description;
 pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};
 pub use model::{CollisionGeometry, CollisionShape, HandJoint, HandModel, JointKind, load_hand};
 pub use preshape::preshape_fingers;

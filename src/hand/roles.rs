@@ -11,7 +11,7 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
-use super::description::{Finger, Hand};
+use super::anatomy::{Finger, Hand};
 use super::model::HandModel;
 
 /// A segment of a finger (a phalanx), palm to tip.

@@ -5,8 +5,8 @@
 use nalgebra::Isometry3;
 use serde::Serialize;
 
+use super::anatomy::Hand;
 use super::collision::{HandShapes, self_penetrations};
-use super::description::Hand;
 use super::kinematics::Kinematics;
 use crate::error::Result;
 

@@ -1,23 +1,9 @@
-//! Which reader a file goes to.
+//! Which reader a file goes to. ([`MeshFormat`] itself is defined beside the error that names
+//! it, `error.rs`, the lowest layer, so that the error type imports nothing above it.)
 
-use std::fmt;
 use std::path::Path;
 
-use serde::Serialize;
-
-use crate::error::{Error, Result};
-
-/// A mesh file format warpgrasp reads.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum MeshFormat {
-    /// Wavefront OBJ (polygons are triangulated as fans).
-    Obj,
-    /// STL, binary or ASCII (told apart by content).
-    Stl,
-    /// Stanford PLY, ASCII or binary of either endianness.
-    Ply,
-}
+use crate::error::{Error, MeshFormat, Result};
 
 impl MeshFormat {
     /// The format for a path's extension (case-insensitive), or [`Error::UnknownFormat`].
@@ -30,16 +16,6 @@ impl MeshFormat {
             "ply" => Ok(Self::Ply),
             _ => Err(Error::UnknownFormat { path: path.to_path_buf(), extension }),
         }
-    }
-}
-
-impl fmt::Display for MeshFormat {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Obj => "OBJ",
-            Self::Stl => "STL",
-            Self::Ply => "PLY",
-        })
     }
 }
 
@@ -61,5 +37,22 @@ mod tests {
             assert!(message.starts_with(name), "{message}");
             assert!(message.contains(".obj, .stl and .ply"), "{message}");
         }
+    }
+}
+
+/// What a mesh reader found malformed, in the parser's words (on one line where it is a
+/// third-party message).
+#[derive(Debug)]
+pub(super) struct Malformed(pub(super) String);
+
+impl From<String> for Malformed {
+    fn from(detail: String) -> Self {
+        Self(detail)
+    }
+}
+
+impl From<&str> for Malformed {
+    fn from(detail: &str) -> Self {
+        Self(detail.into())
     }
 }

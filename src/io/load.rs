@@ -5,9 +5,10 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::geometry::{Mesh, RawMesh};
 
-use super::format::MeshFormat;
+use super::format::Malformed;
 use super::options::{LoadOptions, Orientation};
 use super::{obj, ply, stl};
+use crate::error::MeshFormat;
 
 /// Loads a triangle mesh from an OBJ, STL or PLY file, chosen by extension.
 ///
@@ -45,23 +46,6 @@ pub(super) fn parse_mesh(path: &Path, options: &LoadOptions) -> Result<RawMesh> 
     let format = MeshFormat::from_path(path)?;
     let bytes = std::fs::read(path).map_err(|source| Error::Io { path: path.into(), source })?;
     parse_bytes(&bytes, format, path, options)
-}
-
-/// What a mesh reader found malformed, in the parser's words (on one line where it is a
-/// third-party message).
-#[derive(Debug)]
-pub(super) struct Malformed(pub(super) String);
-
-impl From<String> for Malformed {
-    fn from(detail: String) -> Self {
-        Self(detail)
-    }
-}
-
-impl From<&str> for Malformed {
-    fn from(detail: &str) -> Self {
-        Self(detail.into())
-    }
 }
 
 fn parse_bytes(

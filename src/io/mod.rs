@@ -19,10 +19,10 @@ mod ply;
 mod ply_write;
 mod stl;
 
+pub use crate::error::MeshFormat;
 pub use contacts::load_contacts;
 pub(crate) use files::{load_json, load_toml};
 pub use files::{partial_path, write_atomically};
-pub use format::MeshFormat;
 pub use load::{load_mesh, load_mesh_from_bytes};
 pub use options::{LoadOptions, Orientation, Units, UnknownUnit};
 pub use parts::{PartLabels, load_labelled_mesh, load_part_labels};

@@ -3,7 +3,7 @@
 
 use std::io::Cursor;
 
-use super::load::Malformed;
+use super::format::Malformed;
 use crate::geometry::RawMesh;
 
 /// Parses OBJ text into raw mesh data, or says what is malformed.

@@ -9,7 +9,7 @@ use std::io::Cursor;
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{DefaultElement, Property};
 
-use super::load::Malformed;
+use super::format::Malformed;
 use crate::geometry::RawMesh;
 
 /// Parses PLY bytes into raw mesh data, or says what is malformed.

@@ -3,8 +3,6 @@
 
 use serde::Serialize;
 
-use super::squeeze::Squeeze;
-
 /// Settings of [`validate_grasp`](super::validate_grasp).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ValidateConfig {
@@ -145,4 +143,15 @@ impl Default for ValidateConfig {
             max_penetration: 0.001,
         }
     }
+}
+
+/// How the motors squeeze once the grasp is reached (see `squeeze.rs`'s docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Squeeze {
+    /// Every closing joint past the grasp by `squeeze` times its compliance.
+    Uniform,
+    /// The joint torques of internal contact forces in equilibrium, each within `squeeze`
+    /// times its effort.
+    Balanced,
 }

@@ -14,7 +14,6 @@ mod grasp;
 mod simulate;
 mod squeeze;
 
-pub use config::ValidateConfig;
+pub use config::{Squeeze, ValidateConfig};
 pub use grasp::{Validation, validate_grasp};
 pub use simulate::{Drive, Motion, Outcome, SimObject, simulate};
-pub use squeeze::Squeeze;

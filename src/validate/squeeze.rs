@@ -19,22 +19,10 @@
 //!   where it can.
 
 use nalgebra::{Point3, Vector3};
-use serde::Serialize;
 
-use super::config::ValidateConfig;
+use super::config::{Squeeze, ValidateConfig};
 use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider, point_jacobian, surface_contact};
 use crate::quality::{LpOutcome, Simplex, any_tangent_basis};
-
-/// How the motors squeeze once the grasp is reached (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Squeeze {
-    /// Every closing joint past the grasp by `squeeze` times its compliance.
-    Uniform,
-    /// The joint torques of internal contact forces in equilibrium, each within `squeeze`
-    /// times its effort.
-    Balanced,
-}
 
 /// Friction cone edges of the balanced squeeze's linear programme.
 const CONE_EDGES: usize = 8;

@@ -13,11 +13,13 @@ mod search;
 mod shape;
 mod simd;
 mod variants;
+mod warped;
 
 pub use assignment::Assignment;
 pub use bound::{NearestBound, Patch32};
 pub use config::{WarpConfig, WarpSearch};
 pub use contact::{SourceContact, load_source_contacts};
-pub use search::{Alternative, WarpResult, WarpStats, WarpedContact, warp_contacts};
+pub use search::{WarpResult, WarpStats, warp_contacts};
 pub use shape::{Patch, ShapeDistance};
 pub use variants::Variant;
+pub use warped::{Alternative, WarpedContact};

@@ -4,7 +4,7 @@ use std::collections::{BinaryHeap, HashSet};
 
 use serde::Serialize;
 
-use super::search::WarpedContact;
+use super::warped::WarpedContact;
 
 /// One choice of alternative per contact.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -1,0 +1,55 @@
+//! What a hand is once described: its kinematic model, palm, fingers (joint chains with closing
+//! directions and segments), open configuration and reference points. Read by the description's
+//! loader (`description.rs`), which builds it, and by the roles (`roles.rs`), which name its
+//! links.
+
+use nalgebra::{Point3, UnitVector3};
+use serde::Serialize;
+
+use super::model::HandModel;
+
+/// A finger: its joints from the palm outwards and the direction each closes in.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Finger {
+    /// The finger's name.
+    pub name: String,
+    /// Indices into `HandModel::joints`, palm to tip.
+    pub joints: Vec<usize>,
+    /// For each joint, +1 or -1 if increasing it closes the finger, 0 if it does not take part.
+    pub closing: Vec<f64>,
+    /// The link of each segment ([`Segment::ALL`](super::Segment::ALL) order: proximal, medial, distal), if the
+    /// finger has it (see [`Hand::role_link`](Hand::role_link)).
+    pub segments: [Option<usize>; 3],
+}
+
+/// A point on a link's palmar surface with its inward (towards the grasped object) normal and
+/// its weight kappa, in the link frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReferencePoint {
+    /// Index of the link.
+    pub link: usize,
+    /// The point in the link frame (m).
+    pub point: Point3<f64>,
+    /// The unit normal in the link frame, pointing away from the hand towards the object.
+    pub normal: UnitVector3<f64>,
+    /// The weight kappa of eqs. 7 and 9.
+    pub weight: f64,
+}
+
+/// A hand: its kinematic model and its description.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Hand {
+    /// The kinematic tree.
+    pub model: HandModel,
+    /// Index of the palm link.
+    pub palm: usize,
+    /// The fingers.
+    pub fingers: Vec<Finger>,
+    /// The open (pre-grasp) configuration, in q order.
+    pub open: Vec<f64>,
+    /// The reference points.
+    pub reference_points: Vec<ReferencePoint>,
+    /// Link pairs never checked for self-collision (besides neighbours), from the description's
+    /// `self_collision_ignore = [["link_a", "link_b"], ...]`.
+    pub self_collision_ignore: Vec<(usize, usize)>,
+}
