@@ -5,7 +5,7 @@ use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use super::bounds::Aabb;
-use super::mesh::Mesh;
+use super::soup::Soup;
 
 /// How [`MassProperties::centre_of_mass`] was computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -39,8 +39,9 @@ pub struct MassProperties {
 }
 
 impl MassProperties {
-    /// Computes the properties of `mesh` (use [`Mesh::mass_properties`]).
-    pub(super) fn of(mesh: &Mesh) -> Self {
+    /// Computes the properties of `mesh`, which has `boundary_edges` (use
+    /// [`Mesh::mass_properties`](super::Mesh::mass_properties)).
+    pub(super) fn of(mesh: Soup<'_>, boundary_edges: usize) -> Self {
         let bounds = mesh.bounds();
         // Integrate about the box centre rather than the origin, so that a mesh far from the
         // origin does not lose precision to cancellation.
@@ -57,7 +58,7 @@ impl MassProperties {
             solid_moment += sum * (v / 4.0);
             shell_moment += sum * (da / 3.0);
         }
-        let (model, offset) = if mesh.topology().boundary_edges == 0 && six_volume > 0.0 {
+        let (model, offset) = if boundary_edges == 0 && six_volume > 0.0 {
             (MassModel::Solid, solid_moment / six_volume)
         } else {
             (MassModel::Shell, shell_moment / area)
@@ -74,7 +75,7 @@ mod tests {
     use std::f64::consts::PI;
 
     use super::*;
-    use crate::geometry::primitives;
+    use crate::geometry::{Mesh, primitives};
 
     #[test]
     fn box_far_from_the_origin_has_the_analytic_values() {

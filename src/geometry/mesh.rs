@@ -9,6 +9,7 @@ use serde::Serialize;
 use super::bounds::Aabb;
 use super::mass::MassProperties;
 use super::orient;
+use super::soup::Soup;
 use super::topology::Topology;
 use crate::error::MeshError;
 
@@ -218,6 +219,11 @@ impl Mesh {
         (0..self.triangles.len()).map(|f| 0.5 * self.scaled_normal(f).norm()).sum()
     }
 
+    /// The view the whole-mesh computations read.
+    fn soup(&self) -> Soup<'_> {
+        Soup::new(&self.vertices, &self.triangles)
+    }
+
     /// The bounding box of the vertices.
     pub fn bounds(&self) -> Aabb {
         Aabb::from_points(&self.vertices).expect("a mesh has at least one triangle")
@@ -226,12 +232,12 @@ impl Mesh {
     /// Edge topology: boundary, non-manifold and misoriented edges, connected components.
     /// Computed once and cached.
     pub fn topology(&self) -> &Topology {
-        self.topology.get_or_init(|| Topology::of(self))
+        self.topology.get_or_init(|| Topology::of(self.soup()))
     }
 
     /// Area, volume, centre of mass and radius; see [`MassProperties`].
     pub fn mass_properties(&self) -> MassProperties {
-        MassProperties::of(self)
+        MassProperties::of(self.soup(), self.topology().boundary_edges)
     }
 
     /// Makes the winding consistent across shared edges and outward-facing, component by
@@ -239,7 +245,7 @@ impl Mesh {
     /// open one is judged by its signed volume about its own centroid. Returns how many faces
     /// were flipped (also added to [`MeshRepairs::flipped_faces`]).
     pub fn orient_outward(&mut self) -> usize {
-        let flips = orient::outward_flips(self);
+        let flips = orient::outward_flips(self.soup());
         let mut flipped = 0;
         for (t, flip) in self.triangles.iter_mut().zip(flips) {
             if flip {

@@ -12,6 +12,7 @@ mod normal_bins;
 mod orient;
 pub mod primitives;
 mod sampling;
+mod soup;
 mod surflet;
 mod topology;
 mod triangle;

@@ -9,11 +9,11 @@ use std::collections::VecDeque;
 
 use nalgebra::{Point3, Vector3};
 
-use super::mesh::Mesh;
+use super::soup::Soup;
 use super::topology::EdgeTable;
 
 /// For each triangle, whether it must be flipped to make the mesh consistently outward.
-pub(super) fn outward_flips(mesh: &Mesh) -> Vec<bool> {
+pub(super) fn outward_flips(mesh: Soup<'_>) -> Vec<bool> {
     let n = mesh.triangles().len();
     // Neighbours across manifold edges, with whether the two traverse the edge the same way.
     let mut neighbours: Vec<Vec<(u32, bool)>> = vec![Vec::new(); n];
@@ -57,7 +57,7 @@ pub(super) fn outward_flips(mesh: &Mesh) -> Vec<bool> {
 }
 
 /// Six times the signed volume enclosed by `faces` (with `flip` applied), about their centroid.
-fn signed_volume(mesh: &Mesh, faces: &[usize], flip: &[bool]) -> f64 {
+fn signed_volume(mesh: Soup<'_>, faces: &[usize], flip: &[bool]) -> f64 {
     let centroid =
         faces.iter().flat_map(|&f| mesh.corners(f)).fold(Vector3::zeros(), |sum, p| sum + p.coords)
             / (3 * faces.len()) as f64;

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use super::mesh::Mesh;
+use super::soup::Soup;
 
 /// Edge statistics of a mesh, after welding coincident vertices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -39,7 +39,7 @@ impl Topology {
     }
 
     /// Computes the topology of `mesh` (use [`Mesh::topology`], which caches it).
-    pub(super) fn of(mesh: &Mesh) -> Self {
+    pub(super) fn of(mesh: Soup<'_>) -> Self {
         let table = EdgeTable::new(mesh);
         let mut pieces = UnionFind::new(mesh.triangles().len());
         let (mut boundary, mut non_manifold, mut misoriented) = (0, 0, 0);
@@ -86,7 +86,7 @@ pub(super) struct EdgeTable {
 }
 
 impl EdgeTable {
-    pub(super) fn new(mesh: &Mesh) -> Self {
+    pub(super) fn new(mesh: Soup<'_>) -> Self {
         let mut weld: HashMap<[u64; 3], u32> = HashMap::with_capacity(mesh.vertices().len());
         let welded: Vec<u32> = mesh
             .vertices()
@@ -146,8 +146,7 @@ impl UnionFind {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use crate::geometry::primitives;
+    use crate::geometry::{Mesh, primitives};
 
     #[test]
     fn a_cube_is_watertight_with_the_euler_counts() {
