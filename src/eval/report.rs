@@ -129,16 +129,11 @@ impl Evaluation {
 
 /// Judges every transfer of `rows` (a database read with `output::read_rows`).
 pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
-    type Key = (String, String, String, String);
-    let mut groups: BTreeMap<Key, Vec<&StoredRow>> = BTreeMap::new();
+    // By (source grasp, target): the transfer's key without its method.
+    let mut groups: BTreeMap<(&str, &str, &str, &str), Vec<&StoredRow>> = BTreeMap::new();
     for row in rows {
-        let key = (
-            row.category.clone(),
-            row.source_object.clone(),
-            row.source_grasp.clone(),
-            row.target_object.clone(),
-        );
-        groups.entry(key).or_default().push(row);
+        let pair = (&*row.category, &*row.source_object, &*row.source_grasp, &*row.target_object);
+        groups.entry(pair).or_default().push(row);
     }
     let transfers = groups
         .into_iter()
@@ -153,10 +148,10 @@ pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
                 entry.0 += r.time_us as f64 * 1e-6;
             }
             Transfer {
-                category,
-                source_object,
-                source_grasp,
-                target_object,
+                category: category.into(),
+                source_object: source_object.into(),
+                source_grasp: source_grasp.into(),
+                target_object: target_object.into(),
                 align_error: rows.iter().find_map(|r| r.align_error),
                 warp_errors: variants.values().filter_map(|v| v.1).collect(),
                 variant_seconds: variants.values().map(|v| v.0).collect(),

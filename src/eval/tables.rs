@@ -121,7 +121,32 @@ pub fn table_two(evaluation: &Evaluation) -> Table {
 /// Table III: success (valid and functional) with warps and with the naive method, and the
 /// stable (valid) counts beside them.
 pub fn table_three(evaluation: &Evaluation) -> Table {
-    let row = |label, method, test| count_row(evaluation, label, method, test);
+    table_three_of(evaluation, true)
+}
+
+/// Table III's rows that need no judge (stable, holds in simulation): what a database without
+/// ground truth can say.
+pub fn table_three_unjudged(evaluation: &Evaluation) -> Table {
+    table_three_of(evaluation, false)
+}
+
+fn table_three_of(evaluation: &Evaluation, judged: bool) -> Table {
+    let holds: Test = |o| o.valid && o.sim_pass == Some(true);
+    // Label, method, test, and whether the test needs the judge.
+    let rows: [(&str, Pick, Test, bool); 7] = [
+        ("with warps", warped, |o| o.functional, true),
+        ("naive", naive, |o| o.functional, true),
+        ("with warps, stable", warped, |o| o.valid, false),
+        ("naive, stable", naive, |o| o.valid, false),
+        ("with warps, holds in simulation", warped, holds, false),
+        ("naive, holds in simulation", naive, holds, false),
+        (
+            "with warps, functional and holds",
+            warped,
+            |o| o.functional && o.sim_pass == Some(true),
+            true,
+        ),
+    ];
     Table {
         name: "table3",
         title: "Table III: stable and functional transfers with warps and with the naive method \
@@ -129,17 +154,11 @@ pub fn table_three(evaluation: &Evaluation) -> Table {
                 object in the six-direction physics test)"
             .into(),
         header: header("method", evaluation),
-        rows: vec![
-            row("with warps", warped, |o| o.functional),
-            row("naive", naive, |o| o.functional),
-            row("with warps, stable", warped, |o| o.valid),
-            row("naive, stable", naive, |o| o.valid),
-            row("with warps, holds in simulation", warped, |o| o.valid && o.sim_pass == Some(true)),
-            row("naive, holds in simulation", naive, |o| o.valid && o.sim_pass == Some(true)),
-            row("with warps, functional and holds", warped, |o| {
-                o.functional && o.sim_pass == Some(true)
-            }),
-        ],
+        rows: rows
+            .into_iter()
+            .filter(|&(.., needs_judge)| judged || !needs_judge)
+            .map(|(label, method, test, _)| count_row(evaluation, label, method, test))
+            .collect(),
     }
 }
 
@@ -295,10 +314,16 @@ pub fn stages(evaluation: &Evaluation) -> Table {
 
 /// Every transfer by each method with its outcome and, where it failed, why.
 pub fn transfers(evaluation: &Evaluation) -> Table {
+    transfers_where(evaluation, |_| true)
+}
+
+/// [`transfers`]' table of the outcomes `keep` keeps (a transfer's warped and naive outcomes
+/// are a row each).
+pub fn transfers_where(evaluation: &Evaluation, keep: impl Fn(&Outcome) -> bool) -> Table {
     let mut rows = Vec::new();
     for t in &evaluation.transfers {
         for (method, outcome) in [("warped", &t.warped), ("naive", &t.naive)] {
-            let Some(o) = outcome else { continue };
+            let Some(o) = outcome.as_ref().filter(|o| keep(o)) else { continue };
             rows.push(vec![
                 t.category.clone(),
                 format!("{}/{}", t.source_object, t.source_grasp),

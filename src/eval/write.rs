@@ -5,14 +5,15 @@ use std::path::{Path, PathBuf};
 use super::report::{Evaluation, Outcome, Transfer};
 use super::sheet::write_sheets;
 use super::tables::{
-    Table, key_contacts, selection, sensitivity, stages, table_one, table_three, table_two,
-    transfers,
+    Table, key_contacts, selection, sensitivity, stages, table_one, table_three,
+    table_three_unjudged, table_two, transfers, transfers_where,
 };
 use crate::error::{Error, Result};
 use crate::io::write_atomically;
 use crate::output::StoredRow;
 use crate::pipeline::{
-    Catalogue, FRICTION, PHYSICS, Parameters, Physics, VALIDATE, VALIDATE_LIMIT, metadata_value,
+    Catalogue, FRICTION, PHYSICS, Parameters, Physics, VALIDATE, VALIDATE_LIMIT, ValidateMode,
+    keys, metadata_value,
 };
 
 /// What "holds in simulation" means, for the report, with the protocol's settings from the
@@ -26,7 +27,7 @@ fn physics_text(metadata: &[(String, String)]) -> String {
     let friction = setting(FRICTION).map_or_else(|| defaults.friction.to_string(), str::to_string);
     // The protocol as the simulation runs it: the stored settings and the fixed ones.
     let protocol = physics.config(defaults.friction);
-    let hand = setting("hand_name").unwrap_or("the hand");
+    let hand = setting(keys::HAND_NAME).unwrap_or("the hand");
     let weight = match physics.load_mass {
         Some(mass) => format!("the weight of {mass} kg (whatever the object's mass)"),
         None => "the object's weight".to_string(),
@@ -36,13 +37,17 @@ fn physics_text(metadata: &[(String, String)]) -> String {
         1.0 => format!("then {weight} pulls it"),
         f => format!("then {f} times {weight} pulls it"),
     };
-    let selection = match setting(VALIDATE) {
-        Some("fc") => "Every valid candidate was simulated (`validate = \"fc\"`); the selected \
+    let selection = match setting(VALIDATE).and_then(|mode| mode.parse().ok()) {
+        Some(ValidateMode::Fc) => {
+            "Every valid candidate was simulated (`validate = \"fc\"`); the selected \
                        grasp is the best-scored one that holds, else the best-scored one."
-            .to_string(),
-        Some("none") => "No candidate was simulated (`validate = \"none\"`): the selection is \
+                .to_string()
+        }
+        Some(ValidateMode::None) => {
+            "No candidate was simulated (`validate = \"none\"`): the selection is \
                          by the score alone."
-            .to_string(),
+                .to_string()
+        }
         _ => format!(
             "The selected grasp is the best-scored valid candidate that holds, simulating best \
              first (at most {} per transfer and method), else the best-scored one.",
@@ -211,7 +216,7 @@ fn markdown(
     let (g, pg) = (generated(evaluation, &[]).0, generated(evaluation, &PAPER_CATEGORIES).0);
     let judge = &evaluation.judge;
     let setting = |key: &str| metadata_value(metadata, key);
-    let replanning = match (setting("selection"), setting("pregrasp")) {
+    let replanning = match (setting(keys::SELECTION), setting(keys::PREGRASP)) {
         (Some(selection), Some(pregrasp)) => format!(
             "Replanning (from the database's metadata): selection `{selection}`, pre-grasp \
              `{pregrasp}`."
@@ -279,17 +284,15 @@ fn markdown(
         if table.name == "transfers" || !measured(table.name) {
             continue;
         }
-        let mut table = table.clone();
-        if unjudged && table.name == "table3" {
-            table.rows.retain(|r| r[0].ends_with("stable") || r[0].ends_with("in simulation"));
-        }
+        let table = match table.name {
+            "table3" if unjudged => table_three_unjudged(evaluation),
+            _ => table.clone(),
+        };
         out += &table.markdown();
         out += "\n";
     }
     out += "## Failures\n\n";
-    let failures = transfers(evaluation);
-    let mut failed = failures.clone();
-    failed.rows.retain(|r| r[4] == "no");
+    let mut failed = transfers_where(evaluation, |o| !o.functional);
     failed.title = "Transfers that did not succeed, and why".into();
     out += &failed.markdown();
     out += "\nEvery transfer is in `transfers.csv`.\n\n## The physics test\n\n";

@@ -11,11 +11,23 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::Serialize;
 
+use super::key::TransferKey;
 use crate::error::{Error, Result};
 use crate::named::UnknownName;
 use crate::replan::{Method, Stage, Status};
 
 impl StoredRow {
+    /// The transfer the row belongs to.
+    pub fn key(&self) -> TransferKey {
+        TransferKey {
+            category: self.category.clone(),
+            source_object: self.source_object.clone(),
+            source_grasp: self.source_grasp.clone(),
+            target_object: self.target_object.clone(),
+            method: self.method,
+        }
+    }
+
     /// The hand pose (hand frame in the target frame).
     pub fn pose(&self) -> Isometry3<f64> {
         let [x, y, z, w, i, j, k] = self.hand_pose;
