@@ -48,8 +48,9 @@ fn surface_error(mesh: &Mesh, found: &Isometry3<f64>, truth: &Isometry3<f64>) ->
 fn meshes_for_rigid_tests() -> Vec<(String, Mesh)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut meshes = Vec::new();
-    let ycb = root.join("../shared/objects/ycb");
-    if ycb.is_dir() {
+    // The YCB scans beside the default dataset; where ../shared/ is absent, a failure unless
+    // WARPGRASP_NO_SHARED is set.
+    if let Some(ycb) = crate::common::shared("objects/ycb") {
         let mut dirs: Vec<PathBuf> = std::fs::read_dir(&ycb)
             .unwrap()
             .map(|e| e.unwrap().path())
@@ -60,11 +61,6 @@ fn meshes_for_rigid_tests() -> Vec<(String, Mesh)> {
             let mesh = load_mesh(dir.join("nontextured.ply"), &LoadOptions::default()).unwrap();
             meshes.push((dir.file_name().unwrap().to_string_lossy().into_owned(), mesh));
         }
-    } else {
-        eprintln!(
-            "YCB meshes not found in {}: rigid tests use the default set only",
-            ycb.display()
-        );
     }
     let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("datasets/default"))
         .unwrap()

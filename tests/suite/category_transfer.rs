@@ -1,7 +1,9 @@
 //! Transfers between instances of each category of the default dataset: a force-closure source
 //! grasp is found on instance 0 by trying hand poses around it, then transferred (align, warp,
-//! replan with 20 pose samples, at most 2 variants) onto instances 1 and 2 (about 20 s);
-//! `--nocapture` prints each pair and the time per variant.
+//! replan with 20 pose samples, at most 2 variants) onto instances 1 and 2 (about 20 s); a
+//! transfer counts when its best force-closure candidate touches the warped contacts (half
+//! their weight within 15 mm on the same link), not merely when one exists. `--nocapture`
+//! prints each pair and the time per variant.
 
 use std::path::Path;
 
@@ -83,6 +85,27 @@ fn find_source_grasp(
     None
 }
 
+/// How close (m) a candidate's contact must be to a warped contact to touch it: the functional
+/// judge's radius.
+const CLOSE: f64 = 0.015;
+/// The share of the warped contacts' weight a transferred grasp must touch: the judge's.
+const CLOSE_SHARE: f64 = 0.5;
+
+/// The share of the weight of `targets` (the warped contacts a variant's replanning aimed at)
+/// that a contact of `contacts` on the target's link lies within [`CLOSE`] of.
+fn share_near(hand: &Hand, targets: &[ReachTarget], contacts: &[CandidateContact]) -> f64 {
+    let total: f64 = targets.iter().map(|t| t.weight).sum();
+    let touched: f64 = targets
+        .iter()
+        .filter(|t| {
+            let link = hand.reference_points[t.reference_point].link;
+            contacts.iter().any(|c| c.link == link && (c.point - t.point).norm() <= CLOSE)
+        })
+        .map(|t| t.weight)
+        .sum();
+    if total > 0.0 { touched / total } else { 0.0 }
+}
+
 #[test]
 fn most_category_pairs_transfer_to_a_force_closure_grasp() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -132,16 +155,26 @@ fn most_category_pairs_transfer_to_a_force_closure_grasp() {
                 frame: WrenchFrame::of(&target_mesh.mass_properties()),
             };
             let start = alignment.transform * pose;
+            // A transfer succeeds when the best (lowest f_g) valid candidate of one of the first
+            // two variants touches where the warped contacts are: CLOSE_SHARE of their weight
+            // within CLOSE of a contact of the candidate on the same link.
+            let mut shares = Vec::new();
             let found = warp.variants.iter().take(2).any(|variant| {
                 let targets = variant_targets(&hand, &warp, variant);
                 let clock = std::time::Instant::now();
-                let found = replan(&scene, &targets, &start, &config).best.is_some();
+                let replanned = replan(&scene, &targets, &start, &config);
                 variant_times.push(clock.elapsed().as_secs_f64());
-                found
+                let Some(best) = replanned.best else { return false };
+                let share = share_near(&hand, &targets, &replanned.candidates[best].contacts);
+                shares.push(share);
+                share >= CLOSE_SHARE
             });
             pairs += 1;
             fc += usize::from(found);
-            eprintln!("{category} 0 -> {i}: {}", if found { "FC" } else { "no FC grasp" });
+            eprintln!(
+                "{category} 0 -> {i}: {} (shares of the warped contacts' weight touched: {shares:.2?})",
+                if found { "FC, at the warped contacts" } else { "no FC grasp there" }
+            );
         }
     }
     let mean = variant_times.iter().sum::<f64>() / variant_times.len() as f64;
@@ -150,7 +183,7 @@ fn most_category_pairs_transfer_to_a_force_closure_grasp() {
         variant_times.len()
     );
     eprintln!(
-        "{fc}/{pairs} pairs transferred to a force-closure grasp; no source grasp found for {no_source:?}"
+        "{fc}/{pairs} pairs transferred to a force-closure grasp at the warped contacts; no source grasp found for {no_source:?}"
     );
     assert!(no_source.len() <= 2, "{no_source:?}");
     assert!(fc * 4 >= pairs * 3, "{fc}/{pairs}");

@@ -10,19 +10,16 @@ use rand::{RngExt, SeedableRng};
 use warpgrasp::geometry::{Mesh, primitives};
 use warpgrasp::hand::*;
 
-use crate::common::repo;
+use crate::common::{repo, shared};
 
 fn dlr() -> Hand {
     load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()
 }
 
-/// The Allegro hand, or `None` where ../shared/hands is absent.
+/// The Allegro hand; where ../shared/hands is absent, a failure, or `None` with
+/// `WARPGRASP_NO_SHARED` set.
 fn allegro() -> Option<Hand> {
-    let urdf = repo("../shared/hands/allegro_hand/allegro_hand_right.urdf");
-    if !urdf.exists() {
-        eprintln!("skipped: {} not found", urdf.display());
-        return None;
-    }
+    shared("hands/allegro_hand/allegro_hand_right.urdf")?;
     Some(load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap())
 }
 
@@ -167,13 +164,10 @@ fn closes_around_a_cylinder(hand: &Hand, x: f64, z: f64) {
     }
 }
 
-/// The LEAP hand, or `None` where ../shared/hands is absent.
+/// The LEAP hand; where ../shared/hands is absent, a failure, or `None` with
+/// `WARPGRASP_NO_SHARED` set.
 fn leap() -> Option<Hand> {
-    let urdf = repo("../shared/hands/leap_hand/leap_hand_right.urdf");
-    if !urdf.exists() {
-        eprintln!("skipped: {} not found", urdf.display());
-        return None;
-    }
+    shared("hands/leap_hand/leap_hand_right.urdf")?;
     Some(load_hand_description(repo("datasets/hands/leap/leap_hand_right.toml")).unwrap())
 }
 
@@ -453,13 +447,10 @@ impl ExactCheck {
     }
 }
 
-/// The YCB mustard bottle (16k faces), or `None` where ../shared/objects is absent.
+/// The YCB mustard bottle (16k faces); where ../shared/objects is absent, a failure, or `None`
+/// with `WARPGRASP_NO_SHARED` set.
 fn ycb_bottle() -> Option<Mesh> {
-    let path = repo("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
-    if !path.exists() {
-        eprintln!("skipped: {} not found", path.display());
-        return None;
-    }
+    let path = shared("objects/ycb/006_mustard_bottle/nontextured.ply")?;
     Some(warpgrasp::io::load_mesh(&path, &Default::default()).unwrap())
 }
 

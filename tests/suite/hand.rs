@@ -95,15 +95,10 @@ fn numeric_jacobian(
     columns
 }
 
+/// The Allegro URDF; where ../shared/hands is absent, a failure, or `None` with
+/// `WARPGRASP_NO_SHARED` set.
 fn allegro() -> Option<PathBuf> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/hands/allegro_hand/allegro_hand_right.urdf");
-    if path.exists() {
-        Some(path)
-    } else {
-        eprintln!("skipped: {} not found", path.display());
-        None
-    }
+    crate::common::shared("hands/allegro_hand/allegro_hand_right.urdf")
 }
 
 #[test]

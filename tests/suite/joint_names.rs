@@ -58,11 +58,9 @@ fn urdf_link_poses(
 
 #[test]
 fn a_leap_grasp_replayed_by_joint_name_through_the_urdf_gives_the_same_link_poses() {
-    let urdf = repo("../shared/hands/leap_hand/leap_hand_right.urdf");
-    if !urdf.exists() {
-        eprintln!("skipped: {} not found", urdf.display());
+    let Some(urdf) = crate::common::shared("hands/leap_hand/leap_hand_right.urdf") else {
         return;
-    }
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("leap.parquet");
     let output = Command::new(env!("CARGO_BIN_EXE_warpgrasp"))

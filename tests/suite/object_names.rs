@@ -4,10 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use warpgrasp::output::{StoredRow, read_rows};
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
-use crate::common::repo_str;
+use crate::common::{Table, assert_same_tables, repo_str, table};
 
 /// A bottle manifest onto `targets` (TOML entries of `meshes`, written as they are).
 fn manifest(dir: &Path, file: &str, targets: &[String]) -> PathBuf {
@@ -41,16 +40,15 @@ fn same_file_names(dir: &Path) -> [PathBuf; 2] {
     ]
 }
 
-/// The rows of a one-process run of `manifest`, without the run times (which differ run to run).
-fn run(manifest: &Path, out: &Path) -> Vec<StoredRow> {
+/// The rows of a one-process run of `manifest`, every column but the run times (which differ
+/// run to run).
+fn run(manifest: &Path, out: &Path) -> Table {
     let manifest = load_manifest(manifest).unwrap();
     let options =
         GenerateOptions { out: out.into(), shard: Shard::ALL, resume: false, threads: None };
     let summary = generate(&manifest, &options, &|_| {}).unwrap();
     assert_eq!(summary.failed, 0);
-    let mut rows = read_rows(out).unwrap();
-    rows.iter_mut().for_each(|r| r.time_us = 0);
-    rows
+    table(out)
 }
 
 #[test]
@@ -63,23 +61,20 @@ fn meshes_with_one_file_name_get_their_folder_names_and_the_rows_of_separate_run
         load_manifest(&both).unwrap().targets.into_iter().map(|t| t.name).collect();
     assert_eq!(names, ["mustard", "bleach"]);
     let together = run(&both, &dir.path().join("both"));
-    let of = |rows: &[StoredRow], name: &str| -> Vec<StoredRow> {
-        rows.iter().filter(|r| r.target_object == name).cloned().collect()
-    };
-    let (m, b) = (of(&together, "mustard"), of(&together, "bleach"));
+    let (m, b) = (
+        together.rows_where("target_object", "mustard"),
+        together.rows_where("target_object", "bleach"),
+    );
     assert_eq!(m.len() + b.len(), together.len(), "every row names one of the two");
     assert!(!m.is_empty() && m.len() == b.len());
     // Different objects: the outcomes differ, not only the names.
-    let outcome = |r: &StoredRow| (r.hand_pose.map(f64::to_bits), r.f_g.map(f64::to_bits));
-    assert_ne!(
-        m.iter().map(outcome).collect::<Vec<_>>(),
-        b.iter().map(outcome).collect::<Vec<_>>()
-    );
+    let outcome = |t: &Table| (t.column("hand_pose").join(" "), t.column("f_g").join(" "));
+    assert_ne!(outcome(&m), outcome(&b));
     // Each alone, under the name it had beside the other, gives the same rows.
     for (name, mesh, rows) in [("mustard", &mustard, m), ("bleach", &bleach, b)] {
         let entry = format!("{{ name = {name:?}, mesh = {} }}", path(mesh));
         let alone = manifest(dir.path(), &format!("{name}.toml"), &[entry]);
-        assert_eq!(run(&alone, &dir.path().join(name)), rows, "{name}");
+        assert_same_tables(&run(&alone, &dir.path().join(name)), &rows, name);
     }
 }
 

@@ -1,16 +1,11 @@
 //! The generator: determinism across thread and shard counts, resumption, failures as rows,
 //! manifest validation.
 
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use arrow_array::cast::AsArray;
-use arrow_array::types::{Float64Type, Int32Type, UInt32Type};
-use arrow_array::{Array, RecordBatch};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
-use crate::common::{TestManifest, repo_str};
+use crate::common::{TestManifest, assert_same_rows, repo_str, table};
 
 /// A small manifest: the demo bottle's grasp onto two default bottles and one broken mesh.
 fn manifest(dir: &Path, broken_target: bool) -> PathBuf {
@@ -34,62 +29,6 @@ fn manifest(dir: &Path, broken_target: bool) -> PathBuf {
     .write(dir)
 }
 
-/// Every row of the Parquet files in `dir` (the top level only, as pandas reads a dataset) as
-/// comparable tuples, sorted.
-/// A row as compared: ids, variant, sample, status, f_g bits, joint bits.
-type Row = (Vec<String>, u32, u32, String, Option<u64>, Vec<u64>);
-
-fn rows(dir: &Path) -> Vec<Row> {
-    let mut out = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "parquet") {
-            continue;
-        }
-        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap())
-            .unwrap()
-            .build()
-            .unwrap();
-        for batch in reader {
-            let batch: RecordBatch = batch.unwrap();
-            let text = |name: &str, i: usize| {
-                let d = batch.column_by_name(name).unwrap().as_dictionary::<Int32Type>();
-                d.values().as_string::<i32>().value(d.keys().value(i) as usize).to_string()
-            };
-            let uint = |name: &str, i: usize| {
-                batch.column_by_name(name).unwrap().as_primitive::<UInt32Type>().value(i)
-            };
-            let f_g = batch.column_by_name("f_g").unwrap().as_primitive::<Float64Type>();
-            let joints = batch.column_by_name("joints").unwrap().as_list::<i32>();
-            for i in 0..batch.num_rows() {
-                let ids = [
-                    "category",
-                    "source_object",
-                    "source_grasp",
-                    "target_object",
-                    "method",
-                    "stage",
-                ]
-                .map(|c| text(c, i))
-                .to_vec();
-                let q = joints.value(i);
-                let q =
-                    q.as_primitive::<Float64Type>().values().iter().map(|v| v.to_bits()).collect();
-                out.push((
-                    ids,
-                    uint("variant", i),
-                    uint("sample", i),
-                    text("status", i),
-                    (!f_g.is_null(i)).then(|| f_g.value(i).to_bits()),
-                    q,
-                ));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
 fn options(out: &Path, threads: usize, shard: Shard) -> GenerateOptions {
     GenerateOptions { out: out.into(), shard, resume: false, threads: Some(threads) }
 }
@@ -111,14 +50,20 @@ fn the_same_rows_come_out_whatever_the_thread_and_shard_counts() {
             .units;
     }
     assert_eq!(units, 4, "the shards split the units without overlap");
-    let reference = rows(&one);
-    assert_eq!(reference.len(), summary.candidates);
-    assert_eq!(rows(&two), reference);
-    assert_eq!(rows(&sharded), reference);
+    // Every column but the run times: poses, contacts, epsilon, the selection, the judge's and
+    // the simulation's columns too (the selection and the best-first validation run on the
+    // pool).
+    assert_eq!(assert_same_rows(&two, &one), summary.candidates);
+    assert_eq!(assert_same_rows(&sharded, &one), summary.candidates);
+    let reference = table(&one);
     // Each variant of each warped unit holds 1 + h_p + h_r candidates; naive units one set.
-    let warped = reference.iter().filter(|r| r.0[4] == "warped").count();
+    let method = reference.column("method");
+    let warped = method.iter().filter(|m| **m == "\"warped\"").count();
     assert_eq!(warped % 7, 0);
-    assert_eq!(reference.iter().filter(|r| r.0[4] == "naive").count(), 2 * 7);
+    assert_eq!(method.iter().filter(|m| **m == "\"naive\"").count(), 2 * 7);
+    // Something to compare: simulated and selected rows among them.
+    assert!(reference.column("sim_pass").iter().any(|p| *p != "null"), "nothing simulated");
+    assert!(reference.column("selected").contains(&"true"), "nothing selected");
 }
 
 #[test]
@@ -127,7 +72,8 @@ fn a_killed_run_resumes_from_its_finished_units() {
     let manifest = load_manifest(manifest(dir.path(), false)).unwrap();
     let out = dir.path().join("db");
     generate(&manifest, &options(&out, 2, Shard::ALL), &|_| {}).unwrap();
-    let complete = rows(&out);
+    let complete = dir.path().join("complete.parquet");
+    std::fs::copy(out.join("part-0-of-1.parquet"), &complete).unwrap();
     // A kill before the end: no part file, and only some units checkpointed.
     std::fs::remove_file(out.join("part-0-of-1.parquet")).unwrap();
     let checkpoints = out.join(".units/0-of-1");
@@ -138,7 +84,7 @@ fn a_killed_run_resumes_from_its_finished_units() {
     let resumed = GenerateOptions { resume: true, ..options(&out, 2, Shard::ALL) };
     let summary = generate(&manifest, &resumed, &|_| {}).unwrap();
     assert_eq!(summary.resumed, 3);
-    assert_eq!(rows(&out), complete);
+    assert!(assert_same_rows(&out, &complete) > 0);
 }
 
 #[test]
@@ -149,11 +95,11 @@ fn a_target_that_does_not_load_is_a_failed_row_and_the_run_goes_on() {
     let summary = generate(&manifest, &options(&out, 2, Shard::ALL), &|_| {}).unwrap();
     assert_eq!(summary.units, 6);
     assert_eq!(summary.failed, 2, "warped and naive onto the broken mesh");
-    let all = rows(&out);
-    let failed: Vec<_> = all.iter().filter(|r| r.3 == "failed").collect();
+    let all = table(&out);
+    let failed = all.rows_where("status", "failed");
     assert_eq!(failed.len(), 2);
-    assert!(failed.iter().all(|r| r.0[3] == "broken"));
-    assert!(all.iter().any(|r| r.3 == "ok"));
+    assert!(failed.column("target_object").iter().all(|t| *t == "\"broken\""));
+    assert!(!all.rows_where("status", "ok").is_empty());
 }
 
 #[test]

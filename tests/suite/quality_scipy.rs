@@ -61,8 +61,8 @@ fn random_sets() -> Vec<Vec<Wrench>> {
 fn mesh_sets() -> Vec<Vec<Wrench>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut meshes = vec![root.join("datasets/demo/bottle.obj")];
-    let drill = root.join("../shared/objects/ycb/035_power_drill/nontextured.ply");
-    if drill.exists() {
+    // Where ../shared/ is absent, a failure unless WARPGRASP_NO_SHARED is set.
+    if let Some(drill) = crate::common::shared("objects/ycb/035_power_drill/nontextured.ply") {
         meshes.push(drill);
     }
     let mut sets = Vec::new();

@@ -11,9 +11,9 @@ use std::time::Duration;
 
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use warpgrasp::output::{StoredRow, read_rows};
-use warpgrasp::replan::{Method, Stage, Status};
+use warpgrasp::replan::Status;
 
-use crate::common::{TestManifest, file_floats, repo_str};
+use crate::common::{TestManifest, assert_same_rows, file_floats, repo_str};
 
 fn manifest(dir: &Path) -> PathBuf {
     manifest_onto(
@@ -64,31 +64,6 @@ fn parquet_files(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-type Row = (String, String, Method, Stage, u32, Status, u32, String, Option<u64>, Vec<u64>);
-
-fn rows(db: &Path) -> Vec<Row> {
-    let mut rows: Vec<Row> = read_rows(db)
-        .unwrap()
-        .into_iter()
-        .map(|r| {
-            (
-                r.source_grasp,
-                r.target_object,
-                r.method,
-                r.stage,
-                r.variant,
-                r.status,
-                r.sample,
-                format!("{:?}", r.sim_pass),
-                r.f_g.map(f64::to_bits),
-                r.joints.iter().map(|j| j.to_bits()).collect(),
-            )
-        })
-        .collect();
-    rows.sort();
-    rows
-}
-
 #[test]
 fn a_killed_run_resumes_to_the_uninterrupted_rows_and_never_shows_a_partial_file() {
     let dir = tempfile::tempdir().unwrap();
@@ -116,7 +91,7 @@ fn a_killed_run_resumes_to_the_uninterrupted_rows_and_never_shows_a_partial_file
     }
     assert!(kills >= 2, "the run finished before it could be killed; make it longer");
     assert!(generate(&manifest, &killed, true).status().unwrap().success());
-    assert_eq!(rows(&full), rows(&killed));
+    assert!(assert_same_rows(&killed, &full) > 0);
 }
 
 #[test]
@@ -180,7 +155,7 @@ fn a_full_disk_stops_the_run_with_status_4_keeps_finished_units_and_resumes() {
     // Space again: the rerun completes to the uninterrupted rows.
     let rerun = generate(&manifest, &faulty, true).output().unwrap();
     assert_eq!(code(&rerun), 0, "{}", String::from_utf8_lossy(&rerun.stderr));
-    assert_eq!(rows(&full), rows(&faulty));
+    assert!(assert_same_rows(&faulty, &full) > 0);
 }
 
 #[test]
@@ -213,8 +188,11 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
     assert_eq!(summary.failed, summary.units / 2);
     // A resumed run reuses every checkpoint and reports the same counts, failures included
     // (so its exit status is the same too).
+    let first = dir.path().join("first.parquet");
+    std::fs::copy(&summary.part, &first).unwrap();
     let resumed_options = warpgrasp::pipeline::GenerateOptions { resume: true, ..options };
     let again = warpgrasp::pipeline::generate(&manifest, &resumed_options, &|_| {}).unwrap();
+    assert_eq!(assert_same_rows(&again.part, &first), rows.len());
     assert_eq!(again.resumed, again.units);
     assert_eq!(
         (again.failed, again.valid, again.selected, again.functional),

@@ -1,7 +1,11 @@
 //! A real single-node Slurm on localhost runs a 4-task array job over a small manifest; the union
 //! of its parts must equal a single-process run (`scripts/slurm/test-single-node.sh`, which
-//! installs Slurm and munge where missing and stops every daemon it started). Needs root and a
-//! Python with pandas (`WARPGRASP_PYTHON`, set by scripts/setup.sh); skips otherwise.
+//! installs Slurm and munge where missing and stops every daemon it started). Needs a Python with
+//! pandas (`WARPGRASP_PYTHON`, set by scripts/setup.sh) and root: the script installs Slurm and
+//! munge with apt-get where they are missing, and slurmd must run as root to start each job step
+//! as the user who submitted it (the Slurm it configures runs its daemons as `SlurmUser=root`).
+//! Without root the test fails, saying so, unless `WARPGRASP_NO_SLURM` is set (CI runs as root);
+//! without the Python it fails.
 
 use std::path::Path;
 use std::process::Command;
@@ -11,11 +15,15 @@ fn a_four_task_slurm_array_gives_the_rows_of_one_process() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let is_root =
         Command::new("id").arg("-u").output().is_ok_and(|o| o.stdout.trim_ascii() == b"0");
-    let python = crate::common::python();
-    let (true, Some(python)) = (is_root, python) else {
-        eprintln!("skipped: needs root and WARPGRASP_PYTHON (run through scripts/test.sh)");
+    if !is_root {
+        crate::common::unavailable(
+            "WARPGRASP_NO_SLURM",
+            "the single-node Slurm needs root (apt-get, and slurmd starting job steps)",
+        );
         return;
-    };
+    }
+    let python = crate::common::python()
+        .expect("needs WARPGRASP_PYTHON, a Python with pandas (run through scripts/test.sh)");
     let dir = tempfile::tempdir().unwrap();
     let repo = |p: &str| root.join(p).display().to_string();
     let manifest = dir.path().join("manifest.toml");

@@ -70,7 +70,7 @@ fn warping_onto_the_same_object_and_onto_a_moved_copy_returns_the_contacts() {
 
 #[test]
 fn warped_contacts_land_near_their_true_correspondents() {
-    let mut all_warped = Vec::new();
+    let (mut all_warped, mut all_naive) = (Vec::new(), Vec::new());
     for category in &CATEGORIES {
         let (a, b) = (generate_instance(category, 3, 0), generate_instance(category, 3, 1));
         let (source, target) = (cloud(&a.mesh, 1), cloud(&b.mesh, 2));
@@ -115,15 +115,21 @@ fn warped_contacts_land_near_their_true_correspondents() {
             100.0 * result.stats.skipped_fraction
         );
         all_warped.extend(warped);
+        all_naive.extend(naive);
     }
-    all_warped.sort_by(f64::total_cmp);
-    // The stated bound: over all categories, the median warped contact is within 20 mm of its
-    // ground-truth correspondent (alignment errors of near-symmetric objects included).
-    assert!(
-        all_warped[all_warped.len() / 2] < 0.02,
-        "median {:.1} mm",
-        all_warped[all_warped.len() / 2] * 1e3
-    );
+    let pooled = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (warped, naive) = (pooled(&mut all_warped), pooled(&mut all_naive));
+    println!("pooled: warped median {:.2} mm, nearest point {:.2} mm", warped * 1e3, naive * 1e3);
+    // Warping beats no warping: the pooled median error of the warped contacts is at most 0.8
+    // times that of the aligned contacts' nearest target points (the same alignment, so the
+    // warp's own gain; 4.9 against 6.6 mm when written), and under the stated bound, BOUND_MM,
+    // which holds it should the alignment, and with it the baseline, get worse.
+    const BOUND_MM: f64 = 6.0;
+    assert!(warped <= 0.8 * naive, "warped {:.2} mm against {:.2} mm", warped * 1e3, naive * 1e3);
+    assert!(warped < BOUND_MM * 1e-3, "median {:.2} mm", warped * 1e3);
 }
 
 #[test]

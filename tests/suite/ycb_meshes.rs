@@ -1,5 +1,5 @@
 //! The real scanned YCB meshes in ../shared/objects/ycb/ (CC-BY 4.0) load from both PLY and STL
-//! with the same triangle counts. Skipped, with a printed reason, where shared/ is absent.
+//! with the same triangle counts. Where shared/ is absent they fail, unless `WARPGRASP_NO_SHARED` is set.
 
 use std::path::{Path, PathBuf};
 
@@ -16,14 +16,10 @@ const OBJECTS: [&str; 7] = [
     "048_hammer",
 ];
 
+/// The YCB meshes' folder; where it is absent, a failure, or `None` with `WARPGRASP_NO_SHARED`
+/// set.
 fn ycb_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/objects/ycb");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: {} not found (the YCB meshes live in shared/)", dir.display());
-        None
-    }
+    crate::common::shared("objects/ycb")
 }
 
 #[test]

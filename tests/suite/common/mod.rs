@@ -9,6 +9,9 @@ use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
+mod database;
+pub use database::{Table, assert_same_rows, assert_same_tables, table};
+
 /// `default` trials, or `full` when `WARPGRASP_FULL_TESTS` is set (to anything but `0`): the
 /// statistical tests whose full counts take the longest run reduced in the default suite.
 pub fn trials(default: usize, full: usize) -> usize {
@@ -23,6 +26,38 @@ pub fn python() -> Option<PathBuf> {
     let from_env = std::env::var_os("WARPGRASP_PYTHON").map(PathBuf::from);
     let local = repo("target/pyenv/bin/python");
     from_env.filter(|p| p.exists()).or_else(|| local.exists().then_some(local))
+}
+
+/// The opt-out of the tests that need `../shared/` (the real meshes and hands beside the
+/// repository, which CI has): set to anything but `0`, a test that finds its file missing passes
+/// without running, saying so; unset, it fails.
+pub const NO_SHARED: &str = "WARPGRASP_NO_SHARED";
+
+/// Whether the opt-out variable `var` is set (to anything but `0`).
+pub fn opted_out(var: &str) -> bool {
+    std::env::var_os(var).is_some_and(|v| v != "0")
+}
+
+/// What a test does when something it needs is `missing` (a sentence saying what and why):
+/// fails, saying so and naming the opt-out `var`, unless `var` is set; then it prints that the
+/// test did not run, and the caller returns.
+pub fn unavailable(var: &str, missing: &str) {
+    if opted_out(var) {
+        eprintln!("not run: {missing} ({var} is set)");
+    } else {
+        panic!("{missing}; set {var}=1 to run the suite without the tests that need it");
+    }
+}
+
+/// `path` inside `../shared/` beside the repository, where it exists; where it does not, the
+/// test fails (see [`unavailable`]) unless [`NO_SHARED`] is set, and then this is `None`.
+pub fn shared(path: &str) -> Option<PathBuf> {
+    let full = repo("../shared").join(path);
+    if full.exists() {
+        return Some(full);
+    }
+    unavailable(NO_SHARED, &format!("{} is missing (it lives in ../shared/)", full.display()));
+    None
 }
 
 /// `path` inside the repository.
