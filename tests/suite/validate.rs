@@ -356,7 +356,8 @@ fn a_bar_pinched_far_from_its_centre_turns_out_without_moving_2_cm() {
 }
 
 /// Verdicts that physics says should not change do not: the cube pinch and the authored power
-/// grasp hold, and the one-sided pinch holds only its -x load, at densities from 100 to 700
+/// grasp hold, the one-sided pinch holds only its -x load and the open DLR/HIT hand, backed
+/// off out of the bottle, lets it fall, at densities from 100 to 700
 /// kg/m^3, with the solver's iterations doubled and with the step halved. (Within the torque
 /// limits: at 800 kg/m^3 the 4 cm cube weighs 0.5 N, all the friction the pads' 0.5 N squeezes
 /// give at mu 0.5, and it rightly slips.)
@@ -393,26 +394,30 @@ fn verdicts_do_not_depend_on_density_or_solver_substeps() {
         let wrap = validate_grasp(&dlr, &dlr_shapes, &object, &bottle_collider, &pose, &q, config);
         eprintln!("density {} substeps {}: wrap {wrap:?}", config.density, config.substeps);
         assert!(wrap.pass, "{config:?}: {wrap:?}");
+        assert_open_hand_falls(&dlr, &dlr_shapes, &bottle, &bottle_collider, &pose, config);
     }
 }
 
 /// `ValidateConfig::dt`'s claim, for the calibration verdicts the density test leaves out
-/// (their loads are fixed by the geometry, so no density range applies): with the step halved
-/// (twice the steps, each with the default solver iterations), the 20 degree wedge still holds
-/// and the 35 degree one is squeezed out, the off-centre bar still turns out without moving 2
-/// cm while the centred one holds, and the open DLR/HIT hand still lets the bottle fall.
+/// (the wedges' and the bar's hold is decided by friction against geometry, so no density
+/// range applies to them): with the step halved (twice the steps, each with the default solver
+/// iterations), and with the solver's iterations doubled, the 20 degree wedge still holds and
+/// the 35 degree one is squeezed out, the off-centre bar still turns out without moving 2 cm
+/// while the centred one holds.
 #[test]
 fn halving_the_step_changes_no_other_calibration_verdict() {
     let dir = tempfile::tempdir().unwrap();
     let gripper = gripper(dir.path());
     let shapes = HandShapes::new(&gripper).unwrap();
     let base = ValidateConfig::default();
-    let config = ValidateConfig { dt: base.dt / 2.0, ..base };
-    assert!(wedge_holds(&gripper, &shapes, 20.0, &config));
-    assert!(!wedge_holds(&gripper, &shapes, 35.0, &config));
-    assert_turns_out(&gripper, &shapes, &config);
-    let (dlr, dlr_shapes, bottle, bottle_collider, pose, _) = bottle_wrap();
-    assert_open_hand_falls(&dlr, &dlr_shapes, &bottle, &bottle_collider, &pose, &config);
+    for config in [
+        ValidateConfig { dt: base.dt / 2.0, ..base },
+        ValidateConfig { substeps: 2 * base.substeps, ..base },
+    ] {
+        assert!(wedge_holds(&gripper, &shapes, 20.0, &config), "{config:?}");
+        assert!(!wedge_holds(&gripper, &shapes, 35.0, &config), "{config:?}");
+        assert_turns_out(&gripper, &shapes, &config);
+    }
 }
 
 /// The balanced squeeze (internal forces in equilibrium) keeps the calibration verdicts: the
