@@ -99,8 +99,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             &format!("\nLeft out (the hand has no such finger): {}.", authored.dropped.join(", "));
     }
     let text = authored.grasp.to_toml(Some(&relative_hand), &comment);
-    std::fs::write(&args.out, text)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    warpgrasp::io::write_atomically(&args.out, text.as_bytes())?;
     let report = Report {
         out: args.out.clone(),
         epsilon: authored.candidate.epsilon,

@@ -188,8 +188,16 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     if args.profile {
         print_profile(&measured, summary.candidates)?;
     }
+    // The Python that scripts/run.sh installs pandas into, where it is; else any Python with
+    // pandas and pyarrow (the system's has neither on a fresh machine).
+    let venv = std::path::Path::new("target/pyenv/bin/python");
+    let (python, note) = if venv.is_file() {
+        (venv.display().to_string(), "")
+    } else {
+        ("python3".to_string(), " (needs pandas and pyarrow: pip install pandas pyarrow)")
+    };
     outln!(
-        "  open it with: python3 -c \"import pandas as pd; df = pd.read_parquet('{}'); print(df)\"",
+        "  open it with: {python} -c \"import pandas as pd; df = pd.read_parquet('{}'); print(df)\"{note}",
         args.out.display()
     );
     Ok(exit)
