@@ -370,27 +370,65 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
     let text = std::fs::read(path).map_err(|source| Error::Io { path: path.into(), source })?;
     let folder = path.parent().unwrap_or(Path::new("."));
     let mut problems = Vec::new();
-    let exists = |problems: &mut Vec<String>, key: String, p: &Path| {
-        if !p.is_file() {
-            problems.push(format!("{key}: {} does not exist", p.display()));
-        }
-    };
-    let resolve = resolve_path;
     let hand = folder.join(&file.hand);
     exists(&mut problems, "hand".into(), &hand);
+    let sources = resolve_sources(&file.source, folder, &mut problems);
+    let targets = resolve_targets(&file.target, folder, &mut problems);
+    let mut names: Vec<&str> = sources.iter().map(|s| s.name.as_str()).collect();
+    names.sort_unstable();
+    for pair in names.windows(2).filter(|p| p[0] == p[1]) {
+        problems.push(format!("source: the name {:?} is used twice", pair[0]));
+    }
+    for s in &sources {
+        if s.grasps.is_empty() {
+            problems.push(format!("source {:?}: no grasps", s.name));
+        }
+        if !targets.iter().any(|t| t.category == s.category && t.mesh != s.mesh) {
+            problems.push(format!("source {:?}: no target of category {:?}", s.name, s.category));
+        }
+    }
+    parameter_problems(&file.parameters, &mut problems);
+    limit_problems(&file.parameters, &sources, &targets, &mut problems);
+    if !problems.is_empty() {
+        return Err(Error::InvalidFile {
+            path: path.into(),
+            kind: "manifest",
+            detail: format!("{} problems:\n  {}", problems.len(), problems.join("\n  ")),
+        });
+    }
+    Ok(GenerateManifest {
+        path: path.into(),
+        hand,
+        seed: file.seed,
+        parameters: file.parameters,
+        sources,
+        targets,
+        hash: format!("{:016x}", super::hash::stable_hash(&[&String::from_utf8_lossy(&text)])),
+    })
+}
+
+/// Notes a problem where the file `p`, listed under `key`, does not exist.
+fn exists(problems: &mut Vec<String>, key: String, p: &Path) {
+    if !p.is_file() {
+        problems.push(format!("{key}: {} does not exist", p.display()));
+    }
+}
+
+/// The manifest's sources, their paths resolved against `folder`.
+fn resolve_sources(
+    entries: &[SourceFile],
+    folder: &Path,
+    problems: &mut Vec<String>,
+) -> Vec<SourceObject> {
     let mut sources = Vec::new();
-    for (i, s) in file.source.iter().enumerate() {
+    for (i, s) in entries.iter().enumerate() {
         let mesh = folder.join(&s.mesh);
-        exists(&mut problems, format!("source[{i}] ({}).mesh", s.name), &mesh);
-        let mesh = resolve(mesh);
+        exists(problems, format!("source[{i}] ({}).mesh", s.name), &mesh);
+        let mesh = resolve_path(mesh);
         let mut grasps = Vec::new();
         for (j, g) in s.grasps.iter().enumerate() {
             let grasp = folder.join(&g.file);
-            exists(
-                &mut problems,
-                format!("source[{i}] ({}).grasps[{j}] ({})", s.name, g.name),
-                &grasp,
-            );
+            exists(problems, format!("source[{i}] ({}).grasps[{j}] ({})", s.name, g.name), &grasp);
             grasps.push((g.name.clone(), grasp));
         }
         sources.push(SourceObject {
@@ -400,6 +438,16 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
             grasps,
         });
     }
+    sources
+}
+
+/// The manifest's targets (meshes and globs), their paths resolved against `folder` and each
+/// named ([`unique_names`]); clashing names and bad part labels are problems.
+fn resolve_targets(
+    entries: &[TargetFile],
+    folder: &Path,
+    problems: &mut Vec<String>,
+) -> Vec<TargetObject> {
     // Targets as listed (unnamed for now), each with the name the manifest gives it, if any,
     // and the key that lists it.
     let mut targets = Vec::new();
@@ -410,13 +458,13 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
                     name: Option<String>,
                     parts: Option<PathBuf>,
                     key: String| {
-        let mesh = resolve(mesh);
-        let parts = parts.map(resolve);
+        let mesh = resolve_path(mesh);
+        let parts = parts.map(resolve_path);
         targets.push(TargetObject { name: String::new(), category: category.into(), mesh, parts });
         given.push((targets.last().expect("just pushed").mesh.clone(), name));
         keys.push(key);
     };
-    for (i, t) in file.target.iter().enumerate() {
+    for (i, t) in entries.iter().enumerate() {
         for (j, m) in t.meshes.iter().enumerate() {
             let key = format!("target[{i}].meshes[{j}]");
             let (mesh, name, parts) = match m {
@@ -425,9 +473,9 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
                     (folder.join(&t.mesh), t.name.clone(), t.parts.as_ref().map(|p| folder.join(p)))
                 }
             };
-            exists(&mut problems, key.clone(), &mesh);
+            exists(problems, key.clone(), &mesh);
             if let Some(parts) = &parts {
-                exists(&mut problems, format!("{key}.parts"), parts);
+                exists(problems, format!("{key}.parts"), parts);
             }
             list(&t.category, mesh, name, parts, key);
         }
@@ -446,20 +494,11 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
     }
     problems.extend(name_clashes(&targets, &keys));
     problems.extend(targets.iter().zip(&keys).filter_map(|(t, key)| part_problem(t, key)));
-    let mut names: Vec<&str> = sources.iter().map(|s| s.name.as_str()).collect();
-    names.sort_unstable();
-    for pair in names.windows(2).filter(|p| p[0] == p[1]) {
-        problems.push(format!("source: the name {:?} is used twice", pair[0]));
-    }
-    for s in &sources {
-        if s.grasps.is_empty() {
-            problems.push(format!("source {:?}: no grasps", s.name));
-        }
-        if !targets.iter().any(|t| t.category == s.category && t.mesh != s.mesh) {
-            problems.push(format!("source {:?}: no target of category {:?}", s.name, s.category));
-        }
-    }
-    let p = &file.parameters;
+    targets
+}
+
+/// The parameters out of their ranges.
+fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
     if p.variants == 0 {
         problems.push("parameters.variants must be at least 1".into());
     }
@@ -501,7 +540,16 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
             problems.push("parameters.early_stop.after must be at least 1".into());
         }
     }
-    // Limits, with the numbers, so a typo cannot start a month-long run or read a huge file.
+}
+
+/// The limits a manifest exceeds, with the numbers, so that a typo cannot start a month-long
+/// run or read a huge file.
+fn limit_problems(
+    p: &Parameters,
+    sources: &[SourceObject],
+    targets: &[TargetObject],
+    problems: &mut Vec<String>,
+) {
     let meshes = sources
         .iter()
         .map(|s| (format!("source {:?}", s.name), &s.mesh))
@@ -536,22 +584,6 @@ fn load_manifest_at(path: &Path) -> Result<GenerateManifest> {
             p.max_candidates
         ));
     }
-    if !problems.is_empty() {
-        return Err(Error::InvalidFile {
-            path: path.into(),
-            kind: "manifest",
-            detail: format!("{} problems:\n  {}", problems.len(), problems.join("\n  ")),
-        });
-    }
-    Ok(GenerateManifest {
-        path: path.into(),
-        hand,
-        seed: file.seed,
-        parameters: file.parameters,
-        sources,
-        targets,
-        hash: format!("{:016x}", super::hash::stable_hash(&[&String::from_utf8_lossy(&text)])),
-    })
 }
 
 /// The problems of targets that still share a name, each naming both files and
