@@ -109,105 +109,14 @@ fn warp_one(
     let nearest = target.k_nearest_surflets(&aligned, config.candidates);
     let targets: Vec<&Surflet> = nearest.iter().map(|n| &target.surflets()[n.index]).collect();
 
-    let mut candidates = Vec::with_capacity(targets.len() * config.turns.len());
-    for (k, t) in targets.iter().enumerate() {
-        let align =
-            UnitQuaternion::rotation_between(&aligned.normal, &t.normal).unwrap_or_else(|| {
-                // Opposite normals: half a turn about any perpendicular axis.
-                let axis = aligned.normal.cross(&Vector3::x());
-                let axis =
-                    if axis.norm() > 1e-6 { axis } else { aligned.normal.cross(&Vector3::y()) };
-                UnitQuaternion::from_axis_angle(
-                    &UnitVector3::new_normalize(axis),
-                    std::f64::consts::PI,
-                )
-            });
-        let position = (t.point - aligned.point).norm();
-        for (turn, &phi) in config.turns.iter().enumerate() {
-            let rotation = UnitQuaternion::from_axis_angle(&t.normal, phi) * align;
-            candidates.push(WarpCandidate { k, turn, position, angle: rotation.angle(), rotation });
-        }
-    }
+    let candidates = candidates_of(&aligned, &targets, config);
     stats.candidates += candidates.len();
 
     let mut shapes = Shapes::new(target, config.patch_radius, &patch, &targets, candidates.len());
     let mut alternatives: Vec<Alternative> = Vec::new();
     let mut previous: Option<usize> = None;
     for &alpha in &config.alphas {
-        let cheap = |c: &WarpCandidate| alpha * c.position + config.beta * c.angle;
-        // The minimiser, ties to the lower candidate index.
-        let mut best: Option<(f64, usize)> = None;
-        let better = |d: f64, i: usize, best: &Option<(f64, usize)>| {
-            best.is_none_or(|(bd, bi)| d < bd || (d == bd && i < bi))
-        };
-        match config.search {
-            WarpSearch::BruteForce => {
-                for (i, c) in candidates.iter().enumerate() {
-                    let d = cheap(c) + config.gamma * shapes.exact(i, c);
-                    if better(d, i, &best) {
-                        best = Some((d, i));
-                    }
-                }
-            }
-            WarpSearch::Pruned => {
-                // A first upper bound, so the bounds below can stop early: the last alpha's
-                // minimiser, or else the candidate with the smallest cheap terms (its entry
-                // then starts exact).
-                let seed = previous.or_else(|| {
-                    (0..candidates.len()).min_by(|&a, &b| {
-                        cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
-                    })
-                });
-                if let Some(i) = seed {
-                    let c = &candidates[i];
-                    best = Some((cheap(c) + config.gamma * shapes.exact(i, c), i));
-                }
-                // Best first by the best lower bound known: the cheap terms, then with the
-                // nearest-neighbour bound, then exact. Only candidates whose bound is below the
-                // best D found are ever refined, and an assignment stops once it cannot win.
-                let mut queue: BinaryHeap<Reverse<Entry>> = (0..candidates.len())
-                    .map(|i| {
-                        let base = cheap(&candidates[i]);
-                        let (shape, level) =
-                            match (shapes.exact[i], shapes.lower[i], shapes.partial[i]) {
-                                (Some(exact), _, _) => (exact, Level::Exact),
-                                (None, Some(lower), _) => (lower, Level::Lower),
-                                (None, None, partial) => (partial.unwrap_or(0.0), Level::Cheap),
-                            };
-                        Reverse(Entry { key: base + config.gamma * shape, index: i, level })
-                    })
-                    .collect();
-                while let Some(Reverse(entry)) = queue.pop() {
-                    let i = entry.index;
-                    // Keys are lower bounds in order: nothing from here on can win.
-                    if !better(entry.key, i, &best) {
-                        break;
-                    }
-                    let c = &candidates[i];
-                    let base = cheap(c);
-                    // Delta above this cannot beat the best: a picometre of slack keeps
-                    // rounding from cutting a tie.
-                    let cutoff = best.map(|(bd, _)| (bd - base) / config.gamma + 1e-12);
-                    match entry.level {
-                        Level::Cheap => {
-                            if let Some(lower) = shapes.lower_within(i, c, cutoff) {
-                                let key = base + config.gamma * lower;
-                                queue.push(Reverse(Entry { key, index: i, level: Level::Lower }));
-                            }
-                        }
-                        Level::Lower => {
-                            if let Some(shape) = shapes.exact_within(i, c, cutoff) {
-                                let d = base + config.gamma * shape;
-                                if better(d, i, &best) {
-                                    best = Some((d, i));
-                                }
-                            }
-                        }
-                        Level::Exact => best = Some((entry.key, i)),
-                    }
-                }
-            }
-        }
+        let best = minimise(&candidates, &mut shapes, alpha, previous, config);
         let Some((distance, i)) = best else { continue };
         previous = Some(i);
         let c = &candidates[i];
@@ -239,6 +148,122 @@ fn warp_one(
         aligned_point: aligned.point,
         alternatives,
     }
+}
+
+/// The candidates of eq. 4 for the aligned contact `aligned`: each of the nearest target
+/// surflets under each turn, with the rotation that takes the contact's normal to the
+/// target's.
+fn candidates_of(
+    aligned: &Surflet,
+    targets: &[&Surflet],
+    config: &WarpConfig,
+) -> Vec<WarpCandidate> {
+    let mut candidates = Vec::with_capacity(targets.len() * config.turns.len());
+    for (k, t) in targets.iter().enumerate() {
+        let align =
+            UnitQuaternion::rotation_between(&aligned.normal, &t.normal).unwrap_or_else(|| {
+                // Opposite normals: half a turn about any perpendicular axis.
+                let axis = aligned.normal.cross(&Vector3::x());
+                let axis =
+                    if axis.norm() > 1e-6 { axis } else { aligned.normal.cross(&Vector3::y()) };
+                UnitQuaternion::from_axis_angle(
+                    &UnitVector3::new_normalize(axis),
+                    std::f64::consts::PI,
+                )
+            });
+        let position = (t.point - aligned.point).norm();
+        for (turn, &phi) in config.turns.iter().enumerate() {
+            let rotation = UnitQuaternion::from_axis_angle(&t.normal, phi) * align;
+            candidates.push(WarpCandidate { k, turn, position, angle: rotation.angle(), rotation });
+        }
+    }
+    candidates
+}
+
+/// The minimiser of D (eq. 4) under `alpha` among `candidates`, ties to the lower candidate
+/// index: by brute force, or best first by lower bounds, seeded by `previous` (the last alpha's
+/// minimiser), as `config.search` says.
+fn minimise(
+    candidates: &[WarpCandidate],
+    shapes: &mut Shapes<'_>,
+    alpha: f64,
+    previous: Option<usize>,
+    config: &WarpConfig,
+) -> Option<(f64, usize)> {
+    let cheap = |c: &WarpCandidate| alpha * c.position + config.beta * c.angle;
+    let mut best: Option<(f64, usize)> = None;
+    let better = |d: f64, i: usize, best: &Option<(f64, usize)>| {
+        best.is_none_or(|(bd, bi)| d < bd || (d == bd && i < bi))
+    };
+    match config.search {
+        WarpSearch::BruteForce => {
+            for (i, c) in candidates.iter().enumerate() {
+                let d = cheap(c) + config.gamma * shapes.exact(i, c);
+                if better(d, i, &best) {
+                    best = Some((d, i));
+                }
+            }
+        }
+        WarpSearch::Pruned => {
+            // A first upper bound, so the bounds below can stop early: the last alpha's
+            // minimiser, or else the candidate with the smallest cheap terms (its entry
+            // then starts exact).
+            let seed = previous.or_else(|| {
+                (0..candidates.len()).min_by(|&a, &b| {
+                    cheap(&candidates[a]).total_cmp(&cheap(&candidates[b])).then(a.cmp(&b))
+                })
+            });
+            if let Some(i) = seed {
+                let c = &candidates[i];
+                best = Some((cheap(c) + config.gamma * shapes.exact(i, c), i));
+            }
+            // Best first by the best lower bound known: the cheap terms, then with the
+            // nearest-neighbour bound, then exact. Only candidates whose bound is below the
+            // best D found are ever refined, and an assignment stops once it cannot win.
+            let mut queue: BinaryHeap<Reverse<Entry>> = (0..candidates.len())
+                .map(|i| {
+                    let base = cheap(&candidates[i]);
+                    let (shape, level) = match (shapes.exact[i], shapes.lower[i], shapes.partial[i])
+                    {
+                        (Some(exact), _, _) => (exact, Level::Exact),
+                        (None, Some(lower), _) => (lower, Level::Lower),
+                        (None, None, partial) => (partial.unwrap_or(0.0), Level::Cheap),
+                    };
+                    Reverse(Entry { key: base + config.gamma * shape, index: i, level })
+                })
+                .collect();
+            while let Some(Reverse(entry)) = queue.pop() {
+                let i = entry.index;
+                // Keys are lower bounds in order: nothing from here on can win.
+                if !better(entry.key, i, &best) {
+                    break;
+                }
+                let c = &candidates[i];
+                let base = cheap(c);
+                // Delta above this cannot beat the best: a picometre of slack keeps
+                // rounding from cutting a tie.
+                let cutoff = best.map(|(bd, _)| (bd - base) / config.gamma + 1e-12);
+                match entry.level {
+                    Level::Cheap => {
+                        if let Some(lower) = shapes.lower_within(i, c, cutoff) {
+                            let key = base + config.gamma * lower;
+                            queue.push(Reverse(Entry { key, index: i, level: Level::Lower }));
+                        }
+                    }
+                    Level::Lower => {
+                        if let Some(shape) = shapes.exact_within(i, c, cutoff) {
+                            let d = base + config.gamma * shape;
+                            if better(d, i, &best) {
+                                best = Some((d, i));
+                            }
+                        }
+                    }
+                    Level::Exact => best = Some((entry.key, i)),
+                }
+            }
+        }
+    }
+    best
 }
 
 /// How far a candidate's lower bound has been refined.
