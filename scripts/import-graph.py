@@ -6,8 +6,11 @@ an order only if they form no circle), and exits 1 if there is any.
 
 A file imports another where it names it in a path (`use crate::a::b::X`, `super::b::X`,
 `crate::a::b::f(...)` in code, unit tests left out): each path is resolved to the deepest module
-file it reaches, and an item a `mod.rs` re-exports (`pub use b::X`) to the file behind it. The
-binary's `src/cli/` is not part of the library and is left out.
+file it reaches, and an item a `mod.rs` re-exports (`pub use b::X`, `pub(crate) use b::X`, through
+any number of `mod.rs`) to the file behind it. The binary's `src/cli/` is not part of the library
+and is left out. A `mod.rs` is not a node: it declares and re-exports (where it also holds items
+its children use, as `datasets/categories/mod.rs`'s helpers, that circle is not seen); nor are
+re-exports at the crate root (`crate::Error`) followed.
 """
 
 import re
@@ -30,7 +33,7 @@ def module_file(src, parts):
     if best is not None and best.name == "mod.rs" and depth < len(parts):
         child = reexports(best).get(parts[depth])
         if child is not None:
-            return module_file(src, parts[:depth] + [child])
+            return module_file(src, parts[:depth] + [child] + parts[depth:])
     return best
 
 
@@ -38,7 +41,7 @@ def reexports(mod_rs):
     """Item name -> child module, for the `pub use child::{...}` lines of a `mod.rs`."""
     found = {}
     text = re.sub(r"//[^\n]*", "", mod_rs.read_text())
-    for child, items in re.findall(r"pub use (?:self::)?([a-z_][a-z0-9_]*)::\{?([^;]*?)\}?;", text, re.S):
+    for child, items in re.findall(r"pub(?:\([^)]*\))? use (?:self::)?([a-z_][a-z0-9_]*)::\{?([^;]*?)\}?;", text, re.S):
         for item in re.split(r"[,\s]+", items):
             item = item.split("::")[-1].strip()
             if item:

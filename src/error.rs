@@ -123,13 +123,12 @@ pub enum Error {
 
     /// A file read fine but its content cannot serve: an object too large or too small for a
     /// hand, a grasp whose closed hand touches nothing, a label its category lacks.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Input {
         /// The file.
         path: PathBuf,
-        /// What is wrong with it.
-        #[source]
-        source: Box<Error>,
+        /// What is wrong with it (in the message, so not also a source to print again).
+        error: Box<Error>,
     },
 
     /// A problem with an input's content, in words (the file is named by the error around it).
@@ -137,13 +136,12 @@ pub enum Error {
     Content(String),
 
     /// A stage of one transfer failed; the transfer becomes a `failed` row with this message.
-    #[error("{stage} failed: {source}")]
+    #[error("{stage} failed: {error}")]
     Stage {
         /// The stage, as the message names it ("alignment", "warping").
         stage: &'static str,
-        /// Why.
-        #[source]
-        source: Arc<Error>,
+        /// Why (in the message, so not also a source to print again).
+        error: Arc<Error>,
     },
 
     /// Warping gave no contact variant to replan.
@@ -168,12 +166,12 @@ pub enum Error {
 impl Error {
     /// An [`Error::Input`]: `path`'s content has the problem `detail`.
     pub(crate) fn input(path: impl Into<PathBuf>, detail: impl Into<String>) -> Self {
-        Error::Input { path: path.into(), source: Box::new(Error::Content(detail.into())) }
+        Error::Input { path: path.into(), error: Box::new(Error::Content(detail.into())) }
     }
 
     /// An [`Error::Input`] of `path` wrapping `error`.
     pub(crate) fn in_file(path: impl Into<PathBuf>, error: Error) -> Self {
-        Error::Input { path: path.into(), source: Box::new(error) }
+        Error::Input { path: path.into(), error: Box::new(error) }
     }
 
     /// An [`Error::Hull`], qhull's or our reason on one line.

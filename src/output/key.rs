@@ -1,6 +1,6 @@
 //! The key of one transfer: (category, source object, source grasp, target object, method), the
-//! one type that rows, checkpoints, reports, `show` and `eval` name a transfer by. A row adds the
-//! contact variant ([`RowIds`](super::RowIds)), and a candidate its stage and sample.
+//! type that rows, units, checkpoint names and progress reports name a transfer by. A row adds
+//! the contact variant ([`RowIds`](super::RowIds)), and a candidate its stage and sample.
 
 use serde::Serialize;
 

@@ -73,8 +73,7 @@ struct MeshTable {
     parts: Option<String>,
 }
 
-/// Stage parameters of a run, with defaults. Serialised (JSON) into every database's metadata,
-/// which reads back into the same value.
+/// Stage parameters of a run, with defaults. Serialised (JSON) into every database's metadata.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Parameters {
@@ -334,11 +333,12 @@ impl GenerateManifest {
         seed: u64,
         parameters: Parameters,
     ) -> Self {
-        let text = serde_json::json!({
-            "hand": hand, "source": source, "target": target, "seed": seed,
-            "parameters": parameters,
-        })
-        .to_string();
+        // Paths by their Debug text (any path has one), the parameters as the metadata stores
+        // them.
+        let text = format!(
+            "{hand:?} {source:?} {target:?} {seed} {}",
+            serde_json::to_string(&parameters).expect("parameters serialise")
+        );
         Self {
             path: PathBuf::new(),
             hand,
@@ -502,8 +502,17 @@ fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
     if p.variants == 0 {
         problems.push("parameters.variants must be at least 1".into());
     }
-    if p.friction.is_nan() || p.friction <= 0.0 {
+    if !(p.friction.is_finite() && p.friction > 0.0) {
         problems.push(format!("parameters.friction = {} must be positive", p.friction));
+    }
+    if !p.validate_min_epsilon.is_finite() {
+        problems.push(format!(
+            "parameters.validate_min_epsilon = {} must be a number",
+            p.validate_min_epsilon
+        ));
+    }
+    if !(p.max_mesh_mb.is_finite() && p.max_mesh_mb > 0.0) {
+        problems.push(format!("parameters.max_mesh_mb = {} must be positive", p.max_mesh_mb));
     }
     if p.cone_edges < 3 {
         problems.push(format!("parameters.cone_edges = {} must be at least 3", p.cone_edges));

@@ -1,6 +1,5 @@
 //! What a database's Parquet metadata says about the run that wrote it ([`RunMetadata`]): the
-//! version, manifest, seed, shard and parameters (JSON that reads back into the same
-//! [`Parameters`]), and the catalogue of its objects (hand, meshes and grasp files, by the names
+//! version, manifest, seed, shard and parameters (JSON of [`Parameters`]), and the catalogue of its objects (hand, meshes and grasp files, by the names
 //! its rows use), so that a database can be drawn, re-judged or resumed without its manifest.
 //! Every key is a constant of [`keys`]; nothing else spells one.
 
@@ -193,13 +192,17 @@ impl RunMetadata {
     }
 
     /// Whether a file with the metadata `pairs` was written by the same manifest with the same
-    /// parameters (by value: the parameters' JSON read back and compared): what `--resume`
-    /// asks of a checkpoint before it reuses it.
+    /// parameters: what `--resume` asks of a checkpoint before it reuses it. The parameters are
+    /// compared as their JSON (serialising is exact and deterministic, where reading a float
+    /// back need not be), or, for a checkpoint of a warpgrasp that stored their Debug text, as
+    /// that text.
     pub fn same_run(&self, pairs: &[(String, String)]) -> bool {
         let hash = metadata_value(pairs, keys::MANIFEST_HASH);
-        let parameters = metadata_value(pairs, keys::PARAMETERS)
-            .and_then(|json| serde_json::from_str::<Parameters>(json).ok());
-        hash == Some(self.manifest_hash.as_str()) && parameters.as_ref() == Some(&self.parameters)
+        let stored = metadata_value(pairs, keys::PARAMETERS);
+        let parameters = stored.is_some_and(|stored| {
+            stored == json(&self.parameters) || stored == format!("{:?}", self.parameters)
+        });
+        hash == Some(self.manifest_hash.as_str()) && parameters
     }
 }
 
@@ -233,5 +236,57 @@ fn read_catalogue_at(db: &Path) -> Result<Catalogue> {
             detail: "its metadata names neither its objects nor a manifest; give the manifest"
                 .into(),
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::{EarlyStop, ValidateMode};
+
+    fn metadata(parameters: Parameters) -> RunMetadata {
+        RunMetadata {
+            manifest: None,
+            manifest_hash: "abc".into(),
+            seed: 3,
+            shard: Shard::ALL,
+            parameters,
+            hand: "hand.toml".into(),
+            hand_name: "hand".into(),
+            joint_names: Vec::new(),
+            catalogue: Catalogue {
+                hand: "hand.toml".into(),
+                units: Units::Metres,
+                sources: Vec::new(),
+                targets: Vec::new(),
+            },
+        }
+    }
+
+    /// A checkpoint of the same parameters is reused, whatever their values (floats with 17
+    /// significant digits, options set, enums), also one written with their Debug text; one of
+    /// other parameters or another manifest is not.
+    #[test]
+    fn a_run_knows_its_own_checkpoints() {
+        let parameters = Parameters {
+            friction: 0.945_270_695_553_922_3,
+            validate: ValidateMode::Fc,
+            early_stop: Some(EarlyStop { f_c: Some(20.0), ..EarlyStop::default() }),
+            max_mesh_mb: 512.0,
+            units: Units::Millimetres,
+            ..Parameters::default()
+        };
+        let run = metadata(parameters.clone());
+        assert!(run.same_run(&run.pairs()));
+        let debug = [
+            (keys::MANIFEST_HASH.to_string(), "abc".to_string()),
+            (keys::PARAMETERS.to_string(), format!("{parameters:?}")),
+        ];
+        assert!(run.same_run(&debug));
+        let other = metadata(Parameters { friction: 0.5, ..parameters.clone() });
+        assert!(!run.same_run(&other.pairs()));
+        let elsewhere = RunMetadata { manifest_hash: "abd".into(), ..metadata(parameters) };
+        assert!(!run.same_run(&elsewhere.pairs()));
+        assert!(!run.same_run(&[]));
     }
 }

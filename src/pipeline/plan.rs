@@ -1,7 +1,7 @@
 //! The plan of a run: every unit of work (source grasp x target object x method) resolved once
 //! from the manifest into an owned [`Unit`] that knows its [`TransferKey`], its seeds, its
-//! checkpoint name and the run's [`StageConfigs`], and the shard selection. Nothing after the
-//! plan reads the manifest.
+//! checkpoint name and the run's [`StageConfigs`], and the shard selection. No stage reads the
+//! manifest: only the plan and the run's metadata are made from it.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -198,7 +198,7 @@ impl Shard {
 #[error("{text:?}: {problem}")]
 pub struct ShardError {
     text: String,
-    problem: &'static str,
+    problem: String,
 }
 
 impl std::str::FromStr for Shard {
@@ -206,12 +206,14 @@ impl std::str::FromStr for Shard {
 
     /// Parses `I/N` (0-based I < N).
     fn from_str(s: &str) -> std::result::Result<Self, ShardError> {
-        let bad = |problem| ShardError { text: s.into(), problem };
-        let (i, n) = s.split_once('/').ok_or_else(|| bad("expected I/N, e.g. 0/4"))?;
-        let index: usize = i.trim().parse().map_err(|_| bad("I is not a number"))?;
-        let count: usize = n.trim().parse().map_err(|_| bad("N is not a number"))?;
+        let bad = |problem: String| ShardError { text: s.into(), problem };
+        let (i, n) = s.split_once('/').ok_or_else(|| bad("expected I/N, e.g. 0/4".into()))?;
+        let number = |part: &str| {
+            part.trim().parse::<usize>().map_err(|_| bad(format!("{part:?} is not a number")))
+        };
+        let (index, count) = (number(i)?, number(n)?);
         if count == 0 || index >= count {
-            return Err(bad("need 0 <= I < N"));
+            return Err(bad("need 0 <= I < N".into()));
         }
         Ok(Self { index, count })
     }

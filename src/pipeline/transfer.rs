@@ -77,7 +77,7 @@ impl Inputs {
         let (source, target) = (caches.source(slots.source)?, caches.target(slots.target)?);
         let alignment = caches
             .alignment(slots.source, slots.target)
-            .map_err(|e| Error::Stage { stage: "alignment", source: Arc::new(e) })?;
+            .map_err(|e| Error::Stage { stage: "alignment", error: Arc::new(e) })?;
         let grasp = caches.grasp(slots.source, slots.grasp)?;
         Ok(Self { source, target, alignment, grasp })
     }
@@ -130,7 +130,7 @@ pub(crate) fn transfer_unit(unit: &Unit, hand: &Hand, caches: &Caches) -> Result
                     &configs.warp,
                 )
             })
-            .map_err(|e| Error::Stage { stage: "warping", source: Arc::new(e) })?;
+            .map_err(|e| Error::Stage { stage: "warping", error: Arc::new(e) })?;
             let variants: Vec<_> =
                 warp.variants.iter().take(configs.variants).enumerate().collect();
             if variants.is_empty() {
