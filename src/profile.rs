@@ -53,6 +53,9 @@ pub enum Operation {
     ObjectPenetrations,
     /// The hand's self-penetrations (one configuration).
     SelfPenetrations,
+    /// The distance between two links of the hand (closing and preshaping stop a link at
+    /// another).
+    LinkPairDistance,
     /// Whether the hand collides with the object or itself (one configuration, stopping at
     /// the first penetration).
     Collides,
@@ -70,7 +73,7 @@ pub enum Operation {
 
 impl Operation {
     /// Every operation, in report order.
-    pub const ALL: [Self; 18] = [
+    pub const ALL: [Self; 19] = [
         Self::Alignment,
         Self::Warp,
         Self::Reach,
@@ -83,6 +86,7 @@ impl Operation {
         Self::Epsilon,
         Self::ObjectPenetrations,
         Self::SelfPenetrations,
+        Self::LinkPairDistance,
         Self::Collides,
         Self::PointProjection,
         Self::PointProjectionSkipped,
@@ -106,6 +110,7 @@ impl Operation {
             Self::Epsilon => "epsilon",
             Self::ObjectPenetrations => "object_penetrations",
             Self::SelfPenetrations => "self_penetrations",
+            Self::LinkPairDistance => "link_pair_distance",
             Self::Collides => "collides",
             Self::PointProjection => "point_projection",
             Self::PointProjectionSkipped => "point_projection_skipped",

@@ -205,8 +205,12 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
             Some(r) => format!("failed: {}", r.message.clone().unwrap_or_default()),
             None => {
                 let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+                let selfish = match count(Status::SelfCollision) {
+                    0 => String::new(),
+                    n => format!("{n} self-colliding, "),
+                };
                 format!(
-                    "no valid candidate ({} not FC, {} collision unresolved, {} in all)",
+                    "no valid candidate ({} not FC, {selfish}{} collision unresolved, {} in all)",
                     count(Status::NotFc),
                     count(Status::CollisionUnresolved),
                     rows.len()

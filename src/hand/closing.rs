@@ -1,21 +1,40 @@
 //! Finger closing (the paper's "fingers are closed around the object", after GraspIt!'s
-//! autograsp): every finger's closing joints turn together until a link touches the object;
-//! the joints that move a touching link stop, the ones distal to it keep closing; joints stop at
-//! their limits. Motion is by conservative advancement: each step is as large as the distance
-//! of the moving links to the object allows under a bound on their speed, so no link passes
-//! through the surface however thin it is.
+//! autograsp): every finger's closing joints turn together until a link touches the object or
+//! another link of the hand; the joints that move a touching link stop, the ones distal to it
+//! keep closing; joints stop at their limits. Motion is by conservative advancement: each step
+//! is as large as the distance of the moving links to the object and to the rest of the hand
+//! allows under a bound on their speed, so no link passes through the surface however thin it
+//! is, nor through another link.
+//!
+//! **The rule for the hand against itself.** A link touches another link when the two are
+//! closer than [`ClosingConfig::contact_distance`] (the same 0.5 mm as for the object), for the
+//! link pairs that self-collision checks ([`HandShapes::self_pairs`]: every two links with
+//! shapes except neighbours, a link and the nearest ancestor with shapes, and the pairs the
+//! description's `self_collision_ignore` lists). A touch stops every closing joint that moves
+//! either link of the pair, exactly as a touch of the object stops the joints that move the
+//! touching link: a finger closing onto a finger already closed stops at it, two links of one
+//! finger that curl into each other stop that finger, and a thumb curling towards the palm
+//! stops at the palm. Fingers close one after the other in the description's order, so a
+//! finger meets the others where they are (closed, or still at the start for the later ones).
+//! Pairs that start closer than the contact distance (or overlapping) stop their joints at
+//! once; closing never deepens an overlap. Preshaping ([`preshape_fingers`]) follows the same
+//! rule, and the physics test (`validate`) simulates contacts between the same pairs.
+//!
+//! [`preshape_fingers`]: super::preshape_fingers
 
 use nalgebra::{Isometry3, Point3, UnitVector3};
 
 use super::collision::{
-    HandShapes, ObjectCollider, link_clearance, link_distance, surface_contact,
+    HandShapes, ObjectCollider, link_clearance, link_distance, link_pair_distance,
+    surface_contact,
 };
 use super::{Hand, Kinematics};
 
 /// Settings of [`close_fingers`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClosingConfig {
-    /// A link touches the object once it is closer than this (m). Default 0.5 mm.
+    /// A link touches the object, or another link of the hand, once it is closer than this (m).
+    /// Default 0.5 mm.
     pub contact_distance: f64,
     /// The largest joint step of one iteration (rad, or m for prismatic joints). Default 0.2.
     pub max_step: f64,
@@ -90,18 +109,19 @@ pub fn close_fingers(
             .filter_map(|(&j, &c)| model.joints[j].dof.map(|dof| (dof, c.signum())))
             .collect();
         let drives = finger_drives(hand, shapes, &closing);
-        // Per link: a lower bound of its gap (m), exact where `fresh`. Queried links keep it
-        // true as the finger moves by subtracting how far they can have moved; a link is only
-        // queried again when its bound could limit the step or report a touch.
-        let mut bounds = vec![f64::NEG_INFINITY; drives.len()];
-        let mut fresh = vec![false; drives.len()];
+        let obstacles = obstacles(hand, shapes, &drives);
+        // Per obstacle: a lower bound of its gap (m), exact where `fresh`. Queried obstacles
+        // keep it true as the finger moves by subtracting how far they can have moved; one is
+        // only queried again when its bound could limit the step or report a touch.
+        let mut bounds = vec![f64::NEG_INFINITY; obstacles.len()];
+        let mut fresh = vec![false; obstacles.len()];
         for step_index in 0..config.max_iterations {
             if closing.is_empty() {
                 break;
             }
             iterations += 1;
             kinematics.update(model, pose, &q);
-            let speeds: Vec<f64> = drives
+            let link_speeds: Vec<f64> = drives
                 .iter()
                 .map(|(_, link_drives)| {
                     link_drives
@@ -111,31 +131,35 @@ pub fn close_fingers(
                         .sum()
                 })
                 .collect();
+            let speeds: Vec<f64> = obstacles.iter().map(|o| o.speed(&link_speeds)).collect();
             // Checked with inside tests once; conservative steps keep a link outside.
             let exact_below = 4.0 * config.contact_distance;
             let query = |k: usize, bounds: &mut [f64], fresh: &mut [bool]| {
-                let link = drives[k].0;
-                bounds[k] = if step_index == 0 {
-                    link_distance(shapes, kinematics, object, link, exact_below)
-                } else {
-                    link_clearance(shapes, kinematics, object, link, exact_below)
+                bounds[k] = match obstacles[k] {
+                    Obstacle::Object(d) if step_index == 0 => {
+                        link_distance(shapes, kinematics, object, drives[d].0, exact_below)
+                    }
+                    Obstacle::Object(d) => {
+                        link_clearance(shapes, kinematics, object, drives[d].0, exact_below)
+                    }
+                    Obstacle::Link { a, b, .. } => link_pair_distance(shapes, kinematics, a, b),
                 };
                 fresh[k] = true;
             };
-            // Every link that may touch is measured.
-            for k in 0..drives.len() {
+            // Every obstacle that may touch is measured.
+            for k in 0..obstacles.len() {
                 if speeds[k] > 0.0 && !fresh[k] && bounds[k] < config.contact_distance {
                     query(k, &mut bounds, &mut fresh);
                 }
             }
-            // The step is the smallest over links of gap over speed; measuring the link whose
-            // bound gives the smallest until that link is fresh gives the same minimum as
+            // The step is the smallest over obstacles of gap over speed; measuring the one
+            // whose bound gives the smallest until that one is fresh gives the same minimum as
             // measuring them all, since a bound never exceeds what a query would return.
             let allowed =
                 |k: usize, bounds: &[f64]| (bounds[k] - 0.25 * config.contact_distance) / speeds[k];
             let mut step = config.max_step;
             loop {
-                let limiting = (0..drives.len())
+                let limiting = (0..obstacles.len())
                     .filter(|&k| speeds[k] > 0.0 && bounds[k] >= config.contact_distance)
                     .filter(|&k| allowed(k, &bounds) < config.max_step)
                     .min_by(|&a, &b| allowed(a, &bounds).total_cmp(&allowed(b, &bounds)));
@@ -148,9 +172,9 @@ pub fn close_fingers(
                     None => break,
                 }
             }
-            let touching: Vec<usize> = (0..drives.len())
+            let touching: Vec<usize> = (0..obstacles.len())
                 .filter(|&k| speeds[k] > 0.0 && bounds[k] < config.contact_distance)
-                .map(|k| drives[k].0)
+                .flat_map(|k| obstacles[k].links(&drives))
                 .collect();
             // A touching link stops every joint that moves it.
             closing.retain(|&(dof, _)| !touching.iter().any(|l| drives_link(&drives, *l, dof)));
@@ -167,7 +191,7 @@ pub fn close_fingers(
                 let (lo, hi) = model.joints[model.dofs[dof]].limits;
                 q[dof] = (q[dof] + direction * step).clamp(lo, hi);
             }
-            for k in 0..drives.len() {
+            for k in 0..obstacles.len() {
                 bounds[k] -= speeds[k] * step;
                 fresh[k] = false;
             }
@@ -205,6 +229,61 @@ pub fn close_fingers(
         });
     }
     Closing { q, contacts, iterations }
+}
+
+/// What a moving link may touch while a finger moves.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Obstacle {
+    /// The object, for the link `drives[k].0` of the finger's drives.
+    Object(usize),
+    /// Another link of the hand: links `a` and `b` of a pair that self-collision checks, at
+    /// least one of them moved by the finger; `drive_a` and `drive_b` index the drives of
+    /// those that move.
+    Link { a: usize, b: usize, drive_a: Option<usize>, drive_b: Option<usize> },
+}
+
+impl Obstacle {
+    /// A bound on how fast the gap closes (m per unit of time or path), from each moving
+    /// link's speed bound (`link_speeds`, in drives order): two moving links approach at most
+    /// at the sum of their speeds.
+    pub(super) fn speed(&self, link_speeds: &[f64]) -> f64 {
+        match *self {
+            Obstacle::Object(k) => link_speeds[k],
+            Obstacle::Link { drive_a, drive_b, .. } => {
+                drive_a.map_or(0.0, |k| link_speeds[k]) + drive_b.map_or(0.0, |k| link_speeds[k])
+            }
+        }
+    }
+
+    /// The links that stop when the gap closes.
+    pub(super) fn links(&self, drives: &[(usize, Vec<Drive>)]) -> Vec<usize> {
+        match *self {
+            Obstacle::Object(k) => vec![drives[k].0],
+            Obstacle::Link { a, b, .. } => vec![a, b],
+        }
+    }
+}
+
+/// The obstacles of a finger's moving links (`drives`): the object for each, in drives order,
+/// then every self-collision pair with a moving link, in `shapes.self_pairs` order.
+pub(super) fn obstacles(
+    hand: &Hand,
+    shapes: &HandShapes,
+    drives: &[(usize, Vec<Drive>)],
+) -> Vec<Obstacle> {
+    let mut drive_of = vec![None; hand.model.links.len()];
+    for (k, (link, _)) in drives.iter().enumerate() {
+        drive_of[*link] = Some(k);
+    }
+    let mut found: Vec<Obstacle> = (0..drives.len()).map(Obstacle::Object).collect();
+    found.extend(
+        shapes
+            .self_pairs
+            .iter()
+            .filter(|&&(a, b)| drive_of[a].is_some() || drive_of[b].is_some())
+            .map(|&(a, b)| Obstacle::Link { a, b, drive_a: drive_of[a], drive_b: drive_of[b] }),
+    );
+    found
 }
 
 fn drives_link(drives: &[(usize, Vec<Drive>)], link: usize, dof: usize) -> bool {

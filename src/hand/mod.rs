@@ -43,8 +43,9 @@ mod roles;
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
     Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration,
-    Probe, SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
-    object_penetrations, self_penetrations, surface_contact,
+    Probe, SurfaceContact, SurfacePoint, collides, deepest_self_penetration, link_clearance,
+    link_distance, link_meshes, link_pair_distance, object_penetrations, self_penetrations,
+    surface_contact,
 };
 pub use description::{Finger, Hand, ReferencePoint, load_hand_description};
 pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};

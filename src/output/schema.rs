@@ -84,7 +84,7 @@ fn normals<'a>(normals: impl Iterator<Item = &'a UnitVector3<f64>>) -> Vec<[f64;
 use Values::*;
 
 /// Every column of the candidate table, in file order.
-pub const COLUMNS: [Column; 42] = [
+pub const COLUMNS: [Column; 43] = [
     column(
         "category",
         false,
@@ -126,7 +126,7 @@ pub const COLUMNS: [Column; 42] = [
     column(
         "status",
         false,
-        "`ok` (collision-free, FC), `not_fc`, `collision_unresolved`, `optimiser_failed`, `skipped` (early stop) or `failed` (the unit could not run; see `message`)",
+        "`ok` (collision-free: no link deeper than 0.5 mm in the object or in another link of the hand; FC), `not_fc`, `self_collision` (closed with two links of the hand overlapping deeper than 0.5 mm; see `self_penetration`), `collision_unresolved`, `optimiser_failed`, `skipped` (early stop) or `failed` (the unit could not run; see `message`)",
         Dictionary(|r| r.candidate.status.name()),
     ),
     column("message", true, "why, where known", Text(|r| r.message.as_deref())),
@@ -219,6 +219,12 @@ pub const COLUMNS: [Column; 42] = [
         false,
         "how far collision removal turned the hand (rad)",
         Float(|r| Some(r.candidate.removal_rotation)),
+    ),
+    column(
+        "self_penetration",
+        true,
+        "the deepest penetration of one link of the hand into another after closing (m; 0: none; null: not closed); over 0.5 mm the row is `self_collision`",
+        Float(|r| r.candidate.self_penetration),
     ),
     column(
         "time_us",

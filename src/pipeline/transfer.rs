@@ -377,6 +377,7 @@ fn failure_row(ids: RowIds, message: String) -> CandidateRow {
             volume: None,
             f_c: f64::NAN,
             f_g: f64::NAN,
+            self_penetration: None,
             removal_translation: 0.0,
             removal_rotation: 0.0,
             status: Status::Failed,

@@ -66,10 +66,18 @@ impl Stage {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
-    /// Collision-free and force closure: a valid grasp.
+    /// Collision-free and force closure: a valid grasp. Collision-free means: no link deeper
+    /// than the removal tolerance (0.5 mm) in the object, and none in another link of the hand
+    /// (the pairs that self-collision checks) deeper than that either.
     Ok,
     /// Collision-free, but its contacts are not force closure.
     NotFc,
+    /// Closed, but two links of the hand overlap deeper than the removal tolerance in the final
+    /// configuration (the candidate's `self_penetration` says how deep), whatever its contacts:
+    /// a hand that cannot exist. Closing and preshaping stop at the hand, so this marks a
+    /// configuration that started overlapping (one given so, or left by a removal that does not
+    /// check self-collision).
+    SelfCollision,
     /// Collision removal failed; the candidate was not closed.
     CollisionUnresolved,
     /// The reach optimisation failed (feasibility stage only); the candidate is its best point.
@@ -83,9 +91,10 @@ pub enum Status {
 
 impl Status {
     /// Every status.
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Ok,
         Self::NotFc,
+        Self::SelfCollision,
         Self::CollisionUnresolved,
         Self::OptimiserFailed,
         Self::Skipped,
@@ -97,6 +106,7 @@ impl Status {
         match self {
             Status::Ok => "ok",
             Status::NotFc => "not_fc",
+            Status::SelfCollision => "self_collision",
             Status::CollisionUnresolved => "collision_unresolved",
             Status::OptimiserFailed => "optimiser_failed",
             Status::Skipped => "skipped",
@@ -160,6 +170,11 @@ pub struct Candidate {
     /// f_g (eq. 9): the functional distance to the warped contacts (lower is better); for the
     /// naive method, the distance of the joint vector to the source grasp's.
     pub f_g: f64,
+    /// The deepest penetration of one link of the hand into another in the final configuration
+    /// (m; 0 when no checked pair touches), by the exact pair queries of
+    /// [`deepest_self_penetration`](crate::hand::deepest_self_penetration); `None` where the
+    /// candidate was not closed.
+    pub self_penetration: Option<f64>,
     /// How far collision removal moved the palm (m).
     pub removal_translation: f64,
     /// How far collision removal turned the hand (rad).

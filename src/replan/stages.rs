@@ -15,8 +15,8 @@ use super::reach::{Reach, ReachProblem, optimise_reach};
 use super::select::{best_candidate, functional_distance};
 use super::target::ReachTarget;
 use crate::hand::{
-    Hand, HandShapes, Kinematics, ObjectCollider, Push, close_fingers, preshape_fingers,
-    remove_collisions,
+    Hand, HandShapes, Kinematics, ObjectCollider, Push, close_fingers, deepest_self_penetration,
+    preshape_fingers, remove_collisions,
 };
 use crate::quality::{Contact, QualityEvaluator, WrenchFrame};
 
@@ -214,6 +214,7 @@ fn run_stages(
             volume: None,
             f_c,
             f_g: f64::INFINITY,
+            self_penetration: None,
             removal_translation: removal.translation,
             removal_rotation: removal.rotation,
             status: Status::CollisionUnresolved,
@@ -272,7 +273,19 @@ fn run_stages(
             candidate.fc = quality.fc;
             candidate.epsilon = quality.epsilon;
             candidate.volume = quality.volume;
-            candidate.status = if quality.fc { Status::Ok } else { Status::NotFc };
+            // The final configuration is checked against itself: closing stops at the hand,
+            // so only a start that already overlapped can leave two links deeper in each other
+            // than the removal's tolerance, and such a hand is no grasp whatever its contacts.
+            let self_depth = deepest_self_penetration(scene.shapes, &kinematics)
+                .map_or(0.0, |p| p.depth.max(0.0));
+            candidate.self_penetration = Some(self_depth);
+            candidate.status = if self_depth > config.removal.tolerance {
+                Status::SelfCollision
+            } else if quality.fc {
+                Status::Ok
+            } else {
+                Status::NotFc
+            };
             candidate.q = closing.q;
             candidate.contacts = closing.contacts.iter().map(CandidateContact::from).collect();
         }
@@ -359,6 +372,7 @@ fn skipped(stage: Stage, sample: usize, pose: &Isometry3<f64>, q: &[f64]) -> Can
         volume: None,
         f_c: f64::NAN,
         f_g: f64::INFINITY,
+        self_penetration: None,
         removal_translation: 0.0,
         removal_rotation: 0.0,
         status: Status::Skipped,

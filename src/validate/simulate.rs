@@ -9,6 +9,12 @@
 //! the planned configuration, and a motor's target is the joint's change from the grasp. A mimic
 //! joint is coupled to its leader (a DoF coupling, as the tendons or linkages of a real hand
 //! couple them), so only the leader's motor drives the pair.
+//!
+//! The hand touches the object with every link, and itself between the link pairs that
+//! self-collision checks ([`HandShapes::self_pairs`]: finger against finger, finger against
+//! palm, and the non-neighbouring links of one finger), so a squeezing finger stops at another
+//! as closing stops it ([`ContactFilter`]); neighbouring links, which share a joint, pass
+//! through each other as the joint turns.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::dynamics::{
@@ -18,10 +24,10 @@ use rapier3d_f64::dynamics::{
 };
 use rapier3d_f64::geometry::{
     BroadPhaseBvh, ColliderBuilder, ColliderSet, Group, InteractionGroups, InteractionTestMode,
-    NarrowPhase, SharedShape, TriMeshFlags,
+    NarrowPhase, SharedShape, SolverFlags, TriMeshFlags,
 };
 use rapier3d_f64::math::{Pose, Vector};
-use rapier3d_f64::pipeline::PhysicsPipeline;
+use rapier3d_f64::pipeline::{ActiveHooks, PairFilterContext, PhysicsHooks, PhysicsPipeline};
 
 use super::config::ValidateConfig;
 use crate::error::{Error, Result};
@@ -102,6 +108,42 @@ struct Sim {
     links: Vec<RigidBodyHandle>,
     /// The motors: joint index, axis, stiffness.
     motors: Vec<(usize, JointAxis, f64)>,
+    /// Which colliders touch.
+    filter: ContactFilter,
+}
+
+/// The `user_data` of the object's collider; a link's collider carries its link index.
+const OBJECT: u128 = u128::MAX;
+
+/// Which pairs of colliders make contact: the object with every link, and two links of the hand
+/// only if self-collision checks their pair (`allowed`, by link index pairs).
+struct ContactFilter {
+    links: usize,
+    allowed: Vec<bool>,
+}
+
+impl ContactFilter {
+    fn new(links: usize, shapes: &HandShapes) -> Self {
+        let mut allowed = vec![false; links * links];
+        for &(a, b) in &shapes.self_pairs {
+            allowed[a * links + b] = true;
+            allowed[b * links + a] = true;
+        }
+        Self { links, allowed }
+    }
+}
+
+impl PhysicsHooks for ContactFilter {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let data = |h| context.colliders.get(h).map_or(OBJECT, |c| c.user_data);
+        let (a, b) = (data(context.collider1), data(context.collider2));
+        if a == OBJECT || b == OBJECT {
+            return Some(SolverFlags::default());
+        }
+        let (a, b) = (a as usize, b as usize);
+        (a < self.links && b < self.links && self.allowed[a * self.links + b])
+            .then(SolverFlags::default)
+    }
 }
 
 impl Sim {
@@ -118,8 +160,13 @@ impl Sim {
         let mut world = World::default();
         let object_groups =
             InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
-        let hand_groups =
-            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        // Hand links meet the object and each other; `ContactFilter` keeps the link pairs that
+        // self-collision checks.
+        let hand_groups = InteractionGroups::new(
+            Group::GROUP_2,
+            Group::GROUP_1 | Group::GROUP_2,
+            InteractionTestMode::And,
+        );
         let object = object.map(|object| {
             let body = world.bodies.insert(
                 RigidBodyBuilder::dynamic()
@@ -130,7 +177,8 @@ impl Sim {
                 ColliderBuilder::new(object.shape.clone())
                     .density(0.0)
                     .friction(config.friction)
-                    .collision_groups(object_groups),
+                    .collision_groups(object_groups)
+                    .user_data(OBJECT),
                 body,
                 &mut world.bodies,
             );
@@ -162,7 +210,9 @@ impl Sim {
                             .position(Pose::from(shape.origin))
                             .density(config.link_density)
                             .friction(config.friction)
-                            .collision_groups(hand_groups),
+                            .collision_groups(hand_groups)
+                            .user_data(link as u128)
+                            .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
                         handle,
                         &mut world.bodies,
                     );
@@ -252,7 +302,8 @@ impl Sim {
             length_unit: 0.1,
             ..IntegrationParameters::default()
         };
-        Self { world, pipeline: PhysicsPipeline::new(), parameters, object, links, motors }
+        let filter = ContactFilter::new(model.links.len(), shapes);
+        Self { world, pipeline: PhysicsPipeline::new(), parameters, object, links, motors, filter }
     }
 
     /// Sets every motor's target to `target` (q order; the grasp's joints `grasp`).
@@ -281,7 +332,7 @@ impl Sim {
     }
 
     fn step(&mut self) {
-        self.world.step(&mut self.pipeline, &self.parameters);
+        self.world.step(&mut self.pipeline, &self.parameters, &self.filter);
     }
 }
 
@@ -359,7 +410,7 @@ pub fn simulate(
         let mut path: Vec<Point3<f64>> = Vec::new();
         let (settle_after, window) = (steps(config.settle_after), steps(config.settle_window));
         for step in 0..steps(config.load_time) {
-            world.step(&mut sim.pipeline, &sim.parameters);
+            world.step(&mut sim.pipeline, &sim.parameters, &sim.filter);
             let now = motion(&world);
             worst.displacement = worst.displacement.max(now.displacement);
             worst.rotation = worst.rotation.max(now.rotation);
@@ -393,7 +444,12 @@ struct World {
 }
 
 impl World {
-    fn step(&mut self, pipeline: &mut PhysicsPipeline, parameters: &IntegrationParameters) {
+    fn step(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        parameters: &IntegrationParameters,
+        hooks: &dyn PhysicsHooks,
+    ) {
         pipeline.step(
             Vector::ZERO,
             parameters,
@@ -406,7 +462,7 @@ impl World {
             &mut self.multibody_joints,
             &mut self.soft_bodies,
             &mut self.ccd,
-            &(),
+            hooks,
             &(),
         );
     }

@@ -78,6 +78,20 @@ pub(crate) fn capsule_contact(
     })
 }
 
+/// The signed distance (m) between two capsules or balls placed at `frame_a` and `frame_b`
+/// (shape frame to object frame): their axes' distance minus their radii, negative by the depth
+/// of their overlap; `None` unless both are capsules or balls.
+pub(crate) fn capsule_distance(
+    a: &LinkShape,
+    frame_a: &Isometry3<f64>,
+    b: &LinkShape,
+    frame_b: &Isometry3<f64>,
+) -> Option<f64> {
+    let ((p1, q1, r1), (p2, q2, r2)) = (axis(a, frame_a)?, axis(b, frame_b)?);
+    let (c1, c2) = closest_points(&p1, &q1, &p2, &q2);
+    Some((c2 - c1).norm() - r1 - r2)
+}
+
 /// The distance (m) between the segments `p1 q1` and `p2 q2`.
 #[cfg(test)]
 fn segment_distance(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2: &Point3<f64>) -> f64 {

@@ -21,8 +21,8 @@ pub use hull::HULL_TOLERANCE;
 pub use meshes::link_meshes;
 pub use object::{ObjectCollider, SurfacePoint};
 pub use penetration::{
-    Exactness, Penetration, collides, link_clearance, link_distance, object_penetrations,
-    self_penetrations,
+    Exactness, Penetration, collides, deepest_self_penetration, link_clearance, link_distance,
+    link_pair_distance, object_penetrations, self_penetrations,
 };
 pub use shapes::{HandShapes, LinkShape, PROBE_ACCURACY, Probe};
 

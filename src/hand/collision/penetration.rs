@@ -4,9 +4,9 @@
 use std::ops::ControlFlow;
 
 use nalgebra::{Isometry3, Point3, UnitVector3, Vector3};
-use parry3d_f64::query::contact;
+use parry3d_f64::query::{contact, distance as shape_distance};
 
-use super::capsule::{CapsulePair, capsule_contact};
+use super::capsule::{CapsulePair, capsule_contact, capsule_distance};
 use super::convert::{to_nalgebra, to_point, to_pose, to_vector};
 use super::mesh_contact::shape_mesh_contact;
 use super::object::ObjectCollider;
@@ -360,6 +360,62 @@ pub fn self_penetrations(
                 ControlFlow::<()>::Continue(())
             });
         }
+    })
+}
+
+/// The deepest penetration (m) between the link pairs of `shapes.self_pairs`, as of the last
+/// `kinematics.update`, with the pair: the largest depth [`self_penetrations`] reports, by the
+/// same exact queries (closed form for capsules and balls, parry's contact query otherwise);
+/// `None` when no pair touches.
+pub fn deepest_self_penetration(
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+) -> Option<Penetration> {
+    measure(Operation::SelfPenetrations, || {
+        let mut deepest: Option<Penetration> = None;
+        for &(a, b) in &shapes.self_pairs {
+            let _ = pair_penetrations(shapes, kinematics, a, b, |p| {
+                if deepest.is_none_or(|d| p.depth > d.depth) {
+                    deepest = Some(p);
+                }
+                ControlFlow::<()>::Continue(())
+            });
+        }
+        deepest
+    })
+}
+
+/// The distance (m) between the shapes of links `a` and `b` of the hand, as of the last
+/// `kinematics.update`: 0 when they touch or overlap, infinite when either has no shapes.
+/// Exact: capsules and balls in closed form (their axes' distance minus the radii), other
+/// shapes by parry's GJK distance; a pair of shapes whose bounding balls are farther apart than
+/// the nearest pair found so far is skipped, which changes no answer. Finger closing and
+/// preshaping use it to stop a link at another link of the hand.
+pub fn link_pair_distance(shapes: &HandShapes, kinematics: &Kinematics, a: usize, b: usize) -> f64 {
+    measure(Operation::LinkPairDistance, || {
+        let mut best = f64::INFINITY;
+        for sa in shapes.of_link(a) {
+            let (frame_a, centre_a) = placed(kinematics, sa);
+            for sb in shapes.of_link(b) {
+                let (frame_b, centre_b) = placed(kinematics, sb);
+                let balls = (centre_a - centre_b).norm() - sa.radius - sb.radius;
+                if balls >= best {
+                    continue;
+                }
+                let d = capsule_distance(sa, &frame_a, sb, &frame_b).unwrap_or_else(|| {
+                    let (pose_a, pose_b) = (to_pose(&frame_a), to_pose(&frame_b));
+                    // Every pair of convex shapes is supported; were one not, the balls'
+                    // distance is a lower bound, which is what stopping needs.
+                    shape_distance(&pose_a, sa.shape.as_ref(), &pose_b, sb.shape.as_ref())
+                        .map_or(balls, |found| found.distance)
+                });
+                best = best.min(d.max(0.0));
+                if best == 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        best
     })
 }
 
