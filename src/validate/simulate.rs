@@ -473,6 +473,80 @@ mod tests {
     use super::*;
     use crate::hand::load_hand_description;
 
+    /// The deepest overlap (m) between the colliders of links `a` and `b` as simulated, by
+    /// parry's contact query on the bodies' poses; 0 when apart.
+    fn simulated_overlap(sim: &Sim, a: usize, b: usize) -> f64 {
+        use rapier3d_f64::parry::query::contact;
+        let colliders = |link: usize| sim.world.bodies[sim.links[link]].colliders().to_vec();
+        let mut deepest = 0.0f64;
+        for ca in colliders(a) {
+            for cb in colliders(b) {
+                let (ca, cb) = (&sim.world.colliders[ca], &sim.world.colliders[cb]);
+                if let Ok(Some(c)) =
+                    contact(ca.position(), ca.shape(), cb.position(), cb.shape(), 0.0)
+                {
+                    deepest = deepest.max(-c.dist);
+                }
+            }
+        }
+        deepest
+    }
+
+    /// The DLR/HIT thumb closed with no object (it stops at the straight index finger, short
+    /// of the palm), then driven on towards its limits, inside the palm, with full effort for
+    /// 0.5 s: the simulated hand stays out of itself (within rapier's contact tolerance); with
+    /// its self-contacts filtered out the thumb swings through the index into the palm.
+    #[test]
+    fn a_thumb_squeezed_into_the_hand_stays_out_of_it() {
+        use crate::hand::{ClosingConfig, ObjectCollider, close_fingers};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let hand =
+            load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+        let shapes = HandShapes::new(&hand).unwrap();
+        let far = crate::geometry::primitives::cuboid([0.01; 3])
+            .transformed(&Isometry3::translation(1.0, 0.0, 0.0));
+        let far = ObjectCollider::new(&far).unwrap();
+        let pose = Isometry3::identity();
+        let mut kinematics = Kinematics::new(&hand.model);
+        let closed = close_fingers(
+            &hand,
+            &shapes,
+            &far,
+            &pose,
+            &hand.open,
+            &ClosingConfig::default(),
+            &mut kinematics,
+        );
+        let mut target = closed.q.clone();
+        for &j in &hand.fingers[0].joints {
+            if let Some(dof) = hand.model.joints[j].dof {
+                target[dof] = hand.model.joints[j].limits.1;
+            }
+        }
+        let config = ValidateConfig::default();
+        let run = |filtered_out: bool| {
+            let mut sim = Sim::new(None, &hand, &shapes, &pose, &closed.q, &config);
+            if filtered_out {
+                sim.filter.allowed.iter_mut().for_each(|a| *a = false);
+            }
+            sim.aim(&hand, &closed.q, &target, &config);
+            let mut deepest = 0.0f64;
+            for _ in 0..30 {
+                sim.step();
+                for &(a, b) in &shapes.self_pairs {
+                    deepest = deepest.max(simulated_overlap(&sim, a, b));
+                }
+            }
+            deepest
+        };
+        let (kept, passed) = (run(false), run(true));
+        eprintln!("deepest in the hand: {kept} m with self-contacts, {passed} m without");
+        // Contacts are soft: under full torque a link sinks in by about a millimetre (0.9 mm
+        // here), against 19 mm through the index finger and into the palm without them.
+        assert!(kept < 2e-3, "the simulated hand went {kept} m into itself");
+        assert!(passed > 5e-3, "without self-contacts the hand went only {passed} m in");
+    }
+
     /// With nothing to touch and the motors aiming at the grasp, the simulated hand starts at
     /// the grasp and stays there: the joint frames and couplings reproduce the kinematics.
     #[test]

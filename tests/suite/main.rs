@@ -26,6 +26,7 @@ mod reliability;
 mod replan;
 mod roles;
 mod sampling;
+mod self_collision;
 mod show;
 mod slurm;
 mod source_grasps;

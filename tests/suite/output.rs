@@ -43,6 +43,7 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
             volume: None,
             f_c: 1.5,
             f_g: f64::INFINITY,
+            self_penetration: Some(0.0),
             removal_translation: 0.01,
             removal_rotation: 0.02,
             status: if fc { Status::Ok } else { Status::NotFc },
