@@ -5,7 +5,9 @@
 //!
 //! `cargo run --release --example hand_penetration -- HAND.toml DB...` prints, per database,
 //! the `ok` rows and how many penetrate deeper than 0.5 mm (the removal tolerance), 1 mm and
-//! 5 mm, the deepest (mm) with its link pair, and the same for the rows of every status.
+//! 5 mm, the deepest (mm) with its link pair, and the same for the rows of every status; then
+//! the selected `ok` rows (one per grasp, target and method): how many, how many penetrate
+//! deeper than 0.5 mm, and of those the judge's functional ones.
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use warpgrasp::hand::{HandShapes, Kinematics, deepest_self_penetration, load_hand_description};
@@ -22,6 +24,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let rows = read_rows(&db)?;
         println!("{db}: {} rows", rows.len());
         let mut by_status: Vec<(Status, Vec<f64>, f64, String)> = Vec::new();
+        // Selected ok rows: all, functional, deeper than 0.5 mm, both.
+        let mut selected = [0usize; 4];
         for row in &rows {
             if row.joints.len() != hand.model.dof() {
                 continue; // a failed unit's row: nothing closed
@@ -40,6 +44,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     format!("{} / {other}", hand.model.links[p.link])
                 })
                 .unwrap_or_default();
+            if row.selected && row.status == Status::Ok {
+                let functional = row.functional == Some(true);
+                let deep = depth > 5e-4;
+                selected[0] += 1;
+                selected[1] += usize::from(functional);
+                selected[2] += usize::from(deep);
+                selected[3] += usize::from(functional && deep);
+            }
             let entry = match by_status.iter_mut().position(|e| e.0 == row.status) {
                 Some(e) => &mut by_status[e],
                 None => {
@@ -66,6 +78,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 max * 1e3
             );
         }
+        println!(
+            "  selected ok rows {}: functional {}, > 0.5 mm {}, functional and > 0.5 mm {}",
+            selected[0], selected[1], selected[2], selected[3]
+        );
     }
     Ok(())
 }

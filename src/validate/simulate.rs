@@ -11,10 +11,11 @@
 //! couple them), so only the leader's motor drives the pair.
 //!
 //! The hand touches the object with every link, and itself between the link pairs that
-//! self-collision checks ([`HandShapes::self_pairs`]: finger against finger, finger against
-//! palm, and the non-neighbouring links of one finger), so a squeezing finger stops at another
-//! as closing stops it ([`ContactFilter`]); neighbouring links, which share a joint, pass
-//! through each other as the joint turns.
+//! self-collision checks ([`HandShapes::self_pairs`]) on different fingers or a finger and the
+//! palm, so a squeezing finger stops at another finger or at the palm as closing stops it
+//! ([`ContactFilter`]); neighbouring links, which share a joint, pass through each other as
+//! the joint turns. The checked pairs within one finger (its proximal and distal links) are not
+//! simulated: a finger is one multibody, whose links rapier keeps from touching each other.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::dynamics::{
@@ -116,7 +117,8 @@ struct Sim {
 const OBJECT: u128 = u128::MAX;
 
 /// Which pairs of colliders make contact: the object with every link, and two links of the hand
-/// only if self-collision checks their pair (`allowed`, by link index pairs).
+/// only if self-collision checks their pair (`allowed`, by link index pairs; rapier drops the
+/// pairs within one finger's multibody before asking).
 struct ContactFilter {
     links: usize,
     allowed: Vec<bool>,

@@ -258,35 +258,6 @@ fn far_away() -> ObjectCollider {
     .unwrap()
 }
 
-#[test]
-fn without_an_object_fingers_close_to_their_limits() {
-    let hand = dlr();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let far = far_away();
-    let mut kinematics = Kinematics::new(&hand.model);
-    let closing = close_fingers(
-        &hand,
-        &shapes,
-        &far,
-        &Isometry3::identity(),
-        &hand.open,
-        &ClosingConfig::default(),
-        &mut kinematics,
-    );
-    assert!(closing.contacts.is_empty());
-    for finger in &hand.fingers {
-        for (&j, &c) in finger.joints.iter().zip(&finger.closing) {
-            if let (Some(dof), true) = (hand.model.joints[j].dof, c > 0.0) {
-                assert_eq!(
-                    closing.q[dof], hand.model.joints[j].limits.1,
-                    "{}",
-                    hand.model.joints[j].name
-                );
-            }
-        }
-    }
-}
-
 /// Every finger's closing joints at their closing limits: where preshaping heads in the tests.
 fn curled(hand: &Hand) -> Vec<f64> {
     let mut q = hand.open.clone();
@@ -301,27 +272,8 @@ fn curled(hand: &Hand) -> Vec<f64> {
     q
 }
 
-#[test]
-fn without_an_object_preshaping_arrives_at_the_target_joints() {
-    let hand = dlr();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let far = far_away();
-    let to = curled(&hand);
-    let mut kinematics = Kinematics::new(&hand.model);
-    let q = preshape_fingers(
-        &hand,
-        &shapes,
-        &far,
-        &Isometry3::identity(),
-        &hand.open,
-        &to,
-        &ClosingConfig::default(),
-        &mut kinematics,
-    );
-    for (dof, (a, b)) in q.iter().zip(&to).enumerate() {
-        assert!((a - b).abs() < 1e-12, "DOF {dof}: {a} against {b}");
-    }
-}
+// Closing and preshaping with no object in reach (fingers close to their limits or stop at
+// the hand): tests/suite/self_collision.rs.
 
 #[test]
 fn preshaping_stops_each_finger_on_a_cylinder_along_its_straight_line() {
