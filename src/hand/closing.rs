@@ -25,8 +25,7 @@
 use nalgebra::{Isometry3, Point3, UnitVector3};
 
 use super::collision::{
-    HandShapes, ObjectCollider, link_clearance, link_distance, link_pair_distance,
-    surface_contact,
+    HandShapes, ObjectCollider, link_clearance, link_distance, link_pair_distance, surface_contact,
 };
 use super::{Hand, Kinematics};
 

@@ -69,7 +69,11 @@ fn convex_min(f: impl Fn(f64) -> f64) -> f64 {
 /// The distance from `p` to the segment `a b`.
 fn point_segment(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
     let d = b - a;
-    let t = if d.norm_squared() > 0.0 { ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if d.norm_squared() > 0.0 {
+        ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (p - (a + d * t)).norm()
 }
 
@@ -109,7 +113,11 @@ fn link_gap(hand: &Hand, kinematics: &Kinematics, a: usize, b: usize) -> f64 {
 }
 
 /// The deepest overlap (m, 0 for none) over the pairs that self-collision checks, with the pair.
-fn deepest_overlap(hand: &Hand, shapes: &HandShapes, kinematics: &Kinematics) -> (f64, (usize, usize)) {
+fn deepest_overlap(
+    hand: &Hand,
+    shapes: &HandShapes,
+    kinematics: &Kinematics,
+) -> (f64, (usize, usize)) {
     let mut deepest = (0.0, (0, 0));
     for &(a, b) in &shapes.self_pairs {
         let depth = -link_gap(hand, kinematics, a, b);
@@ -188,7 +196,8 @@ fn two_fingers_closed_onto_a_thin_plate_between_them_stop_at_each_other_not_insi
         &mut kinematics,
     );
     kinematics.update(&hand.model, &Isometry3::identity(), &closing.q);
-    let (left, right) = (hand.model.link("left_finger").unwrap(), hand.model.link("right_finger").unwrap());
+    let (left, right) =
+        (hand.model.link("left_finger").unwrap(), hand.model.link("right_finger").unwrap());
     let to_plate = |link: usize| {
         let s = solids(&hand, &kinematics, link).unwrap();
         gap(&s[0], &plate_solid).unwrap()
@@ -294,7 +303,11 @@ fn a_thumb_closed_towards_the_palm_with_no_object_stops_at_the_palm() {
     let analytic = 0.02 + 0.06 * angle.cos() - 0.008;
     kinematics.update(&hand.model, &Isometry3::identity(), &closing.q);
     let measured = link_gap(&hand, &kinematics, palm, thumb);
-    eprintln!("stopped at {angle} rad: {:.4} mm above the palm ({:.4} mm analytic)", measured * 1e3, analytic * 1e3);
+    eprintln!(
+        "stopped at {angle} rad: {:.4} mm above the palm ({:.4} mm analytic)",
+        measured * 1e3,
+        analytic * 1e3
+    );
     assert!((measured - analytic).abs() < 1e-9, "{measured} against {analytic}");
     assert!((0.0..config.contact_distance).contains(&analytic), "{analytic} m above the palm");
     assert!(angle < (-0.2f64).acos() && angle > 1.76, "{angle}");
@@ -362,7 +375,8 @@ fn preshaping_towards_the_curled_hand_stops_each_finger_at_the_hand_or_its_targe
     let (depth, pair) = deepest_overlap(&hand, &shapes, &kinematics);
     assert!(depth <= 0.0, "{depth} m between {pair:?}");
     for (f, finger) in hand.fingers.iter().enumerate() {
-        let dofs: Vec<usize> = finger.joints.iter().filter_map(|&j| hand.model.joints[j].dof).collect();
+        let dofs: Vec<usize> =
+            finger.joints.iter().filter_map(|&j| hand.model.joints[j].dof).collect();
         let arrived = dofs.iter().all(|&d| (q[d] - to[d]).abs() < 1e-12);
         let touching = finger_gap(&hand, &shapes, &kinematics, f) < config.contact_distance;
         assert!(arrived || touching, "{} stopped short, touching nothing", finger.name);
@@ -416,7 +430,13 @@ fn a_configuration_given_with_overlapping_fingers_is_not_ok() {
         closed += 1;
         kinematics.update(&hand.model, &c.pose, &c.q);
         let (depth, pair) = deepest_overlap(&hand, &shapes, &kinematics);
-        assert_eq!(c.status, Status::SelfCollision, "{:?} {} overlaps {depth} m", c.stage, c.sample);
+        assert_eq!(
+            c.status,
+            Status::SelfCollision,
+            "{:?} {} overlaps {depth} m",
+            c.stage,
+            c.sample
+        );
         assert!(depth > 0.003, "{depth} m at {pair:?}");
         assert!((stored - depth).abs() < 1e-6, "stored {stored} m, measured {depth} m at {pair:?}");
     }
@@ -425,7 +445,8 @@ fn a_configuration_given_with_overlapping_fingers_is_not_ok() {
     // The same with removal checking self-collision: nothing closes overlapping.
     config.removal.self_collision = true;
     let result = replan_naive(&scene, &Isometry3::identity(), &hand.open, &config);
-    let closed: Vec<_> = result.candidates.iter().filter(|c| c.self_penetration.is_some()).collect();
+    let closed: Vec<_> =
+        result.candidates.iter().filter(|c| c.self_penetration.is_some()).collect();
     assert!(!closed.is_empty());
     for c in closed {
         assert_ne!(c.status, Status::SelfCollision);
@@ -486,7 +507,8 @@ fn small_database(dir: &Path, hand: &Path, name: &str) -> PathBuf {
     let manifest = dir.join("manifest.toml");
     std::fs::write(&manifest, text).unwrap();
     let out = dir.join("db");
-    let options = GenerateOptions { out: out.clone(), shard: Shard::ALL, resume: false, threads: Some(2) };
+    let options =
+        GenerateOptions { out: out.clone(), shard: Shard::ALL, resume: false, threads: Some(2) };
     generate(&load_manifest(&manifest).unwrap(), &options, &|_| {}).unwrap();
     out
 }
@@ -521,7 +543,11 @@ fn no_ok_row_of_a_database_has_the_hand_inside_itself() {
                 assert!(own <= 5e-4, "{name}: an ok row {own} m inside itself at {pair:?}");
             }
         }
-        eprintln!("{name}: {ok} ok rows of {}, deepest self-penetration {:.3} mm", rows.len(), deepest * 1e3);
+        eprintln!(
+            "{name}: {ok} ok rows of {}, deepest self-penetration {:.3} mm",
+            rows.len(),
+            deepest * 1e3
+        );
         assert!(ok > 0, "{name}: no ok row to check");
         assert!(deepest <= 5e-4, "{name}: an ok row is {deepest} m inside itself");
     }

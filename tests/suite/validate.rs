@@ -226,8 +226,9 @@ fn verdicts_do_not_depend_on_density_or_solver_substeps() {
         let wrap = validate_grasp(&dlr, &dlr_shapes, &object, &bottle_collider, &pose, &q, config);
         eprintln!("density {} substeps {}: wrap {wrap:?}", config.density, config.substeps);
         // At 700 kg/m^3 the wrap turns 15.5 degrees under its last load, just past the 15
-        // degree limit: it held there while closing let the fingers into each other (issue
-        // 40); closed to where they touch, it is marginal at that weight. It must not be lost.
+        // degree limit: it held there with the joints of a closing that did not stop a finger
+        // at another (issue 40); closed to where they touch, it is marginal at that weight. It
+        // must not be lost.
         if config.density == 700.0 {
             assert!(wrap.max_rotation < 20f64.to_radians(), "{config:?}: {wrap:?}");
             assert!(wrap.max_displacement < 0.02, "{config:?}: {wrap:?}");
