@@ -46,8 +46,9 @@ pub use anatomy::{Finger, Hand, ReferencePoint};
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
     Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration,
-    Probe, SurfaceContact, SurfacePoint, collides, link_clearance, link_distance, link_meshes,
-    object_penetrations, self_penetrations, surface_contact,
+    Probe, SurfaceContact, SurfacePoint, collides, deepest_self_penetration, link_clearance,
+    link_distance, link_meshes, link_pair_distance, object_penetrations, self_penetrations,
+    surface_contact,
 };
 pub use description::load_hand_description;
 pub use kinematics::{Kinematics, direction_jacobian, point_jacobian};

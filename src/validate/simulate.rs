@@ -9,6 +9,13 @@
 //! the planned configuration, and a motor's target is the joint's change from the grasp. A mimic
 //! joint is coupled to its leader (a DoF coupling, as the tendons or linkages of a real hand
 //! couple them), so only the leader's motor drives the pair.
+//!
+//! The hand touches the object with every link, and itself between the link pairs that
+//! self-collision checks ([`HandShapes::self_pairs`]) on different fingers or a finger and the
+//! palm, so a squeezing finger stops at another finger or at the palm as closing stops it
+//! ([`ContactFilter`]); neighbouring links, which share a joint, pass through each other as
+//! the joint turns. The checked pairs within one finger (its proximal and distal links) are not
+//! simulated: a finger is one multibody, whose links rapier keeps from touching each other.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::dynamics::{
@@ -18,10 +25,10 @@ use rapier3d_f64::dynamics::{
 };
 use rapier3d_f64::geometry::{
     BroadPhaseBvh, ColliderBuilder, ColliderSet, Group, InteractionGroups, InteractionTestMode,
-    NarrowPhase, SharedShape, TriMeshFlags,
+    NarrowPhase, SharedShape, SolverFlags, TriMeshFlags,
 };
 use rapier3d_f64::math::{Pose, Vector};
-use rapier3d_f64::pipeline::PhysicsPipeline;
+use rapier3d_f64::pipeline::{ActiveHooks, PairFilterContext, PhysicsHooks, PhysicsPipeline};
 
 use super::config::ValidateConfig;
 use crate::error::{Error, Result};
@@ -102,6 +109,43 @@ struct Sim {
     links: Vec<RigidBodyHandle>,
     /// The motors: joint index, axis, stiffness.
     motors: Vec<(usize, JointAxis, f64)>,
+    /// Which colliders touch.
+    filter: ContactFilter,
+}
+
+/// The `user_data` of the object's collider; a link's collider carries its link index.
+const OBJECT: u128 = u128::MAX;
+
+/// Which pairs of colliders make contact: the object with every link, and two links of the hand
+/// only if self-collision checks their pair (`allowed`, by link index pairs; rapier drops the
+/// pairs within one finger's multibody before asking).
+struct ContactFilter {
+    links: usize,
+    allowed: Vec<bool>,
+}
+
+impl ContactFilter {
+    fn new(links: usize, shapes: &HandShapes) -> Self {
+        let mut allowed = vec![false; links * links];
+        for &(a, b) in &shapes.self_pairs {
+            allowed[a * links + b] = true;
+            allowed[b * links + a] = true;
+        }
+        Self { links, allowed }
+    }
+}
+
+impl PhysicsHooks for ContactFilter {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let data = |h| context.colliders.get(h).map_or(OBJECT, |c| c.user_data);
+        let (a, b) = (data(context.collider1), data(context.collider2));
+        if a == OBJECT || b == OBJECT {
+            return Some(SolverFlags::default());
+        }
+        let (a, b) = (a as usize, b as usize);
+        (a < self.links && b < self.links && self.allowed[a * self.links + b])
+            .then(SolverFlags::default)
+    }
 }
 
 impl Sim {
@@ -118,8 +162,13 @@ impl Sim {
         let mut world = World::default();
         let object_groups =
             InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
-        let hand_groups =
-            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        // Hand links meet the object and each other; `ContactFilter` keeps the link pairs that
+        // self-collision checks.
+        let hand_groups = InteractionGroups::new(
+            Group::GROUP_2,
+            Group::GROUP_1 | Group::GROUP_2,
+            InteractionTestMode::And,
+        );
         let object = object.map(|object| {
             let body = world.bodies.insert(
                 RigidBodyBuilder::dynamic()
@@ -130,7 +179,8 @@ impl Sim {
                 ColliderBuilder::new(object.shape.clone())
                     .density(0.0)
                     .friction(config.friction)
-                    .collision_groups(object_groups),
+                    .collision_groups(object_groups)
+                    .user_data(OBJECT),
                 body,
                 &mut world.bodies,
             );
@@ -162,7 +212,9 @@ impl Sim {
                             .position(Pose::from(shape.origin))
                             .density(config.link_density)
                             .friction(config.friction)
-                            .collision_groups(hand_groups),
+                            .collision_groups(hand_groups)
+                            .user_data(link as u128)
+                            .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
                         handle,
                         &mut world.bodies,
                     );
@@ -252,7 +304,8 @@ impl Sim {
             length_unit: 0.1,
             ..IntegrationParameters::default()
         };
-        Self { world, pipeline: PhysicsPipeline::new(), parameters, object, links, motors }
+        let filter = ContactFilter::new(model.links.len(), shapes);
+        Self { world, pipeline: PhysicsPipeline::new(), parameters, object, links, motors, filter }
     }
 
     /// Sets every motor's target to `target` (q order; the grasp's joints `grasp`).
@@ -281,7 +334,7 @@ impl Sim {
     }
 
     fn step(&mut self) {
-        self.world.step(&mut self.pipeline, &self.parameters);
+        self.world.step(&mut self.pipeline, &self.parameters, &self.filter);
     }
 }
 
@@ -359,7 +412,7 @@ pub fn simulate(
         let mut path: Vec<Point3<f64>> = Vec::new();
         let (settle_after, window) = (steps(config.settle_after), steps(config.settle_window));
         for step in 0..steps(config.load_time) {
-            world.step(&mut sim.pipeline, &sim.parameters);
+            world.step(&mut sim.pipeline, &sim.parameters, &sim.filter);
             let now = motion(&world);
             worst.displacement = worst.displacement.max(now.displacement);
             worst.rotation = worst.rotation.max(now.rotation);
@@ -393,7 +446,12 @@ struct World {
 }
 
 impl World {
-    fn step(&mut self, pipeline: &mut PhysicsPipeline, parameters: &IntegrationParameters) {
+    fn step(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        parameters: &IntegrationParameters,
+        hooks: &dyn PhysicsHooks,
+    ) {
         pipeline.step(
             Vector::ZERO,
             parameters,
@@ -406,7 +464,7 @@ impl World {
             &mut self.multibody_joints,
             &mut self.soft_bodies,
             &mut self.ccd,
-            &(),
+            hooks,
             &(),
         );
     }
@@ -416,6 +474,80 @@ impl World {
 mod tests {
     use super::*;
     use crate::hand::load_hand_description;
+
+    /// The deepest overlap (m) between the colliders of links `a` and `b` as simulated, by
+    /// parry's contact query on the bodies' poses; 0 when apart.
+    fn simulated_overlap(sim: &Sim, a: usize, b: usize) -> f64 {
+        use rapier3d_f64::parry::query::contact;
+        let colliders = |link: usize| sim.world.bodies[sim.links[link]].colliders().to_vec();
+        let mut deepest = 0.0f64;
+        for ca in colliders(a) {
+            for cb in colliders(b) {
+                let (ca, cb) = (&sim.world.colliders[ca], &sim.world.colliders[cb]);
+                if let Ok(Some(c)) =
+                    contact(ca.position(), ca.shape(), cb.position(), cb.shape(), 0.0)
+                {
+                    deepest = deepest.max(-c.dist);
+                }
+            }
+        }
+        deepest
+    }
+
+    /// The DLR/HIT thumb closed with no object (it stops at the straight index finger, short
+    /// of the palm), then driven on towards its limits, inside the palm, with full effort for
+    /// 0.5 s: the simulated hand stays out of itself (within rapier's contact tolerance); with
+    /// its self-contacts filtered out the thumb swings through the index into the palm.
+    #[test]
+    fn a_thumb_squeezed_into_the_hand_stays_out_of_it() {
+        use crate::hand::{ClosingConfig, ObjectCollider, close_fingers};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let hand =
+            load_hand_description(root.join("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+        let shapes = HandShapes::new(&hand).unwrap();
+        let far = crate::geometry::primitives::cuboid([0.01; 3])
+            .transformed(&Isometry3::translation(1.0, 0.0, 0.0));
+        let far = ObjectCollider::new(&far).unwrap();
+        let pose = Isometry3::identity();
+        let mut kinematics = Kinematics::new(&hand.model);
+        let closed = close_fingers(
+            &hand,
+            &shapes,
+            &far,
+            &pose,
+            &hand.open,
+            &ClosingConfig::default(),
+            &mut kinematics,
+        );
+        let mut target = closed.q.clone();
+        for &j in &hand.fingers[0].joints {
+            if let Some(dof) = hand.model.joints[j].dof {
+                target[dof] = hand.model.joints[j].limits.1;
+            }
+        }
+        let config = ValidateConfig::default();
+        let run = |filtered_out: bool| {
+            let mut sim = Sim::new(None, &hand, &shapes, &pose, &closed.q, &config);
+            if filtered_out {
+                sim.filter.allowed.iter_mut().for_each(|a| *a = false);
+            }
+            sim.aim(&hand, &closed.q, &target, &config);
+            let mut deepest = 0.0f64;
+            for _ in 0..30 {
+                sim.step();
+                for &(a, b) in &shapes.self_pairs {
+                    deepest = deepest.max(simulated_overlap(&sim, a, b));
+                }
+            }
+            deepest
+        };
+        let (kept, passed) = (run(false), run(true));
+        eprintln!("deepest in the hand: {kept} m with self-contacts, {passed} m without");
+        // Contacts are soft: under full torque a link sinks in by about a millimetre (0.9 mm
+        // here), against 19 mm through the index finger and into the palm without them.
+        assert!(kept < 2e-3, "the simulated hand went {kept} m into itself");
+        assert!(passed > 5e-3, "without self-contacts the hand went only {passed} m in");
+    }
 
     /// With nothing to touch and the motors aiming at the grasp, the simulated hand starts at
     /// the grasp and stays there: the joint frames and couplings reproduce the kinematics.
