@@ -34,12 +34,6 @@ impl TransferKey {
             self.method.name(),
         ]
     }
-
-    /// The (source grasp, target object) pair, without the method: what the evaluation's tables
-    /// compare the two methods on.
-    pub fn pair(&self) -> (&str, &str, &str, &str) {
-        (&self.category, &self.source_object, &self.source_grasp, &self.target_object)
-    }
 }
 
 impl std::fmt::Display for TransferKey {
