@@ -5,9 +5,11 @@
 # the hand or the replanner; tests/suite/source_grasps.rs checks the committed files still hold.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Usage: bash scripts/author-grasps.sh [HAND]: HAND is dlr_hit2 (the default: the recipes' own
-# hand, grasps in datasets/grasps/), allegro or leap (grasps in datasets/grasps/HAND/; the
-# recipes name roles, which each hand description maps to its links).
+# Usage: bash scripts/author-grasps.sh [HAND [OUT]]: HAND is dlr_hit2 (the default: the recipes'
+# own hand, grasps in datasets/grasps/), allegro or leap (grasps in datasets/grasps/HAND/; the
+# recipes name roles, which each hand description maps to its links). OUT, a folder as deep in
+# the repository as the default one (the grasp files name their hand relative to it), writes
+# them elsewhere, so that a run that reads the committed grasps is not disturbed.
 hand=${1:-dlr_hit2}
 case $hand in
     dlr_hit2) hand_option=(); out=datasets/grasps ;;
@@ -15,12 +17,12 @@ case $hand in
     leap) hand_option=(--hand datasets/hands/leap/leap_hand_right.toml) ;;
     *) echo "unknown hand $hand: give dlr_hit2, allegro or leap" >&2; exit 2 ;;
 esac
-out=${out:-datasets/grasps/$hand}
+out=${2:-${out:-datasets/grasps/$hand}}
 mkdir -p "$out"
 cargo build --release --locked --quiet
 # author RECIPE OBJECT[:SEED]...: the recipe on each object, with the replanner's seed (default
 # 0; a few objects need another start to find a grasp the judge accepts); where none is found,
-# the next two seeds are tried.
+# the next five seeds are tried.
 author() {
     local recipe=$1
     shift
@@ -28,7 +30,7 @@ author() {
         local object=${spec%%:*} seed=0
         [[ $spec == *:* ]] && seed=${spec##*:}
         local try done=false
-        for try in "$seed" $((seed + 1)) $((seed + 2)); do
+        for try in $(seq "$seed" $((seed + 5))); do
             if ./target/release/warpgrasp author "datasets/recipes/$recipe.toml" "${hand_option[@]}" \
                 --object "datasets/default/$object.ply" --seed "$try" \
                 --out "$out/${object}_${recipe##*_}.toml"; then

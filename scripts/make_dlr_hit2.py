@@ -134,7 +134,9 @@ def sidecar():
     its +y and flexes towards its -x.
     """
     lines = ["# Hand description of the DLR/HIT hand II model, written by scripts/make_dlr_hit2.py.",
-             'urdf = "dlr_hit2.urdf"', 'palm = "palm"', ""]
+             'urdf = "dlr_hit2.urdf"', 'palm = "palm"',
+             "# The approach direction (hand frame): the palm's normal, towards where the fingers curl.",
+             'approach = [1.0, 0.0, 0.0]', ""]
     for finger in BASES:
         lines += ["[[finger]]", f'name = "{finger}"',
                   f'joints = ["{finger}_j0", "{finger}_j1", "{finger}_j2", "{finger}_j3"]',

@@ -35,10 +35,13 @@ pub enum Operation {
     Warp,
     /// The SLSQP reach optimisation (once per contact variant).
     Reach,
-    /// One candidate: removal, preshaping, closing, quality and scoring.
+    /// One candidate: removal (shared by a pose's two candidates), approach, preshaping,
+    /// closing, quality and scoring.
     Candidate,
     /// Collision removal of one candidate.
     Removal,
+    /// The approach to contact of one candidate.
+    Approach,
     /// Preshaping the fingers of one candidate.
     Preshape,
     /// Closing the fingers of one candidate.
@@ -73,12 +76,13 @@ pub enum Operation {
 
 impl Operation {
     /// Every operation, in report order.
-    pub const ALL: [Self; 19] = [
+    pub const ALL: [Self; 20] = [
         Self::Alignment,
         Self::Warp,
         Self::Reach,
         Self::Candidate,
         Self::Removal,
+        Self::Approach,
         Self::Preshape,
         Self::Closing,
         Self::Quality,
@@ -103,6 +107,7 @@ impl Operation {
             Self::Reach => "reach",
             Self::Candidate => "candidate",
             Self::Removal => "removal",
+            Self::Approach => "approach",
             Self::Preshape => "preshape",
             Self::Closing => "closing",
             Self::Quality => "quality",

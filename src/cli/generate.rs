@@ -9,11 +9,12 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use warpgrasp::pipeline::{
-    EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Plan, Shard, UnitReport, ValidateMode,
-    generate, load_manifest,
+    ApproachMode, EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Plan, Shard, UnitReport,
+    ValidateMode, generate, load_manifest,
 };
 use warpgrasp::profile::{self, Measured};
 use warpgrasp::replan::{Pregrasp, Selection};
+use warpgrasp::validate::Squeeze;
 
 use super::Output;
 
@@ -62,6 +63,23 @@ pub(super) struct Overrides {
     /// optimised (default: the manifest's `pregrasp`, else preshaped).
     #[arg(long)]
     pregrasp: Option<Pregrasp>,
+    /// Whether the open hand approaches to contact before closing: both (each pose gives the
+    /// candidate without the approach and the one with it) or none (default: the manifest's
+    /// `approach`, else none).
+    #[arg(long)]
+    approach: Option<ApproachMode>,
+    /// How the physics test's motors squeeze: uniform, balanced or contacts (default: the
+    /// manifest's `[parameters.physics] squeeze_rule`, else uniform).
+    #[arg(long)]
+    squeeze: Option<Squeeze>,
+    /// Functional first: simulate only candidates scored within (1 + BAND) times the best
+    /// (default: the manifest's `validate_band`, else none).
+    #[arg(long)]
+    validate_band: Option<f64>,
+    /// The run seed (default: the manifest's `seed`, else 0), so that a manifest is run over
+    /// several seeds without editing it.
+    #[arg(long)]
+    seed: Option<u64>,
 }
 
 impl Overrides {
@@ -78,6 +96,18 @@ impl Overrides {
         }
         if let Some(pregrasp) = self.pregrasp {
             manifest.parameters.pregrasp = pregrasp;
+        }
+        if let Some(approach) = self.approach {
+            manifest.parameters.approach = approach;
+        }
+        if let Some(rule) = self.squeeze {
+            manifest.parameters.physics.squeeze_rule = rule;
+        }
+        if let Some(band) = self.validate_band {
+            manifest.parameters.validate_band = Some(band);
+        }
+        if let Some(seed) = self.seed {
+            manifest.seed = seed;
         }
     }
 }

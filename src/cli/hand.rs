@@ -79,6 +79,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     match &hand {
         Some(hand) => {
             outln!("  palm: {}", model.links[hand.palm]);
+            let a = hand.approach;
+            outln!("  approach (palm normal, hand frame): [{:.3}, {:.3}, {:.3}]", a.x, a.y, a.z);
             for f in &hand.fingers {
                 let joints: Vec<&str> =
                     f.joints.iter().map(|&j| model.joints[j].name.as_str()).collect();

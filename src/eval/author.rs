@@ -7,7 +7,10 @@
 //! each placed so that the targeted reference points' centroid sits on the contacts' centroid,
 //! runs the reach optimisation from each, and replans from the few with the lowest f_c. Of the
 //! valid candidates, the lowest-f_g one that the judge accepts against the recipe wins, if its
-//! grasp as read back from the file still closes to force closure (else the next one).
+//! grasp as read back from the file still closes to force closure and holds on the object in
+//! the physics test (else the next one). Every pose is closed twice, as it is and after the open
+//! hand approached to contact along its palm normal, so that a grasp may wrap the object with
+//! the palm and the proximal links.
 
 use std::collections::BTreeMap;
 
@@ -20,7 +23,7 @@ use super::recipe::{ContactLink, Recipe};
 use crate::datasets::{GroundTruth, InstanceInfo};
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
-use crate::hand::{Hand, HandShapes, Kinematics, ObjectCollider, RoleLink};
+use crate::hand::{ApproachConfig, Hand, HandShapes, Kinematics, ObjectCollider, RoleLink};
 use crate::judge::{
     CanonicalContact, JudgeConfig, Judgement, KeyContact, canonical_contacts, judge,
 };
@@ -29,6 +32,7 @@ use crate::replan::{
     Candidate, Pregrasp, ReachTarget, ReplanConfig, Scene, Selection, SourceGrasp, Status,
     optimise_reach, replan, sample_rotation_within,
 };
+use crate::validate::{SimObject, ValidateConfig, validate_grasp};
 
 /// Settings of [`author_grasp`].
 #[derive(Debug, Clone, PartialEq)]
@@ -46,6 +50,13 @@ pub struct AuthorConfig {
     pub replan: ReplanConfig,
     /// The judge the result must pass against the recipe.
     pub judge: JudgeConfig,
+    /// The physics test the result must pass on its own source object, where set: a grasp
+    /// that does not hold on its source cannot transfer into one that holds on a target.
+    /// Default: the default protocol ([`ValidateConfig::default`]).
+    pub physics: Option<ValidateConfig>,
+    /// The most judge-accepted candidates simulated, best first, before authoring fails.
+    /// Default 40.
+    pub max_simulated: usize,
 }
 
 impl Default for AuthorConfig {
@@ -56,9 +67,12 @@ impl Default for AuthorConfig {
             replan: ReplanConfig {
                 pregrasp: Pregrasp::Open,
                 selection: Selection::Reference,
+                approach: Some(ApproachConfig::default()),
                 ..ReplanConfig::default()
             },
             judge: JudgeConfig::default(),
+            physics: Some(ValidateConfig::default()),
+            max_simulated: 40,
         }
     }
 }
@@ -270,9 +284,23 @@ pub fn author_grasp(
             },
         )
     };
+    let body = config.physics.as_ref().map(|p| SimObject::new(mesh, p)).transpose()?;
+    let mut simulated = 0;
+    let mut holds = |grasp: &SourceGrasp| {
+        let (Some(physics), Some(body)) = (&config.physics, &body) else { return true };
+        simulated += 1;
+        if simulated > config.max_simulated {
+            return false;
+        }
+        let Ok((q, _)) = grasp.contacts(hand, shapes, &collider, &config.replan.closing) else {
+            return false;
+        };
+        validate_grasp(hand, shapes, body, &collider, &grasp.pose, &q, physics).pass
+    };
     let found = accepted.into_iter().find_map(|(candidate, judgement)| {
         let grasp = grasp_of(&candidate);
-        reproduces(&grasp.as_read_back()).then_some((grasp, candidate, judgement))
+        let read_back = grasp.as_read_back();
+        (reproduces(&read_back) && holds(&read_back)).then_some((grasp, candidate, judgement))
     });
     let Some((grasp, candidate, judgement)) = found else {
         return Err(Error::InvalidParameter {
@@ -280,10 +308,17 @@ pub fn author_grasp(
             detail: format!(
                 "{}: no grasp found: {valid} valid candidates, {functional} functional, none \
                  of those still force closure when the hand is closed again from the written \
-                 grasp (best share of the recipe's weight matched: {:.2}, needed {:.2} with \
+                 grasp{} (best share of the recipe's weight matched: {:.2}, needed {:.2} with \
                  every key contact on its part); move the contacts to where the hand can reach \
                  them together",
                 recipe.path.display(),
+                match config.physics {
+                    Some(_) => format!(
+                        " and holding on the object in the physics test ({} simulated)",
+                        simulated.min(config.max_simulated)
+                    ),
+                    None => String::new(),
+                },
                 best_share,
                 config.judge.min_share
             ),

@@ -52,4 +52,8 @@ pub struct Hand {
     /// Link pairs never checked for self-collision (besides neighbours), from the description's
     /// `self_collision_ignore = [["link_a", "link_b"], ...]`.
     pub self_collision_ignore: Vec<(usize, usize)>,
+    /// The direction the open hand approaches an object in (hand frame, unit): the palm's
+    /// normal, out of the palm towards where the fingers close. The description's `approach`
+    /// key, or derived from the proximal links' reference points (see the description loader).
+    pub approach: UnitVector3<f64>,
 }

@@ -28,6 +28,8 @@ struct DescriptionFile {
     #[serde(default)]
     self_collision_ignore: Vec<[String; 2]>,
     effort: Option<EffortFile>,
+    /// The approach direction (hand frame); derived when absent.
+    approach: Option<[f64; 3]>,
 }
 
 /// Torque limits (N m) that replace the URDF's `effort` where that is a placeholder: one value
@@ -176,7 +178,41 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
         }
         model.joints[j].effort = Some(value);
     }
-    Ok(Hand { model, palm, fingers, open, reference_points, self_collision_ignore })
+    let approach = match file.approach {
+        Some(a) => UnitVector3::try_new(Vector3::from(a), 1e-12)
+            .ok_or_else(|| bad("approach: a zero vector; give the palm's normal".into()))?,
+        None => derived_approach(&model, &fingers, &open, &reference_points).ok_or_else(|| {
+            bad("approach: no reference point faces a common direction to derive the \
+                 palm's normal from; give `approach = [x, y, z]` (hand frame)"
+                .into())
+        })?,
+    };
+    Ok(Hand { model, palm, fingers, open, reference_points, self_collision_ignore, approach })
+}
+
+/// The approach direction of a description without `approach`: the mean, in the hand frame at
+/// the open configuration, of the normals of the reference points on the fingers' proximal
+/// links (they face the object as the palm does, in a hand whose open fingers are extended), or
+/// of every reference point where no finger has a proximal one. `None` where they cancel out.
+fn derived_approach(
+    model: &HandModel,
+    fingers: &[Finger],
+    open: &[f64],
+    reference_points: &[ReferencePoint],
+) -> Option<UnitVector3<f64>> {
+    let mut kinematics = Kinematics::new(model);
+    kinematics.update(model, &Isometry3::identity(), open);
+    let proximal: Vec<usize> =
+        fingers.iter().filter_map(|f| f.segments[Segment::Proximal as usize]).collect();
+    let facing = |r: &&ReferencePoint| proximal.contains(&r.link);
+    let chosen: Vec<&ReferencePoint> = if reference_points.iter().any(|r| facing(&r)) {
+        reference_points.iter().filter(facing).collect()
+    } else {
+        reference_points.iter().collect()
+    };
+    let sum: Vector3<f64> =
+        chosen.iter().map(|r| kinematics.link_pose(r.link).rotation * r.normal.into_inner()).sum();
+    UnitVector3::try_new(sum, 1e-6 * chosen.len().max(1) as f64)
 }
 
 /// Reference points from the collision geometry, for a description that lists none: for every

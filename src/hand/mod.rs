@@ -32,6 +32,7 @@
 //! ```
 
 mod anatomy;
+mod approach;
 mod closing;
 mod collision;
 mod description;
@@ -43,6 +44,7 @@ mod roles;
 mod self_check;
 
 pub use anatomy::{Finger, Hand, ReferencePoint};
+pub use approach::{Approach, ApproachConfig, approach_to_contact};
 pub use closing::{Closing, ClosingConfig, HandContact, close_fingers};
 pub use collision::{
     Exactness, HULL_TOLERANCE, HandShapes, LinkShape, ObjectCollider, PROBE_ACCURACY, Penetration,

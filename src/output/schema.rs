@@ -84,7 +84,7 @@ fn normals<'a>(normals: impl Iterator<Item = &'a UnitVector3<f64>>) -> Vec<[f64;
 use Values::*;
 
 /// Every column of the candidate table, in file order.
-pub const COLUMNS: [Column; 43] = [
+pub const COLUMNS: [Column; 45] = [
     column(
         "category",
         false,
@@ -124,9 +124,21 @@ pub const COLUMNS: [Column; 43] = [
     ),
     column("sample", false, "index within the stage", UInt32(|r| r.candidate.sample as u32)),
     column(
+        "approached",
+        false,
+        "whether the open hand approached to contact along its palm normal before closing (with `approach = \"both\"`, every pose gives one row without and one with; stage, sample and this identify a row of a variant)",
+        Bool(|r| Some(r.candidate.approached)),
+    ),
+    column(
+        "approach_m",
+        true,
+        "how far the approach moved the hand before a link touched (m; null: no approach, or not closed)",
+        Float(|r| r.candidate.approach_distance),
+    ),
+    column(
         "status",
         false,
-        "`ok` (collision-free: no link deeper than 0.5 mm in the object or in another link of the hand; FC), `not_fc`, `self_collision` (closed with two links of the hand overlapping deeper than 0.5 mm; see `self_penetration`), `collision_unresolved`, `optimiser_failed`, `skipped` (early stop) or `failed` (the unit could not run; see `message`)",
+        "`ok` (collision-free: no link deeper than 0.5 mm in the object or in another link of the hand; FC), `not_fc`, `self_collision` (closed with two links of the hand overlapping deeper than 0.5 mm; see `self_penetration`), `collision_unresolved`, `optimiser_failed`, `no_approach` (the approach candidate of a pose where the hand could not approach: a link touched at the start, or none within the approach distance; not closed, as the row without the approach is the same grasp), `skipped` (early stop) or `failed` (the unit could not run; see `message`)",
         Dictionary(|r| r.candidate.status.name()),
     ),
     column("message", true, "why, where known", Text(|r| r.message.as_deref())),

@@ -3,14 +3,14 @@
 //! from the parameters at a call site.
 
 use crate::align::{AlignConfig, AlignSeeds};
-use crate::hand::ClosingConfig;
+use crate::hand::{ApproachConfig, ClosingConfig};
 use crate::io::LoadOptions;
 use crate::quality::{QualityConfig, QualityMeasures};
 use crate::replan::ReplanConfig;
 use crate::validate::ValidateConfig;
 use crate::warp::WarpConfig;
 
-use super::manifest::{EarlyStop, Parameters, ValidateMode};
+use super::manifest::{ApproachMode, EarlyStop, Parameters, ValidateMode};
 
 /// The settings of every stage of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +54,9 @@ pub struct ValidationPlan {
     /// Candidates with at least this epsilon are simulated first
     /// (`parameters.validate_min_epsilon`).
     pub min_epsilon: f64,
+    /// Only candidates scored within `(1 + band)` times the best are simulated
+    /// (`parameters.validate_band`).
+    pub band: Option<f64>,
 }
 
 impl StageConfigs {
@@ -73,6 +76,13 @@ impl StageConfigs {
             }),
             selection: p.selection,
             pregrasp: p.pregrasp,
+            approach: match p.approach {
+                ApproachMode::None => None,
+                ApproachMode::Both => Some(ApproachConfig {
+                    max_distance: p.approach_distance,
+                    ..ApproachConfig::default()
+                }),
+            },
             stop_below_f_g: None,
             skip_above_f_c: None,
             seed: 0,
@@ -97,6 +107,7 @@ impl StageConfigs {
                     ValidateMode::Fc => usize::MAX,
                 },
                 min_epsilon: p.validate_min_epsilon,
+                band: p.validate_band,
             },
             max_surflets: p.max_surflets,
         }

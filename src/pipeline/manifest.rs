@@ -9,9 +9,10 @@ use serde::{Deserialize, Serialize};
 
 use super::names::unique_names;
 use crate::error::{Error, Result};
+use crate::hand::ApproachConfig;
 use crate::io::Units;
 use crate::replan::{Pregrasp, Selection};
-use crate::validate::ValidateConfig;
+use crate::validate::{Squeeze, ValidateConfig};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -103,6 +104,14 @@ pub struct Parameters {
     /// freed of collision with the optimised joints and closes from there);
     /// `replan::Pregrasp`. Default `"preshaped"`.
     pub pregrasp: Pregrasp,
+    /// Whether the open hand approaches to contact before closing (`"both"`: every pose freed
+    /// of collision gives two candidates, closed where it was freed and closed after the hand
+    /// moved along its palm normal until a link touched, at most `approach_distance`; the
+    /// `approached` column says which) or not (`"none"`). Default `"none"`.
+    pub approach: ApproachMode,
+    /// The farthest the approach moves the hand (m). Default 0.03, GraspIt!'s strict
+    /// auto-grasp energy's 30 mm.
+    pub approach_distance: f64,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
     /// Default `"selected"`: the valid candidates of each (grasp, target, method) best first by
     /// the selection score until one holds (at most `validate_limit`), and the selected grasp is
@@ -117,6 +126,12 @@ pub struct Parameters {
     /// `datasets/generate.toml`, 36 % of those with epsilon >= 0.03 hold, 15 % of all).
     /// Default 0: the selection score's order alone.
     pub validate_min_epsilon: f64,
+    /// Functional first: simulate only the valid candidates whose selection score is at most
+    /// `(1 + validate_band)` times the best one's, so that a holding grasp never replaces one
+    /// scored clearly better; the selected grasp is the best-scored of them that holds, else
+    /// the best-scored (`sim_pass` false). Default: none (every valid candidate may be
+    /// simulated, up to `validate_limit`).
+    pub validate_band: Option<f64>,
     /// The physics test's protocol (`[parameters.physics]`): the object's density, the motors'
     /// squeeze and compliance, the load. Default: `validate::ValidateConfig`'s defaults.
     pub physics: Physics,
@@ -136,6 +151,37 @@ pub struct Parameters {
     /// surface fails its units with its area (usually a mesh in millimetres read as metres).
     /// Default 2,000,000 (about 10.6 m^2).
     pub max_surflets: usize,
+}
+
+/// Whether candidates approach to contact before closing (`parameters.approach`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ApproachMode {
+    /// No approach: the fingers close where collision removal left the open hand.
+    #[default]
+    None,
+    /// Both: each pose gives the candidate without the approach and the one with it.
+    Both,
+}
+
+impl ApproachMode {
+    /// Every mode.
+    pub const ALL: [Self; 2] = [Self::None, Self::Both];
+
+    /// The name the manifest and the command line use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Both => "both",
+        }
+    }
+}
+
+impl std::str::FromStr for ApproachMode {
+    type Err = crate::named::UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::named::parse_named(s, &Self::ALL, Self::name)
+    }
 }
 
 /// Which candidates the physics validation simulates.
@@ -185,6 +231,12 @@ pub struct Physics {
     /// The share of its effort each closing joint squeezes with at the grasp. Default 0.5
     /// ([`ValidateConfig::squeeze`]).
     pub squeeze: f64,
+    /// How the motors squeeze: `"uniform"`, `"balanced"` or `"contacts"` (each touching link
+    /// `squeeze_depth` past its contact). Default: [`ValidateConfig::squeeze_rule`].
+    pub squeeze_rule: Squeeze,
+    /// How far past its contact each touching link aims with `squeeze_rule = "contacts"` (m).
+    /// Default 0.01 ([`ValidateConfig::squeeze_depth`]).
+    pub squeeze_depth: f64,
     /// How far a revolute joint's motor is from its target when it exerts its full effort
     /// (rad); each motor's stiffness is its effort over this. Default 0.5
     /// ([`ValidateConfig::compliance`]).
@@ -203,6 +255,8 @@ impl Default for Physics {
         Self {
             density: d.density,
             squeeze: d.squeeze,
+            squeeze_rule: d.squeeze_rule,
+            squeeze_depth: d.squeeze_depth,
             compliance: d.compliance,
             load_factor: d.load_factor,
             load_mass: d.load_mass,
@@ -217,6 +271,8 @@ impl Physics {
             friction,
             density: self.density,
             squeeze: self.squeeze,
+            squeeze_rule: self.squeeze_rule,
+            squeeze_depth: self.squeeze_depth,
             compliance: self.compliance,
             load_factor: self.load_factor,
             load_mass: self.load_mass,
@@ -260,9 +316,12 @@ impl Default for Parameters {
             volume: false,
             selection: Selection::Contacts,
             pregrasp: Pregrasp::Preshaped,
+            approach: ApproachMode::None,
+            approach_distance: ApproachConfig::default().max_distance,
             validate: ValidateMode::Selected,
             validate_limit: 12,
             validate_min_epsilon: 0.0,
+            validate_band: None,
             physics: Physics::default(),
             early_stop: None,
             max_candidates: 100_000_000,
@@ -511,6 +570,17 @@ fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
             p.validate_min_epsilon
         ));
     }
+    if let Some(band) = p.validate_band
+        && !(band.is_finite() && band >= 0.0)
+    {
+        problems.push(format!("parameters.validate_band = {band} must be at least 0"));
+    }
+    if !(p.approach_distance.is_finite() && p.approach_distance > 0.0) {
+        problems.push(format!(
+            "parameters.approach_distance = {} must be a positive distance (m)",
+            p.approach_distance
+        ));
+    }
     if !(p.max_mesh_mb.is_finite() && p.max_mesh_mb > 0.0) {
         problems.push(format!("parameters.max_mesh_mb = {} must be positive", p.max_mesh_mb));
     }
@@ -521,6 +591,7 @@ fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
         ("density", p.physics.density),
         ("squeeze", p.physics.squeeze),
         ("compliance", p.physics.compliance),
+        ("squeeze_depth", p.physics.squeeze_depth),
     ];
     for (key, value) in physics {
         if !(value.is_finite() && value > 0.0) {

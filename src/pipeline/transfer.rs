@@ -234,7 +234,7 @@ fn select_and_validate(
     let order = selection_order(rows.iter().map(|r| &r.candidate));
     let Some(&best) = order.first() else { return };
     rows[best].selected = true;
-    let ValidationPlan { mode, limit, min_epsilon } = unit.configs().validation;
+    let ValidationPlan { mode, limit, min_epsilon, band } = unit.configs().validation;
     if mode == ValidateMode::None {
         return;
     }
@@ -247,9 +247,13 @@ fn select_and_validate(
     };
     let config = &unit.configs().validate;
     // Best first, those with epsilon >= validate_min_epsilon before the others.
+    // Functional first: only those scored within the band of the best.
+    let best_score = rows[best].candidate.f_g;
+    let within = |i: &usize| band.is_none_or(|b| rows[*i].candidate.f_g <= best_score * (1.0 + b));
     let (mut simulate, rest): (Vec<usize>, Vec<usize>) = order
         .iter()
         .copied()
+        .filter(within)
         .partition(|&i| rows[i].candidate.epsilon.unwrap_or(0.0) >= min_epsilon);
     simulate.extend(rest);
     let queue: Vec<usize> = simulate.into_iter().take(limit).collect();

@@ -82,6 +82,11 @@ pub enum Status {
     CollisionUnresolved,
     /// The reach optimisation failed (feasibility stage only); the candidate is its best point.
     OptimiserFailed,
+    /// The approach candidate of a pose where the open hand could not approach: a link
+    /// touched the object where collision removal left the hand, or none touched within the
+    /// approach distance (the hand backs off, as GraspIt! does). The candidate without the
+    /// approach is the same grasp, so this one is not closed again.
+    NoApproach,
     /// Skipped by an early-termination rule.
     Skipped,
     /// The whole unit failed before any candidate (an object that does not load or align, a
@@ -91,12 +96,13 @@ pub enum Status {
 
 impl Status {
     /// Every status.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Ok,
         Self::NotFc,
         Self::SelfCollision,
         Self::CollisionUnresolved,
         Self::OptimiserFailed,
+        Self::NoApproach,
         Self::Skipped,
         Self::Failed,
     ];
@@ -109,6 +115,7 @@ impl Status {
             Status::SelfCollision => "self_collision",
             Status::CollisionUnresolved => "collision_unresolved",
             Status::OptimiserFailed => "optimiser_failed",
+            Status::NoApproach => "no_approach",
             Status::Skipped => "skipped",
             Status::Failed => "failed",
         }
@@ -153,6 +160,15 @@ pub struct Candidate {
     pub stage: Stage,
     /// Its index within the stage (0 for feasibility).
     pub sample: usize,
+    /// Whether the hand approached to contact before closing ([`approach_to_contact`]); with
+    /// the approach on, every pose gives two candidates, without and with it, so `stage`,
+    /// `sample` and this identify a candidate of a variant.
+    ///
+    /// [`approach_to_contact`]: crate::hand::approach_to_contact
+    pub approached: bool,
+    /// How far the approach moved the hand along its approach direction (m), where it touched
+    /// the object; `None` for a candidate without the approach, or one not closed.
+    pub approach_distance: Option<f64>,
     /// The final hand pose (hand frame to object frame), after collision removal.
     pub pose: Isometry3<f64>,
     /// The final joints, after closing.
@@ -199,6 +215,8 @@ impl Candidate {
         Self {
             stage,
             sample,
+            approached: false,
+            approach_distance: None,
             pose,
             q,
             contacts: Vec::new(),
@@ -213,5 +231,10 @@ impl Candidate {
             status,
             time_us: 0,
         }
+    }
+
+    /// This candidate, marked as the approach candidate of its pose where `approached`.
+    pub fn approached(self, approached: bool) -> Self {
+        Self { approached, ..self }
     }
 }

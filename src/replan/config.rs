@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::select::Selection;
-use crate::hand::{ClosingConfig, RemovalConfig};
+use crate::hand::{ApproachConfig, ClosingConfig, RemovalConfig};
 use crate::quality::{QualityConfig, QualityMeasures};
 
 /// Settings of [`replan`](super::replan) and [`replan_naive`](super::replan_naive).
@@ -40,6 +40,10 @@ pub struct ReplanConfig {
     pub removal: RemovalConfig,
     /// Finger closing.
     pub closing: ClosingConfig,
+    /// The approach to contact: where set, every pose freed of collision gives a second
+    /// candidate, closed after the open hand moved along its approach direction until a link
+    /// touched ([`approach_to_contact`](crate::hand::approach_to_contact)). Default `None`.
+    pub approach: Option<ApproachConfig>,
     /// The force-closure test and quality measures. Default: mu 0.5, 8 cone edges, epsilon
     /// only (the hull volume would take about as long as the rest of a candidate).
     pub quality: QualityConfig,
@@ -70,6 +74,7 @@ impl Default for ReplanConfig {
             pregrasp: Pregrasp::Preshaped,
             removal: RemovalConfig::default(),
             closing: ClosingConfig::default(),
+            approach: None,
             quality: QualityConfig {
                 measures: QualityMeasures::Epsilon,
                 ..QualityConfig::default()

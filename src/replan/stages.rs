@@ -15,8 +15,8 @@ use super::reach::{Reach, ReachProblem, optimise_reach};
 use super::select::{best_candidate, functional_distance};
 use super::target::ReachTarget;
 use crate::hand::{
-    Hand, HandShapes, Kinematics, ObjectCollider, Push, close_fingers, deepest_self_penetration,
-    preshape_fingers, remove_collisions,
+    Hand, HandShapes, Kinematics, ObjectCollider, Push, approach_to_contact, close_fingers,
+    deepest_self_penetration, preshape_fingers, remove_collisions,
 };
 use crate::quality::{Contact, QualityEvaluator, WrenchFrame};
 
@@ -161,6 +161,200 @@ fn variables_of(
     x
 }
 
+/// One variant's candidate maker: what every candidate of the variant shares (the scene, the
+/// scoring, the pre-grasp, the workspaces), and the steps one candidate goes through.
+struct Evaluator<'s> {
+    scene: &'s Scene<'s>,
+    scoring: &'s Scoring<'s>,
+    config: &'s ReplanConfig,
+    optimised_q: &'s [f64],
+    pregrasp: &'s [f64],
+    f_c_at: &'s dyn Fn(&Isometry3<f64>, &[f64]) -> f64,
+    /// The reach optimisation did not converge: an invalid feasibility candidate says so.
+    optimiser_failed: bool,
+    kinematics: Kinematics,
+    quality: QualityEvaluator,
+}
+
+impl Evaluator<'_> {
+    /// The candidates of one pose: freed of collision with the pre-grasp hand (`push` says
+    /// how), then closed where it was freed and, with the approach on, closed again after the
+    /// open hand approached to contact (two candidates, the approach one second).
+    fn candidates(
+        &mut self,
+        stage: Stage,
+        sample: usize,
+        pose: Isometry3<f64>,
+        push: Push,
+    ) -> Vec<Candidate> {
+        let clock = Instant::now();
+        let (scene, config) = (self.scene, self.config);
+        let f_c = (self.f_c_at)(&pose, self.optimised_q);
+        // The hand must reach the pose in its pre-grasp (open) configuration without collision;
+        // the fingers then close from there (paper Sec. III-A, "feasibility of the hand motion").
+        let removal = measure(Operation::Removal, || {
+            remove_collisions(
+                scene.hand,
+                scene.shapes,
+                scene.object,
+                &pose,
+                self.pregrasp,
+                &push,
+                &config.removal,
+                &mut self.kinematics,
+            )
+        });
+        let mut unclosed = Candidate::unclosed(
+            stage,
+            sample,
+            removal.pose,
+            removal.q.clone(),
+            f64::INFINITY,
+            Status::CollisionUnresolved,
+        );
+        unclosed.f_c = f_c;
+        unclosed.removal_translation = removal.translation;
+        unclosed.removal_rotation = removal.rotation;
+        let mut found = Vec::with_capacity(2);
+        let removal_us = clock.elapsed().as_micros() as u64;
+        if !removal.resolved {
+            unclosed.time_us = removal_us;
+            found.push(unclosed.clone());
+            if config.approach.is_some() {
+                found.push(Candidate { time_us: 0, ..unclosed.approached(true) });
+            }
+        } else {
+            let clock = Instant::now();
+            found.push(self.close(unclosed.clone(), &removal.pose, &removal.q));
+            found[0].time_us = removal_us + clock.elapsed().as_micros() as u64;
+            if let Some(approach_config) = &config.approach {
+                let clock = Instant::now();
+                let approach = measure(Operation::Approach, || {
+                    approach_to_contact(
+                        scene.hand,
+                        scene.shapes,
+                        scene.object,
+                        &removal.pose,
+                        &removal.q,
+                        approach_config,
+                        &mut self.kinematics,
+                    )
+                });
+                let twin = unclosed.approached(true);
+                let moved = approach.distance >= approach_config.contact_distance;
+                let mut candidate = match approach.touched {
+                    Some(_) if moved => {
+                        let mut closed = self.close(twin, &approach.pose, &removal.q);
+                        closed.approach_distance = Some(approach.distance);
+                        closed
+                    }
+                    _ => Candidate { status: Status::NoApproach, ..twin },
+                };
+                candidate.time_us = clock.elapsed().as_micros() as u64;
+                found.push(candidate);
+            }
+        }
+        for candidate in &mut found {
+            if stage == Stage::Feasibility
+                && self.optimiser_failed
+                && candidate.status != Status::Ok
+            {
+                candidate.status = Status::OptimiserFailed;
+            }
+            profile::count(Operation::Candidate);
+        }
+        found
+    }
+
+    /// `candidate` closed at `pose` from the pre-grasp joints `q` (preshaped first where the
+    /// config says so): its contacts, quality, score and status.
+    fn close(&mut self, mut candidate: Candidate, pose: &Isometry3<f64>, q: &[f64]) -> Candidate {
+        let (scene, config) = (self.scene, self.config);
+        let hand = scene.hand;
+        let preshaped;
+        let start = match config.pregrasp {
+            Pregrasp::Preshaped => {
+                preshaped = measure(Operation::Preshape, || {
+                    preshape_fingers(
+                        hand,
+                        scene.shapes,
+                        scene.object,
+                        pose,
+                        q,
+                        self.optimised_q,
+                        &config.closing,
+                        &mut self.kinematics,
+                    )
+                });
+                &preshaped
+            }
+            Pregrasp::Open | Pregrasp::Optimised => q,
+        };
+        let closing = measure(Operation::Closing, || {
+            close_fingers(
+                hand,
+                scene.shapes,
+                scene.object,
+                pose,
+                start,
+                &config.closing,
+                &mut self.kinematics,
+            )
+        });
+        let contacts: Vec<Contact> =
+            closing.contacts.iter().map(|c| Contact::new(c.point, c.normal.into_inner())).collect();
+        let quality = measure(Operation::Quality, || self.quality.evaluate(&contacts));
+        self.kinematics.update(&hand.model, pose, &closing.q);
+        candidate.f_g = match self.scoring {
+            Scoring::Functional(targets) => functional_distance(
+                hand,
+                &self.kinematics,
+                targets,
+                &closing.contacts,
+                config.selection,
+            ),
+            Scoring::Joints(source) => {
+                closing.q.iter().zip(*source).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
+            }
+        };
+        candidate.pose = *pose;
+        candidate.fc = quality.fc;
+        candidate.epsilon = quality.epsilon;
+        candidate.volume = quality.volume;
+        // The final configuration is checked against itself: closing stops at the hand, so
+        // only a start that already overlapped can leave two links deeper in each other than
+        // the removal's tolerance, and such a hand is no grasp whatever its contacts.
+        let self_depth = deepest_self_penetration(scene.shapes, &self.kinematics)
+            .map_or(0.0, |p| p.depth.max(0.0));
+        candidate.self_penetration = Some(self_depth);
+        candidate.status = if self_depth > config.removal.tolerance {
+            Status::SelfCollision
+        } else if quality.fc {
+            Status::Ok
+        } else {
+            Status::NotFc
+        };
+        candidate.q = closing.q;
+        candidate.contacts = closing.contacts.iter().map(CandidateContact::from).collect();
+        candidate
+    }
+}
+
+/// The skipped candidates of one pose (two with the approach on).
+fn skipped_pose(
+    config: &ReplanConfig,
+    stage: Stage,
+    sample: usize,
+    pose: &Isometry3<f64>,
+    q: &[f64],
+) -> Vec<Candidate> {
+    let one = skipped(stage, sample, pose, q);
+    match config.approach {
+        Some(_) => vec![one.clone(), one.approached(true)],
+        None => vec![one],
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run_stages(
     scene: &Scene,
@@ -174,9 +368,6 @@ fn run_stages(
 ) -> Replan {
     let hand = scene.hand;
     let mut kinematics = Kinematics::new(&hand.model);
-    let mut evaluator = QualityEvaluator::new(scene.frame, config.quality);
-    let mut candidates = Vec::new();
-    let mut times = StageTimes::default();
     let palm = {
         kinematics.update(&hand.model, &Isometry3::identity(), &hand.open);
         kinematics.point(hand.palm, &Point3::origin())
@@ -185,126 +376,30 @@ fn run_stages(
         Pregrasp::Open | Pregrasp::Preshaped => &hand.open[..],
         Pregrasp::Optimised => optimised_q,
     };
-    let mut done = false;
-    let mut evaluate = |stage: Stage, sample: usize, pose: Isometry3<f64>, push: Push| {
-        let clock = Instant::now();
-        let f_c = f_c_at(&pose, optimised_q);
-        // The hand must reach the pose in its pre-grasp (open) configuration without collision;
-        // the fingers then close from there (paper Sec. III-A, "feasibility of the hand motion").
-        let removal = measure(Operation::Removal, || {
-            remove_collisions(
-                hand,
-                scene.shapes,
-                scene.object,
-                &pose,
-                pregrasp,
-                &push,
-                &config.removal,
-                &mut kinematics,
-            )
-        });
-        let mut candidate = Candidate {
-            stage,
-            sample,
-            pose: removal.pose,
-            q: removal.q.clone(),
-            contacts: Vec::new(),
-            fc: false,
-            epsilon: None,
-            volume: None,
-            f_c,
-            f_g: f64::INFINITY,
-            self_penetration: None,
-            removal_translation: removal.translation,
-            removal_rotation: removal.rotation,
-            status: Status::CollisionUnresolved,
-            time_us: 0,
-        };
-        if removal.resolved {
-            let preshaped;
-            let start = match config.pregrasp {
-                Pregrasp::Preshaped => {
-                    preshaped = measure(Operation::Preshape, || {
-                        preshape_fingers(
-                            hand,
-                            scene.shapes,
-                            scene.object,
-                            &removal.pose,
-                            &removal.q,
-                            optimised_q,
-                            &config.closing,
-                            &mut kinematics,
-                        )
-                    });
-                    &preshaped
-                }
-                Pregrasp::Open | Pregrasp::Optimised => &removal.q,
-            };
-            let closing = measure(Operation::Closing, || {
-                close_fingers(
-                    hand,
-                    scene.shapes,
-                    scene.object,
-                    &removal.pose,
-                    start,
-                    &config.closing,
-                    &mut kinematics,
-                )
-            });
-            let contacts: Vec<Contact> = closing
-                .contacts
-                .iter()
-                .map(|c| Contact::new(c.point, c.normal.into_inner()))
-                .collect();
-            let quality = measure(Operation::Quality, || evaluator.evaluate(&contacts));
-            kinematics.update(&hand.model, &removal.pose, &closing.q);
-            candidate.f_g = match scoring {
-                Scoring::Functional(targets) => functional_distance(
-                    hand,
-                    &kinematics,
-                    targets,
-                    &closing.contacts,
-                    config.selection,
-                ),
-                Scoring::Joints(source) => {
-                    closing.q.iter().zip(*source).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
-                }
-            };
-            candidate.fc = quality.fc;
-            candidate.epsilon = quality.epsilon;
-            candidate.volume = quality.volume;
-            // The final configuration is checked against itself: closing stops at the hand,
-            // so only a start that already overlapped can leave two links deeper in each other
-            // than the removal's tolerance, and such a hand is no grasp whatever its contacts.
-            let self_depth = deepest_self_penetration(scene.shapes, &kinematics)
-                .map_or(0.0, |p| p.depth.max(0.0));
-            candidate.self_penetration = Some(self_depth);
-            candidate.status = if self_depth > config.removal.tolerance {
-                Status::SelfCollision
-            } else if quality.fc {
-                Status::Ok
-            } else {
-                Status::NotFc
-            };
-            candidate.q = closing.q;
-            candidate.contacts = closing.contacts.iter().map(CandidateContact::from).collect();
-        }
-        if stage == Stage::Feasibility && optimiser_failed && candidate.status != Status::Ok {
-            candidate.status = Status::OptimiserFailed;
-        }
-        candidate.time_us = clock.elapsed().as_micros() as u64;
-        profile::count(Operation::Candidate);
-        candidate
+    let mut evaluator = Evaluator {
+        scene,
+        scoring,
+        config,
+        optimised_q,
+        pregrasp,
+        f_c_at,
+        optimiser_failed,
+        kinematics,
+        quality: QualityEvaluator::new(scene.frame, config.quality),
     };
-    let stop = |c: &Candidate| {
-        config.stop_below_f_g.is_some_and(|bound| c.status == Status::Ok && c.f_g <= bound)
+    let mut candidates = Vec::new();
+    let mut times = StageTimes::default();
+    let stop = |found: &[Candidate]| {
+        config
+            .stop_below_f_g
+            .is_some_and(|bound| found.iter().any(|c| c.status == Status::Ok && c.f_g <= bound))
     };
 
     // Steps 1-5: the optimised configuration.
     let clock = Instant::now();
-    let first = evaluate(Stage::Feasibility, 0, *optimised_pose, Push::Free);
-    done |= stop(&first);
-    candidates.push(first);
+    let first = evaluator.candidates(Stage::Feasibility, 0, *optimised_pose, Push::Free);
+    let mut done = stop(&first);
+    candidates.extend(first);
     times.feasibility_us = clock.elapsed().as_micros() as u64;
 
     // Steps 6-10: pose sampling around the optimised pose (about the palm's origin).
@@ -312,7 +407,13 @@ fn run_stages(
     let centre = optimised_pose * palm;
     for sample in 0..config.pose_samples {
         if done || skip_local {
-            candidates.push(skipped(Stage::Sampling, sample, optimised_pose, optimised_q));
+            candidates.extend(skipped_pose(
+                config,
+                Stage::Sampling,
+                sample,
+                optimised_pose,
+                optimised_q,
+            ));
             continue;
         }
         let mut rng = candidate_rng(config.seed, Stage::Sampling, sample);
@@ -322,15 +423,47 @@ fn run_stages(
             * turn
             * Translation3::from(-centre.coords)
             * optimised_pose;
-        let candidate = evaluate(Stage::Sampling, sample, pose, Push::Free);
-        done |= stop(&candidate);
-        candidates.push(candidate);
+        let found = evaluator.candidates(Stage::Sampling, sample, pose, Push::Free);
+        done |= stop(&found);
+        candidates.extend(found);
     }
     times.sampling_us = clock.elapsed().as_micros() as u64;
 
     // Steps 11-14: realignment, pushing out along rotations about the palm's axes.
     let clock = Instant::now();
-    let axes = [
+    let axes = realignment_axes();
+    for sample in 0..config.realignments {
+        if done || skip_local {
+            candidates.extend(skipped_pose(
+                config,
+                Stage::Realignment,
+                sample,
+                optimised_pose,
+                optimised_q,
+            ));
+            continue;
+        }
+        let axis = optimised_pose.rotation * axes[sample % axes.len()];
+        let mut direction = vec![0.0; 6 + hand.model.dof()];
+        direction[3..6].copy_from_slice(axis.as_slice());
+        let found = evaluator.candidates(
+            Stage::Realignment,
+            sample,
+            *optimised_pose,
+            Push::Along(direction),
+        );
+        done |= stop(&found);
+        candidates.extend(found);
+    }
+    times.realignment_us = clock.elapsed().as_micros() as u64;
+
+    let best = best_candidate(&candidates);
+    Replan { reach: None, candidates, best, times }
+}
+
+/// The realignments' rotation axes (hand frame), in the order of `ReplanConfig::realignments`.
+fn realignment_axes() -> [Vector3<f64>; 9] {
+    [
         Vector3::x(),
         -Vector3::x(),
         Vector3::y(),
@@ -340,24 +473,7 @@ fn run_stages(
         (Vector3::x() + Vector3::y()).normalize(),
         (Vector3::x() + Vector3::z()).normalize(),
         (Vector3::y() + Vector3::z()).normalize(),
-    ];
-    for sample in 0..config.realignments {
-        if done || skip_local {
-            candidates.push(skipped(Stage::Realignment, sample, optimised_pose, optimised_q));
-            continue;
-        }
-        let axis = optimised_pose.rotation * axes[sample % axes.len()];
-        let mut direction = vec![0.0; 6 + hand.model.dof()];
-        direction[3..6].copy_from_slice(axis.as_slice());
-        let candidate =
-            evaluate(Stage::Realignment, sample, *optimised_pose, Push::Along(direction));
-        done |= stop(&candidate);
-        candidates.push(candidate);
-    }
-    times.realignment_us = clock.elapsed().as_micros() as u64;
-
-    let best = best_candidate(&candidates);
-    Replan { reach: None, candidates, best, times }
+    ]
 }
 
 fn skipped(stage: Stage, sample: usize, pose: &Isometry3<f64>, q: &[f64]) -> Candidate {

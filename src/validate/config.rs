@@ -30,8 +30,13 @@ pub struct ValidateConfig {
     /// against 7 of 30): the uniform squeeze's wrap settles objects into a cage that resists
     /// loads better than balanced internal forces on few contacts do.
     pub squeeze_rule: Squeeze,
-    /// The balanced squeeze's contacts: every link within this distance of the object at the
-    /// grasp (m). Default 0.001 (twice the closing's contact distance).
+    /// How far past its contact point, into the object along the normal, each touching link
+    /// aims in the contact-following squeeze ([`Squeeze::Contacts`]) (m). Default 0.01
+    /// (BODex's 1 cm).
+    pub squeeze_depth: f64,
+    /// The balanced and contact-following squeezes' contacts: every link within this distance
+    /// of the object at the grasp (m). Default 0.001 (twice the closing's contact distance;
+    /// DexGraspNet's 1 mm).
     pub touch_distance: f64,
     /// The balanced squeeze's friction cones, as a share of `friction`, so that its forces lie
     /// well inside the simulated cones. Default 0.8.
@@ -118,6 +123,7 @@ impl Default for ValidateConfig {
             friction: 0.5,
             squeeze: 0.5,
             squeeze_rule: Squeeze::Uniform,
+            squeeze_depth: 0.01,
             touch_distance: 0.001,
             squeeze_cone: 0.8,
             max_touch_force: 10.0,
@@ -154,4 +160,28 @@ pub enum Squeeze {
     /// The joint torques of internal contact forces in equilibrium, each within `squeeze`
     /// times its effort.
     Balanced,
+    /// Every touching link aims `squeeze_depth` past its contact along the normal (the
+    /// DexGraspNet and BODex squeeze); joints that move no touching link hold.
+    Contacts,
+}
+
+impl Squeeze {
+    /// Every rule.
+    pub const ALL: [Self; 3] = [Self::Uniform, Self::Balanced, Self::Contacts];
+
+    /// The name the manifest and the command line use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Uniform => "uniform",
+            Self::Balanced => "balanced",
+            Self::Contacts => "contacts",
+        }
+    }
+}
+
+impl std::str::FromStr for Squeeze {
+    type Err = crate::named::UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::named::parse_named(s, &Self::ALL, Self::name)
+    }
 }

@@ -1,12 +1,22 @@
 //! The squeeze: where the hand's position motors aim once the grasp is reached, so that the
 //! fingers press on the object with bounded torques.
 //!
-//! Two rules ([`Squeeze`]):
+//! Three rules ([`Squeeze`]):
 //!
 //! - **Uniform**: every closing joint of every finger aims past the grasp by the same share of
-//!   its effort, as DexGraspNet's and BODex's validators do. The torques are not chosen to
+//!   its effort (GraspIt!'s auto-grasp closing, continued). The torques are not chosen to
 //!   balance each other, so on a grasp that does not cage the object the squeeze alone pushes it
 //!   away (on the default evaluation, most valid candidates move more than 1 cm under no load).
+//!   This is *not* what DexGraspNet's and BODex's validators do, as this module's docs once
+//!   said: they move only the links in contact, each towards its contact (next rule).
+//! - **Contacts**: the contact-following squeeze of the anchors. Every link within
+//!   `touch_distance` of the object aims `squeeze_depth` past its contact point, into the
+//!   object along the contact normal; the joints' targets are the damped least-squares step
+//!   that moves the contact points so (through the links' Jacobians). DexGraspNet's validator
+//!   aims each touching link 1 mm past its contact by one Jacobian-transpose step; BODex and
+//!   DexGraspBench aim at `2 * grasp - pregrasp`, the pregrasp holding the same contacts 1 cm
+//!   off the surface, so about 1 cm past each contact. A joint that moves no touching link
+//!   holds the grasp's value: a finger without a contact does not swing.
 //! - **Balanced**: the joint torques of an equilibrium of internal contact forces, as a grasp
 //!   force controller would apply them (the grasp force optimisation of the DLR hands): a
 //!   linear programme over the contacts at the grasp finds forces inside shrunk friction cones
@@ -39,6 +49,7 @@ pub(super) fn squeeze_targets(
 ) -> Vec<f64> {
     match config.squeeze_rule {
         Squeeze::Uniform => uniform_targets(hand, q, config),
+        Squeeze::Contacts => contact_targets(hand, shapes, collider, kinematics, q, config),
         Squeeze::Balanced => {
             let torques = balanced_torques(hand, shapes, collider, kinematics, config);
             let mut target = q.to_vec();
@@ -85,6 +96,57 @@ fn uniform_targets(hand: &Hand, q: &[f64], config: &ValidateConfig) -> Vec<f64> 
     }
     out
 }
+
+/// The targets of the contact-following squeeze: `q` plus the damped least-squares joint step
+/// that moves every touching link's contact point `config.squeeze_depth` into the object
+/// along its contact normal; joints that move no touching link keep their values.
+fn contact_targets(
+    hand: &Hand,
+    shapes: &HandShapes,
+    collider: &ObjectCollider,
+    kinematics: &Kinematics,
+    q: &[f64],
+    config: &ValidateConfig,
+) -> Vec<f64> {
+    let model = &hand.model;
+    let dof = model.dof();
+    let mut jacobian = vec![Vector3::zeros(); 6 + dof];
+    // Rows: three per touch (x, y, z of its contact point's motion); columns: the joints.
+    let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
+    for link in 0..model.links.len() {
+        let Some(c) = surface_contact(shapes, kinematics, collider, link, config.touch_distance)
+        else {
+            continue;
+        };
+        let local = kinematics.link_pose(link).inverse() * c.link_point;
+        point_jacobian(model, kinematics, link, &local, &mut jacobian);
+        let aim = -c.normal.into_inner() * config.squeeze_depth;
+        for axis in 0..3 {
+            rows.push((jacobian[6..].iter().map(|j| j[axis]).collect(), aim[axis]));
+        }
+    }
+    let moving: Vec<usize> = (0..dof).filter(|&d| rows.iter().any(|r| r.0[d] != 0.0)).collect();
+    let mut target = q.to_vec();
+    if moving.is_empty() {
+        return target;
+    }
+    // (J^T J + lambda I) dq = J^T d over the joints that move a touching link.
+    let j = nalgebra::DMatrix::from_fn(rows.len(), moving.len(), |r, k| rows[r].0[moving[k]]);
+    let d = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|r| r.1));
+    let normal = j.transpose() * &j
+        + nalgebra::DMatrix::identity(moving.len(), moving.len()) * CONTACT_DAMPING;
+    if let Some(step) = normal.cholesky().map(|c| c.solve(&(j.transpose() * d))) {
+        for (k, &d) in moving.iter().enumerate() {
+            target[d] += step[k];
+        }
+    }
+    target
+}
+
+/// The damping of the contact-following squeeze's least squares (m^2 per rad^2): small beside
+/// a finger joint's squared lever (about 0.05^2 m^2), so a joint that moves a contact follows
+/// it, and a direction no joint moves well costs more than it gains.
+const CONTACT_DAMPING: f64 = 1e-5;
 
 /// One contact of the balanced squeeze: where on which link, the object's outward normal there.
 struct Touch {

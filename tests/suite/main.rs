@@ -7,6 +7,7 @@ mod common;
 
 mod align;
 mod analyze;
+mod approach;
 mod architecture;
 mod category_transfer;
 mod cli;

@@ -37,6 +37,8 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
         candidate: Candidate {
             stage: if sample == 0 { Stage::Feasibility } else { Stage::Sampling },
             sample,
+            approached: sample % 3 == 2,
+            approach_distance: (sample % 3 == 2).then_some(0.004),
             pose,
             q: vec![0.1 * sample as f64; 4],
             contacts,

@@ -16,6 +16,7 @@ use warpgrasp::io::load_mesh;
 use warpgrasp::judge::{JudgeConfig, canonical_contacts, judge};
 use warpgrasp::quality::{Contact, QualityConfig, QualityEvaluator, WrenchFrame};
 use warpgrasp::replan::{CandidateContact, load_source_grasp};
+use warpgrasp::validate::{SimObject, ValidateConfig, validate_grasp};
 
 use crate::common::repo;
 
@@ -151,4 +152,47 @@ fn author_refuses_a_grasp_that_is_not_force_closure_when_closed_again() {
         }
         other => panic!("{:?}", other.map(|a| a.candidate.epsilon)),
     }
+}
+
+/// The committed source grasps of `folder` for `hand` that do not hold on their own source
+/// object in the physics test (the default protocol: the object's own weight along the six
+/// axes of the hand frame, within 2 cm and 15 degrees), each with how far it moved.
+fn source_grasps_that_do_not_hold(hand: &str, folder: &str) -> (usize, Vec<String>) {
+    let hand = load_hand_description(repo(hand)).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let config = ValidateConfig::default();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(repo(folder))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut failures = Vec::new();
+    for file in &files {
+        let stem = file.file_stem().unwrap().to_string_lossy().to_string();
+        let object = stem.rsplit_once('_').unwrap().0;
+        let mesh = load_mesh(repo(&format!("datasets/default/{object}.ply")), &Default::default())
+            .unwrap();
+        let collider = ObjectCollider::new(&mesh).unwrap();
+        let body = SimObject::new(&mesh, &config).unwrap();
+        let source = load_source_grasp(file).unwrap();
+        // The grasp as every user of the file sees it: closed again from its joints.
+        let (q, _) = source.contacts(&hand, &shapes, &collider, &ClosingConfig::default()).unwrap();
+        let v = validate_grasp(&hand, &shapes, &body, &collider, &source.pose, &q, &config);
+        if !v.pass {
+            failures.push(format!(
+                "{stem}: moved {:.1} mm, turned {:.1} degrees",
+                v.max_displacement * 1e3,
+                v.max_rotation.to_degrees()
+            ));
+        }
+    }
+    (files.len(), failures)
+}
+
+#[test]
+fn every_committed_source_grasp_holds_on_its_source_object() {
+    let (count, failures) =
+        source_grasps_that_do_not_hold("datasets/hands/dlr_hit2/dlr_hit2.toml", "datasets/grasps");
+    assert!(failures.is_empty(), "{} of {count} do not hold: {failures:#?}", failures.len());
 }
