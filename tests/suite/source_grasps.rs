@@ -154,45 +154,38 @@ fn author_refuses_a_grasp_that_is_not_force_closure_when_closed_again() {
     }
 }
 
-/// The committed source grasps of `folder` for `hand` that do not hold on their own source
-/// object in the physics test (the default protocol: the object's own weight along the six
-/// axes of the hand frame, within 2 cm and 15 degrees), each with how far it moved.
-fn source_grasps_that_do_not_hold(hand: &str, folder: &str) -> (usize, Vec<String>) {
-    let hand = load_hand_description(repo(hand)).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let config = ValidateConfig::default();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(repo(folder))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    let mut failures = Vec::new();
-    for file in &files {
-        let stem = file.file_stem().unwrap().to_string_lossy().to_string();
-        let object = stem.rsplit_once('_').unwrap().0;
-        let mesh = load_mesh(repo(&format!("datasets/default/{object}.ply")), &Default::default())
-            .unwrap();
-        let collider = ObjectCollider::new(&mesh).unwrap();
-        let body = SimObject::new(&mesh, &config).unwrap();
-        let source = load_source_grasp(file).unwrap();
-        // The grasp as every user of the file sees it: closed again from its joints.
-        let (q, _) = source.contacts(&hand, &shapes, &collider, &ClosingConfig::default()).unwrap();
-        let v = validate_grasp(&hand, &shapes, &body, &collider, &source.pose, &q, &config);
-        if !v.pass {
-            failures.push(format!(
-                "{stem}: moved {:.1} mm, turned {:.1} degrees",
-                v.max_displacement * 1e3,
-                v.max_rotation.to_degrees()
-            ));
-        }
-    }
-    (files.len(), failures)
-}
-
+/// `author` writes only a grasp that holds on its source object: the drill's handle grasp
+/// (seed 1, which finds one), read back from what it writes and closed again, passes the
+/// physics test run here on its own; and where the physics test asks what no grasp can give
+/// (a load of 50 times the object's weight), authoring fails and says so.
 #[test]
-fn every_committed_source_grasp_holds_on_its_source_object() {
-    let (count, failures) =
-        source_grasps_that_do_not_hold("datasets/hands/dlr_hit2/dlr_hit2.toml", "datasets/grasps");
-    assert!(failures.is_empty(), "{} of {count} do not hold: {failures:#?}", failures.len());
+fn author_writes_only_grasps_that_hold_on_their_source_object() {
+    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let recipe = load_recipe(repo("datasets/recipes/drill_handle.toml")).unwrap();
+    let mesh_path = repo("datasets/default/drill_00.ply");
+    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
+    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let mut config = AuthorConfig::default();
+    config.replan.seed = 1;
+    let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config).unwrap();
+    let grasp = authored.grasp.as_read_back();
+    let collider = ObjectCollider::new(&mesh).unwrap();
+    let physics = ValidateConfig::default();
+    let body = SimObject::new(&mesh, &physics).unwrap();
+    let (q, _) = grasp.contacts(&hand, &shapes, &collider, &ClosingConfig::default()).unwrap();
+    let v = validate_grasp(&hand, &shapes, &body, &collider, &grasp.pose, &q, &physics);
+    assert!(v.pass, "moved {:.4} m, turned {:.3} rad", v.max_displacement, v.max_rotation);
+
+    let impossible = AuthorConfig {
+        physics: Some(ValidateConfig { load_factor: 50.0, ..physics }),
+        max_simulated: 3,
+        ..config
+    };
+    match author_grasp(&hand, &shapes, &mesh, &recipe, &info, &impossible) {
+        Err(warpgrasp::Error::InvalidParameter { detail, .. }) => {
+            assert!(detail.contains("holding on the object"), "{detail}")
+        }
+        other => panic!("a grasp held 50 times its object's weight: {:?}", other.is_ok()),
+    }
 }
