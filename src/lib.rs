@@ -22,6 +22,7 @@
 //! - [`datasets`]: procedural object categories with ground-truth correspondence.
 //! - [`judge`]: the functional judge (does a grasp touch where the reference grasp does?).
 //! - [`eval`]: source grasps authored from recipes, the paper's tables.
+//! - [`diff`]: what changed between two databases (`warpgrasp diff`).
 //! - [`render`]: software rendering of meshes to PNG.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
 //!
@@ -49,6 +50,7 @@
 
 pub mod align;
 pub mod datasets;
+pub mod diff;
 pub mod error;
 pub mod eval;
 pub mod geometry;

@@ -304,6 +304,7 @@ mod tests {
             status,
             message: None,
             selected,
+            fc: status == Status::Ok,
             epsilon: Some(0.01),
             f_g: Some(f_g),
             source_epsilon: Some(0.02),

@@ -63,6 +63,8 @@ pub struct StoredRow {
     pub message: Option<String>,
     /// Whether it won its (grasp, target, method).
     pub selected: bool,
+    /// Force closure.
+    pub fc: bool,
     /// Epsilon quality.
     pub epsilon: Option<f64>,
     /// The selection score: f_g (eq. 9), or with `selection = "contacts"` the capped contact
@@ -271,6 +273,7 @@ fn read_batch(
     let f_g = float("f_g")?;
     let (selected, functional, keys_ok) =
         (boolean("selected")?, boolean("functional")?, boolean("keys_ok")?);
+    let fc = boolean("fc")?;
     let (epsilon, source_epsilon) = (float("epsilon")?, float("source_epsilon")?);
     let (align_error, warp_error) = (float("align_error")?, float("warp_error")?);
     let (errors, weights) = (floats("judge_errors")?, floats("judge_weights")?);
@@ -292,6 +295,7 @@ fn read_batch(
             status: parsed("status", &status, i)?,
             message: message[i].clone(),
             selected: selected[i].unwrap_or(false),
+            fc: fc[i].unwrap_or(false),
             epsilon: epsilon[i],
             f_g: f_g[i],
             source_epsilon: source_epsilon[i],
