@@ -14,6 +14,7 @@ macro_rules! outln {
 mod align;
 mod author;
 mod dataset;
+mod diff;
 mod eval;
 mod generate;
 mod hand;
@@ -54,6 +55,9 @@ enum Command {
     Author(author::Args),
     /// Procedural object categories with ground-truth correspondence: list, generate, sheet.
     Dataset(dataset::Args),
+    /// What changed from one database to another, per category and method; --fail-on
+    /// thresholds for nightly runs; --exact for bit-equality.
+    Diff(diff::Args),
     /// Judge a manifest's transfers against the ground truth: the paper's Tables I-III.
     Eval(eval::Args),
     /// Generate the grasp database of a manifest (all transfers, every candidate, to Parquet).
@@ -88,6 +92,8 @@ mod status {
     /// Output could not be written (disk full, permissions): finished work is kept, rerun with
     /// `--resume` once fixed.
     pub const WRITE_FAILED: u8 = 4;
+    /// `diff`: a `--fail-on` threshold was exceeded, or with `--exact` the databases differ.
+    pub const DIFFERENT: u8 = 5;
 }
 
 /// Parses the command line, runs the verb and turns failure into a message and an exit status
@@ -100,6 +106,7 @@ pub fn main() -> ExitCode {
         Command::Align(args) => align::run(args, output),
         Command::Author(args) => author::run(args, output),
         Command::Dataset(args) => dataset::run(args, output),
+        Command::Diff(args) => diff::run(args, output),
         Command::Eval(args) => eval::run(args, output),
         Command::Generate(args) => generate::run(args, output),
         Command::Hand(args) => hand::run(args, output),

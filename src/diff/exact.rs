@@ -195,6 +195,9 @@ fn row_name((id, duplicate): &(Vec<Cell>, usize)) -> String {
     )
 }
 
+/// How many characters of a value the human listing shows.
+const SHOWN: usize = 100;
+
 impl Display for ExactReport {
     /// "equal" with the counts, or the differing columns and the first differences.
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
@@ -236,15 +239,19 @@ impl Display for ExactReport {
         if !self.first.is_empty() {
             writeln!(f, "  first differences:")?;
         }
+        // Long lists cut short (the JSON has them whole).
+        let short = |value: &Option<String>| {
+            let text = value.as_deref().unwrap_or("-");
+            match text.char_indices().nth(SHOWN) {
+                Some((end, _)) => format!("{}...", &text[..end]),
+                None => text.to_string(),
+            }
+        };
         for d in &self.first {
             match &d.column {
-                Some(column) => writeln!(
-                    f,
-                    "    {}: {column}: {} -> {}",
-                    d.row,
-                    d.old.as_deref().unwrap_or("-"),
-                    d.new.as_deref().unwrap_or("-")
-                )?,
+                Some(column) => {
+                    writeln!(f, "    {}: {column}: {} -> {}", d.row, short(&d.old), short(&d.new))?
+                }
                 None => writeln!(
                     f,
                     "    {}: only in {}",
