@@ -12,6 +12,7 @@ mod category_transfer;
 mod cli;
 mod collision;
 mod datasets;
+mod diff;
 mod eval;
 mod hand;
 mod joint_names;
