@@ -86,7 +86,7 @@ fn diff_json(old: &Path, new: &Path, extra: &[&str]) -> (Option<i32>, Value) {
 }
 
 /// The group of `report` for `category` and `method` (`null` for all).
-fn group<'a>(report: &'a Value, category: Value, method: Value) -> &'a Value {
+fn group(report: &Value, category: Value, method: Value) -> &Value {
     report["groups"]
         .as_array()
         .unwrap()
