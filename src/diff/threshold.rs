@@ -145,3 +145,27 @@ impl Threshold {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thresholds_parse_by_name_and_refuse_bad_values() {
+        let parsed: Threshold = "functional-drop=2".parse().unwrap();
+        assert_eq!(parsed, Threshold { measure: Measure::Drop(Label::Functional), limit: 2.0 });
+        assert_eq!(parsed.to_string(), "functional-drop=2");
+        let slow: Threshold = "slowdown=1.5".parse().unwrap();
+        assert_eq!((slow.measure, slow.limit), (Measure::Slowdown, 1.5));
+        for measure in Measure::ALL {
+            let text = format!("{}=1", measure.name());
+            assert_eq!(text.parse::<Threshold>().unwrap().measure, measure, "{text}");
+        }
+        for bad in ["functional-drop", "speed=2", "missing=-1", "changed=1.5", "slowdown=0"] {
+            let error = bad.parse::<Threshold>().unwrap_err().to_string();
+            assert!(error.contains(bad), "{error}");
+        }
+        let unknown = "speed=2".parse::<Threshold>().unwrap_err().to_string();
+        assert!(unknown.contains("keys-ok-drop") && unknown.contains("changed"), "{unknown}");
+    }
+}
