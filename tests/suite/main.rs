@@ -18,6 +18,7 @@ mod hand;
 mod joint_names;
 mod mesh_loading;
 mod nasty_geometry;
+mod nightly;
 mod object_names;
 mod output;
 mod pipeline;

@@ -1,0 +1,92 @@
+//! `scripts/nightly.sh` end to end on a reduced manifest, twice (one bottle grasp onto one
+//! bottle, both methods; the second night with another seed and two shards): each night's
+//! database, evaluation, diff and summary, the second summary naming the first as the previous
+//! night, the throughput history and the rates plot over both.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+
+use crate::common::{TestManifest, repo, repo_str};
+
+fn night(manifest: &Path, out: &Path, name: &str, extra: &[(&str, &str)]) -> std::process::Output {
+    let python = crate::common::python().expect(
+        "no Python with pandas and matplotlib: run the tests through scripts/test.sh, which \
+         installs it into target/pyenv, or set WARPGRASP_PYTHON",
+    );
+    let mut command = Command::new("bash");
+    command
+        .arg(repo("scripts/nightly.sh"))
+        .arg(manifest)
+        .arg(out)
+        .env("WARPGRASP", env!("CARGO_BIN_EXE_warpgrasp"))
+        .env("WARPGRASP_PYTHON", python)
+        .env("NIGHTLY_NAME", name)
+        .env("NIGHTLY_THREADS", "2");
+    for (key, value) in extra {
+        command.env(key, value);
+    }
+    command.output().unwrap()
+}
+
+#[test]
+fn two_nights_each_summarised_the_second_against_the_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = |seed: u64, folder: &str| {
+        let folder = dir.path().join(folder);
+        std::fs::create_dir_all(&folder).unwrap();
+        TestManifest {
+            seed: Some(seed),
+            parameters: "variants = 2\npose_samples = 4\nrealignments = 2",
+            category: "bottle",
+            source: ("bottle_00", repo_str("datasets/default/bottle_00.ply")),
+            grasps: vec![("body", repo_str("datasets/grasps/bottle_00_body.toml"))],
+            targets: vec![repo_str("datasets/default/bottle_01.ply")],
+        }
+        .write(&folder)
+    };
+    let out = dir.path().join("nights");
+    let first = night(&manifest(0, "m0"), &out, "night1", &[]);
+    let said = |o: &std::process::Output| {
+        format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+    };
+    assert!(first.status.success(), "{}", said(&first));
+    let summary = std::fs::read_to_string(out.join("night1/summary.md")).unwrap();
+    assert!(summary.contains("Previous night: none"), "{summary}");
+    let diff: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("night1/diff.json")).unwrap())
+            .unwrap();
+    assert_eq!(diff["groups"].as_array().unwrap().last().unwrap()["changed"], 0);
+    assert!(out.join("night1/eval/report.md").is_file());
+
+    let second = night(
+        &manifest(1, "m1"),
+        &out,
+        "night2",
+        &[("NIGHTLY_SHARDS", "2"), ("NIGHTLY_FAIL_ON", "missing=0 slowdown=1000")],
+    );
+    assert!(second.status.success(), "{}", said(&second));
+    let summary = std::fs::read_to_string(out.join("night2/summary.md")).unwrap();
+    assert!(summary.contains("Previous night: night1"), "{summary}");
+    assert!(summary.contains("`missing=0`: 0.0, ok"), "{summary}");
+    assert!(summary.contains("| bottle | warped |"), "{summary}");
+    let diff: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("night2/diff.json")).unwrap())
+            .unwrap();
+    assert!(diff["old"].as_str().unwrap().ends_with("night1/db"), "{}", diff["old"]);
+    // Two shards, one part file each, and the history of both nights.
+    for part in ["part-0-of-2.parquet", "part-1-of-2.parquet"] {
+        assert!(out.join("night2/db").join(part).is_file(), "{part}");
+    }
+    let history = std::fs::read_to_string(out.join("throughput.jsonl")).unwrap();
+    let nights: Vec<Value> = history.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(nights.len(), 2, "{history}");
+    assert_eq!(
+        (nights[0]["night"].as_str(), nights[1]["night"].as_str()),
+        (Some("night1"), Some("night2"))
+    );
+    assert_eq!(nights[0]["candidates"], nights[1]["candidates"], "the same design, another seed");
+    let plot = std::fs::read(out.join("rates.png")).unwrap();
+    assert_eq!(&plot[..8], b"\x89PNG\r\n\x1a\n");
+}
