@@ -1,0 +1,49 @@
+# An example scheduled workflow (GitHub Actions) for a 2-core runner: every night,
+# scripts/nightly.sh on a manifest, the nights kept between runs in the runner's cache (the
+# throughput history, OUT/throughput.jsonl, and the rates plot grow with them), the summary
+# uploaded, the job failing when a `diff --fail-on` threshold is exceeded (exit status 5).
+# Copy it to .github/workflows/nightly.yml to use it. Not run by .ci/run, and not yet run on
+# GitHub: the manifest is the default one until the category-wide manifest of issue 39 exists.
+name: nightly
+on:
+  schedule:
+    - cron: "0 2 * * *"
+  workflow_dispatch:
+jobs:
+  nightly:
+    runs-on: ubuntu-latest
+    timeout-minutes: 300
+    env:
+      MANIFEST: datasets/generate.toml
+      NIGHTLY_FAIL_ON: "functional-drop=2 sim-pass-drop=2 missing=0 slowdown=1.5"
+      NIGHTLY_THREADS: "2"
+    steps:
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+      - name: The nights kept so far
+        uses: actions/cache/restore@v4
+        with:
+          path: nights
+          key: nights-${{ github.run_id }}
+          restore-keys: nights-
+      - name: Build
+        run: sudo bash -c 'source scripts/setup.sh' && cargo build --release --locked
+      - name: Tonight
+        run: bash scripts/nightly.sh "$MANIFEST" nights
+      - name: Keep the nights (the last 30)
+        if: always()
+        run: ls -d nights/*/ 2>/dev/null | head -n -30 | xargs -r rm -rf
+      - uses: actions/cache/save@v4
+        if: always()
+        with:
+          path: nights
+          key: nights-${{ github.run_id }}
+      - uses: actions/upload-artifact@v4
+        if: always()
+        with:
+          name: nightly-summary
+          path: |
+            nights/*/summary.md
+            nights/*/diff.txt
+            nights/rates.png
+            nights/throughput.jsonl
