@@ -27,12 +27,19 @@ jobs:
           key: nights-${{ github.run_id }}
           restore-keys: nights-
       - name: Build
-        run: sudo bash -c 'source scripts/setup.sh' && cargo build --release --locked
+        run: |
+          source scripts/setup.sh
+          cargo build --release --locked
+          wait_for_python
       - name: Tonight
         run: bash scripts/nightly.sh "$MANIFEST" nights
-      - name: Keep the nights (the last 30)
+      - name: Keep 90 nights, and of them only the last one's database (the next diff's OLD)
         if: always()
-        run: ls -d nights/*/ 2>/dev/null | head -n -30 | xargs -r rm -rf
+        run: |
+          ls -d nights/*/ 2>/dev/null | head -n -90 | xargs -r rm -rf
+          ls -d nights/*/ 2>/dev/null | head -n -1 | while read -r night; do
+            rm -rf "$night/db"
+          done
       - uses: actions/cache/save@v4
         if: always()
         with:
