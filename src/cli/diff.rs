@@ -22,7 +22,7 @@ pub struct Args {
     /// Exit with status 5 when a threshold is exceeded, NAME=VALUE, repeatable:
     /// functional-drop=N, fc-drop=N, sim-pass-drop=N, keys-ok-drop=N (more than N fewer of the
     /// transfers both hold have a selected grasp with the label), slowdown=R (time per
-    /// candidate more than R times OLD's), missing=N (more than N of OLD's transfers not in
+    /// candidate more than R times OLD's, on the transfers both hold), missing=N (more than N of OLD's transfers not in
     /// NEW), changed=N (more than N selected grasps changed).
     #[arg(long = "fail-on", value_name = "NAME=VALUE", conflicts_with = "exact")]
     fail_on: Vec<Threshold>,

@@ -192,6 +192,8 @@ impl Tally {
 struct Changes {
     common: usize,
     changed: usize,
+    /// The candidates and their time of these transfers, in each database.
+    time: Side<(usize, u64)>,
     /// Per label: lost, gained, flips.
     labels: [(usize, usize, Vec<Flip>); 4],
 }
@@ -199,6 +201,10 @@ struct Changes {
 impl Changes {
     fn add(&mut self, key: &TransferKey, old: &Transfer, new: &Transfer) {
         self.common += 1;
+        self.time.old.0 += old.candidates;
+        self.time.old.1 += old.time_us;
+        self.time.new.0 += new.candidates;
+        self.time.new.1 += new.time_us;
         self.changed += usize::from(!same_grasp(old, new));
         for (k, &label) in Label::ALL.iter().enumerate() {
             let (was, is) = (old.label(label), new.label(label));
@@ -246,11 +252,19 @@ fn group_diff((category, method): GroupKey, tally: Side<Tally>, changes: Changes
             old: tally.old.rate(Label::SimPass),
             new: tally.new.rate(Label::SimPass),
         },
-        time_ratio: match (time.old, time.new) {
-            (Some(old), Some(new)) if old > 0.0 => Some(new / old),
-            _ => None,
-        },
+        time_ratio: time_ratio(&changes.time),
         time_per_candidate_us: time,
+    }
+}
+
+/// NEW's time per candidate over OLD's, of the same transfers (`None` without candidates or
+/// time on either side).
+fn time_ratio(time: &Side<(usize, u64)>) -> Option<f64> {
+    let per =
+        |(candidates, us): (usize, u64)| (candidates > 0).then(|| us as f64 / candidates as f64);
+    match (per(time.old), per(time.new)) {
+        (Some(old), Some(new)) if old > 0.0 => Some(new / old),
+        _ => None,
     }
 }
 

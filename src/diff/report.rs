@@ -122,9 +122,11 @@ pub struct GroupDiff {
     /// Transfers whose selected grasp held in the physics test over the transfers (`None` where
     /// no selected grasp was simulated).
     pub hold_rate: Side<Option<f64>>,
-    /// Mean time per candidate row (microseconds; `None` without candidates).
+    /// Mean time per candidate row of every transfer (microseconds; `None` without
+    /// candidates).
     pub time_per_candidate_us: Side<Option<f64>>,
-    /// NEW's time per candidate over OLD's (`None` where either is missing).
+    /// NEW's time per candidate over OLD's, over the transfers both hold, so that objects
+    /// added or dropped do not count as a speed change (`None` where either has no time).
     pub time_ratio: Option<f64>,
 }
 
@@ -278,9 +280,9 @@ fn only_in(f: &mut Formatter<'_>, which: &str, only: &OnlyIn) -> fmt::Result {
         if items.is_empty() { String::new() } else { format!(": {}", items.join(", ")) }
     };
     writeln!(f, "only in {which}:")?;
-    writeln!(f, "  {} objects{}", only.objects.len(), list(&only.objects))?;
-    writeln!(f, "  {} grasps{}", only.grasps.len(), list(&only.grasps))?;
-    writeln!(f, "  {} transfers", only.transfers.len())?;
+    writeln!(f, "  objects ({}){}", only.objects.len(), list(&only.objects))?;
+    writeln!(f, "  grasps ({}){}", only.grasps.len(), list(&only.grasps))?;
+    writeln!(f, "  transfers ({})", only.transfers.len())?;
     for key in only.transfers.iter().take(LISTED) {
         writeln!(f, "    {key}")?;
     }
@@ -309,7 +311,8 @@ impl Display for DiffReport {
         writeln!(
             f,
             "per category and method (OLD -> NEW where they differ; labels: transfers whose \
-             selected grasp has it, (-lost +gained) where some flipped; time: us per candidate):"
+             selected grasp has it, (-lost +gained) where some flipped; time: us per candidate, \
+             the ratio over the transfers both hold):"
         )?;
         let mut table = vec![
             [

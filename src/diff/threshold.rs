@@ -5,7 +5,8 @@
 //! - `functional-drop=N`, `fc-drop=N`, `sim-pass-drop=N`, `keys-ok-drop=N`: of the transfers
 //!   both databases hold, more than N fewer have a selected grasp with the label true in NEW
 //!   than in OLD (the transfers that lost it less those that gained it).
-//! - `slowdown=R`: NEW's time per candidate is more than R times OLD's.
+//! - `slowdown=R`: NEW's time per candidate is more than R times OLD's, over the transfers both
+//!   hold.
 //! - `missing=N`: more than N of OLD's transfers are not in NEW.
 //! - `changed=N`: more than N of the transfers both hold have another selected grasp.
 
