@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::{Context as _, bail};
 use warpgrasp::eval::{grasp_sheet, load_object};
 use warpgrasp::hand::{HandShapes, load_hand_description};
-use warpgrasp::output::{StoredRow, read_rows};
+use warpgrasp::output::{RowFilter, StoredRow, pick_grasp, read_rows};
 use warpgrasp::pipeline::{load_manifest, read_catalogue};
 use warpgrasp::render::{Marker, grasp_scene, write_glb};
 
@@ -51,17 +51,17 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     };
     let hand = load_hand_description(&catalogue.hand)?;
     let shapes = HandShapes::new(&hand)?;
-    let filters = parse_select(&args.select)?;
+    let filter = RowFilter::parse(&args.select)?;
     let (width, height) = parse_size(&args.size)?;
-    let chosen: Vec<&StoredRow> = rows.iter().filter(|r| matches(r, &filters)).collect();
+    let chosen: Vec<&StoredRow> = rows.iter().filter(|r| filter.matches(r)).collect();
     if chosen.is_empty() {
         bail!("no row matches --select {:?}", args.select);
     }
     let image = if args.sheet {
         Some(grasp_sheet(&catalogue, &hand, &shapes, &chosen, (width, height))?)
     } else {
-        let row = pick(&chosen, args.candidate)?;
-        let object = load_object(&catalogue, &catalogue.target(&row.target_object)?.mesh)?;
+        let row = pick_grasp(&chosen, args.candidate)?;
+        let object = load_object(&catalogue, &catalogue.target(&row.key.pair.target_object)?.mesh)?;
         let pose = row.pose();
         let hand_part =
             (!row.joints.is_empty()).then_some((&hand, &shapes, &pose, &row.joints[..]));
@@ -91,21 +91,6 @@ fn is_glb(path: &Path) -> bool {
     path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"))
 }
 
-fn parse_select(select: &str) -> anyhow::Result<Vec<(String, String)>> {
-    let mut out = vec![("method".to_string(), "warped".to_string())];
-    for item in select.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (key, value) = item
-            .split_once('=')
-            .with_context(|| format!("--select item {item:?} is not key=value"))?;
-        if !["source_grasp", "target", "method", "category"].contains(&key) {
-            bail!("--select key {key:?}: use source_grasp, target, method or category");
-        }
-        out.retain(|(k, _)| k != key);
-        out.push((key.to_string(), value.to_string()));
-    }
-    Ok(out)
-}
-
 fn parse_size(size: &str) -> anyhow::Result<(usize, usize)> {
     let (w, h) = size.split_once('x').context("--size is WIDTHxHEIGHT, e.g. 800x600")?;
     let (w, h): (usize, usize) = (w.parse()?, h.parse()?);
@@ -113,43 +98,4 @@ fn parse_size(size: &str) -> anyhow::Result<(usize, usize)> {
         bail!("--size {size}: each side must be 16 to 8192 pixels");
     }
     Ok((w, h))
-}
-
-fn matches(row: &StoredRow, filters: &[(String, String)]) -> bool {
-    filters.iter().all(|(key, value)| match key.as_str() {
-        "source_grasp" => match value.split_once('/') {
-            Some((object, grasp)) => row.source_object == object && row.source_grasp == grasp,
-            None => row.source_grasp == *value,
-        },
-        "target" => row.target_object == *value,
-        "method" => row.method.name() == value,
-        "category" => row.category == *value,
-        _ => false,
-    })
-}
-
-/// The one (grasp, target, method) group's selected row, or its `candidate`-th row.
-fn pick<'a>(rows: &[&'a StoredRow], candidate: Option<usize>) -> anyhow::Result<&'a StoredRow> {
-    let key = |r: &StoredRow| {
-        format!("source_grasp={}/{},target={}", r.source_object, r.source_grasp, r.target_object)
-    };
-    let mut groups: Vec<String> = rows.iter().map(|r| key(r)).collect();
-    groups.dedup();
-    if groups.len() > 1 {
-        bail!(
-            "--select matches {} transfers; narrow it to one of:\n  {}",
-            groups.len(),
-            groups.join("\n  ")
-        );
-    }
-    match candidate {
-        Some(i) => rows.get(i).copied().with_context(|| {
-            format!("--candidate {i}: the transfer has {} candidates", rows.len())
-        }),
-        None => rows
-            .iter()
-            .copied()
-            .find(|r| r.selected)
-            .context("the transfer has no selected (valid) grasp; pick one with --candidate"),
-    }
 }

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::judge::{JudgeConfig, matched_share};
-use crate::output::StoredRow;
+use crate::output::{StoredRow, TransferPair};
 use crate::replan::{Method, Stage, Status};
 
 /// The outcome of one transfer by one method.
@@ -70,14 +70,10 @@ pub struct Candidates {
 /// One source grasp onto one target, by both methods.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Transfer {
-    /// The category.
-    pub category: String,
-    /// The source object.
-    pub source_object: String,
-    /// The source grasp.
-    pub source_grasp: String,
-    /// The target object.
-    pub target_object: String,
+    /// The source grasp and target (serialised flat: category, source object and grasp,
+    /// target).
+    #[serde(flatten)]
+    pub pair: TransferPair,
     /// With warped contacts.
     pub warped: Option<Outcome>,
     /// The naive baseline.
@@ -114,7 +110,8 @@ impl Evaluation {
     /// others alphabetically.
     pub fn categories(&self) -> Vec<String> {
         const PAPER: [&str; 4] = ["spray_bottle", "joystick", "shovel_handle", "drill"];
-        let mut names: Vec<String> = self.transfers.iter().map(|t| t.category.clone()).collect();
+        let mut names: Vec<String> =
+            self.transfers.iter().map(|t| t.pair.category.clone()).collect();
         names
             .sort_by_key(|c| (PAPER.iter().position(|p| p == c).unwrap_or(PAPER.len()), c.clone()));
         names.dedup();
@@ -123,23 +120,22 @@ impl Evaluation {
 
     /// The transfers of `category` (all of them for `None`).
     pub fn of(&self, category: Option<&str>) -> impl Iterator<Item = &Transfer> {
-        self.transfers.iter().filter(move |t| category.is_none_or(|c| t.category == c))
+        self.transfers.iter().filter(move |t| category.is_none_or(|c| t.pair.category == c))
     }
 }
 
 /// Judges every transfer of `rows` (a database read with `output::read_rows`).
 pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
     // By (source grasp, target): the transfer's key without its method.
-    let mut groups: BTreeMap<(&str, &str, &str, &str), Vec<&StoredRow>> = BTreeMap::new();
+    let mut groups: BTreeMap<&TransferPair, Vec<&StoredRow>> = BTreeMap::new();
     for row in rows {
-        let pair = (&*row.category, &*row.source_object, &*row.source_grasp, &*row.target_object);
-        groups.entry(pair).or_default().push(row);
+        groups.entry(&row.key.pair).or_default().push(row);
     }
     let transfers = groups
         .into_iter()
-        .map(|((category, source_object, source_grasp, target_object), rows)| {
+        .map(|(pair, rows)| {
             let method = |method: Method| -> Vec<&StoredRow> {
-                rows.iter().copied().filter(|r| r.method == method).collect()
+                rows.iter().copied().filter(|r| r.key.method == method).collect()
             };
             let (warped, naive) = (method(Method::Warped), method(Method::Naive));
             let mut variants: BTreeMap<u32, (f64, Option<f64>)> = BTreeMap::new();
@@ -148,10 +144,7 @@ pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
                 entry.0 += r.time_us as f64 * 1e-6;
             }
             Transfer {
-                category: category.into(),
-                source_object: source_object.into(),
-                source_grasp: source_grasp.into(),
-                target_object: target_object.into(),
+                pair: pair.clone(),
                 align_error: rows.iter().find_map(|r| r.align_error),
                 warp_errors: variants.values().filter_map(|v| v.1).collect(),
                 variant_seconds: variants.values().map(|v| v.0).collect(),
@@ -282,6 +275,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
 mod tests {
     use super::*;
     use crate::eval::tables::selection;
+    use crate::output::TransferKey;
 
     /// A stored row of the drill transfer `drill_00/trigger` onto `drill_03` scored `f_g`, with
     /// two source contacts of weights 3 and 1 at the canonical distances `errors` (m).
@@ -292,12 +286,14 @@ mod tests {
         errors: [f64; 2],
         keys_ok: bool,
     ) -> StoredRow {
-        StoredRow {
+        let pair = TransferPair {
             category: "drill".into(),
             source_object: "drill_00".into(),
             source_grasp: "trigger".into(),
             target_object: "drill_03".into(),
-            method,
+        };
+        StoredRow {
+            key: TransferKey { pair, method },
             variant: 0,
             stage: Stage::Sampling,
             sample: 0,

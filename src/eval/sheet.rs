@@ -39,13 +39,15 @@ pub fn write_sheets(
 ) -> Result<Vec<PathBuf>> {
     let hand = load_hand_description(&catalogue.hand)?;
     let shapes = HandShapes::new(&hand)?;
-    let mut categories: Vec<&str> = rows.iter().map(|r| r.category.as_str()).collect();
+    let mut categories: Vec<&str> = rows.iter().map(|r| r.key.pair.category.as_str()).collect();
     categories.sort_unstable();
     categories.dedup();
     let mut written = Vec::new();
     for category in categories {
-        let chosen: Vec<&StoredRow> =
-            rows.iter().filter(|r| r.category == category && r.method == Method::Warped).collect();
+        let chosen: Vec<&StoredRow> = rows
+            .iter()
+            .filter(|r| r.key.pair.category == category && r.key.method == Method::Warped)
+            .collect();
         if chosen.is_empty() {
             continue;
         }
@@ -67,8 +69,10 @@ pub fn grasp_sheet(
     rows: &[&StoredRow],
     tile: (usize, usize),
 ) -> Result<Image> {
-    let mut grasps: Vec<(String, String)> =
-        rows.iter().map(|r| (r.source_object.clone(), r.source_grasp.clone())).collect();
+    let mut grasps: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| (r.key.pair.source_object.clone(), r.key.pair.source_grasp.clone()))
+        .collect();
     grasps.sort();
     grasps.dedup();
     let mut grid: Vec<Vec<Cell>> = Vec::new();
@@ -100,20 +104,27 @@ pub fn grasp_sheet(
         let mut targets: Vec<&&StoredRow> = rows
             .iter()
             .filter(|r| {
-                &r.source_object == source_object && &r.source_grasp == grasp_name && r.selected
+                &r.key.pair.source_object == source_object
+                    && &r.key.pair.source_grasp == grasp_name
+                    && r.selected
             })
             .collect();
-        targets.sort_by(|a, b| a.target_object.cmp(&b.target_object));
+        targets.sort_by(|a, b| a.key.pair.target_object.cmp(&b.key.pair.target_object));
         let mut names: Vec<&str> = rows
             .iter()
-            .filter(|r| &r.source_object == source_object && &r.source_grasp == grasp_name)
-            .map(|r| r.target_object.as_str())
+            .filter(|r| {
+                &r.key.pair.source_object == source_object && &r.key.pair.source_grasp == grasp_name
+            })
+            .map(|r| r.key.pair.target_object.as_str())
             .collect();
         names.sort_unstable();
         names.dedup();
         for name in names {
             let mesh = target_mesh(catalogue, name)?;
-            match targets.iter().find(|r| r.target_object == name && r.status == Status::Ok) {
+            match targets
+                .iter()
+                .find(|r| r.key.pair.target_object == name && r.status == Status::Ok)
+            {
                 Some(r) => {
                     let mark = (r.functional == Some(false)).then_some(NOT_FUNCTIONAL);
                     let m = Marker::list(&r.contact_links, &r.contact_points, &r.contact_normals);

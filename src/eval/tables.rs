@@ -325,9 +325,9 @@ pub fn transfers_where(evaluation: &Evaluation, keep: impl Fn(&Outcome) -> bool)
         for (method, outcome) in [("warped", &t.warped), ("naive", &t.naive)] {
             let Some(o) = outcome.as_ref().filter(|o| keep(o)) else { continue };
             rows.push(vec![
-                t.category.clone(),
-                format!("{}/{}", t.source_object, t.source_grasp),
-                t.target_object.clone(),
+                t.pair.category.clone(),
+                format!("{}/{}", t.pair.source_object, t.pair.source_grasp),
+                t.pair.target_object.clone(),
                 method.to_string(),
                 if o.functional { "yes" } else { "no" }.to_string(),
                 o.stage.map_or("-", Stage::name).into(),

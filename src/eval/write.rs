@@ -184,7 +184,7 @@ fn count(evaluation: &Evaluation, categories: &[&str], pick: fn(&Transfer) -> bo
     evaluation
         .transfers
         .iter()
-        .filter(|t| categories.is_empty() || categories.contains(&t.category.as_str()))
+        .filter(|t| categories.is_empty() || categories.contains(&t.pair.category.as_str()))
         .filter(|t| pick(t))
         .count()
 }

@@ -54,18 +54,18 @@ pub fn candidate_schema() -> Schema {
         .iter()
         .map(|c| {
             let data = match c.values {
-                Values::Dictionary(_) => {
+                Values::Dictionary(..) => {
                     DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8))
                 }
-                Values::Text(_) => DataType::Utf8,
-                Values::Bool(_) => DataType::Boolean,
-                Values::UInt16(_) => DataType::UInt16,
-                Values::UInt32(_) => DataType::UInt32,
-                Values::Float(_) => DataType::Float64,
-                Values::Pose(_) => DataType::FixedSizeList(item(DataType::Float64), 7),
-                Values::Floats(_) => DataType::List(item(DataType::Float64)),
-                Values::Texts(_) => DataType::List(item(DataType::Utf8)),
-                Values::Triples(_) => DataType::List(item(triple())),
+                Values::Text(..) => DataType::Utf8,
+                Values::Bool(..) => DataType::Boolean,
+                Values::UInt16(..) => DataType::UInt16,
+                Values::UInt32(..) => DataType::UInt32,
+                Values::Float(..) => DataType::Float64,
+                Values::Pose(..) => DataType::FixedSizeList(item(DataType::Float64), 7),
+                Values::Floats(..) => DataType::List(item(DataType::Float64)),
+                Values::Texts(..) => DataType::List(item(DataType::Utf8)),
+                Values::Triples(..) => DataType::List(item(triple())),
             };
             Field::new(c.name, data, c.nullable)
         })
@@ -198,37 +198,37 @@ fn record_batch(
         .iter()
         .map(|c| -> ArrayRef {
             match c.values {
-                Values::Dictionary(value) => {
+                Values::Dictionary(value, _) => {
                     let mut b = StringDictionaryBuilder::<Int32Type>::new();
                     rows.iter().for_each(|r| b.append_value(value(r)));
                     Arc::new(b.finish())
                 }
-                Values::Text(value) => {
+                Values::Text(value, _) => {
                     let mut b = StringBuilder::new();
                     rows.iter().for_each(|r| b.append_option(value(r)));
                     Arc::new(b.finish())
                 }
-                Values::Bool(value) => {
+                Values::Bool(value, _) => {
                     let mut b = BooleanBuilder::with_capacity(rows.len());
                     rows.iter().for_each(|r| b.append_option(value(r)));
                     Arc::new(b.finish())
                 }
-                Values::UInt16(value) => {
+                Values::UInt16(value, _) => {
                     let mut b = UInt16Builder::with_capacity(rows.len());
                     rows.iter().for_each(|r| b.append_value(value(r)));
                     Arc::new(b.finish())
                 }
-                Values::UInt32(value) => {
+                Values::UInt32(value, _) => {
                     let mut b = UInt32Builder::with_capacity(rows.len());
                     rows.iter().for_each(|r| b.append_value(value(r)));
                     Arc::new(b.finish())
                 }
-                Values::Float(value) => {
+                Values::Float(value, _) => {
                     let mut b = Float64Builder::with_capacity(rows.len());
                     rows.iter().for_each(|r| b.append_option(finite(value(r))));
                     Arc::new(b.finish())
                 }
-                Values::Pose(value) => {
+                Values::Pose(value, _) => {
                     let mut b = FixedSizeListBuilder::new(Float64Builder::new(), 7);
                     for r in rows {
                         b.values().append_slice(&value(r));
@@ -236,7 +236,7 @@ fn record_batch(
                     }
                     Arc::new(b.finish())
                 }
-                Values::Floats(value) => {
+                Values::Floats(value, _) => {
                     let mut b = ListBuilder::new(Float64Builder::new());
                     for r in rows {
                         value(r).into_iter().for_each(|v| b.values().append_option(finite(v)));
@@ -244,7 +244,7 @@ fn record_batch(
                     }
                     Arc::new(b.finish())
                 }
-                Values::Texts(value) => {
+                Values::Texts(value, _) => {
                     let mut b = ListBuilder::new(StringBuilder::new());
                     for r in rows {
                         value(r).into_iter().for_each(|v| b.values().append_value(v));
@@ -252,7 +252,7 @@ fn record_batch(
                     }
                     Arc::new(b.finish())
                 }
-                Values::Triples(value) => {
+                Values::Triples(value, _) => {
                     let mut b =
                         ListBuilder::new(FixedSizeListBuilder::new(Float64Builder::new(), 3));
                     for r in rows {

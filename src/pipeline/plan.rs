@@ -10,7 +10,7 @@ use super::configs::StageConfigs;
 use super::hash::stable_hash;
 use super::manifest::{GenerateManifest, SourceObject, TargetObject};
 use crate::error::{Error, Result};
-use crate::output::{RowIds, TransferKey};
+use crate::output::{RowIds, TransferKey, TransferPair};
 use crate::replan::Method;
 
 /// Which of the plan's objects a unit reads: the indices of its source object, of the grasp
@@ -142,13 +142,13 @@ impl Plan {
         let source = &self.sources[slots.source];
         let (grasp, grasp_file) = &source.grasps[slots.grasp];
         let target = &self.targets[slots.target];
-        let key = TransferKey {
+        let pair = TransferPair {
             category: source.category.clone(),
             source_object: source.name.clone(),
             source_grasp: grasp.clone(),
             target_object: target.name.clone(),
-            method,
         };
+        let key = TransferKey { pair, method };
         let files = [source.mesh.clone(), grasp_file.clone(), target.mesh.clone()];
         let checkpoint = checkpoint_name(&key, &files);
         let configs = Arc::clone(&self.configs);

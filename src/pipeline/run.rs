@@ -144,7 +144,7 @@ pub fn generate(
     let mut order: Vec<usize> = (0..units.len()).collect();
     order.sort_by_key(|&i| {
         let (key, slots) = (&units[i].key, units[i].slots());
-        (&key.category, slots.target, slots.source, slots.grasp, key.method)
+        (&key.pair.category, slots.target, slots.source, slots.grasp, key.method)
     });
     let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
     let total = units.len();
@@ -266,8 +266,8 @@ fn count_checkpoints(files: &[PathBuf]) -> Result<Counts> {
         counts.valid += rows.iter().filter(|r| r.status == Status::Ok).count();
         counts.failed += usize::from(rows.iter().any(|r| r.status == Status::Failed));
         for r in rows.iter().filter(|r| r.selected && r.status == Status::Ok) {
-            *counts.selected.of(r.method) += 1;
-            *counts.functional.of(r.method) += usize::from(r.functional == Some(true));
+            *counts.selected.of(r.key.method) += 1;
+            *counts.functional.of(r.key.method) += usize::from(r.functional == Some(true));
         }
     }
     Ok(counts)

@@ -400,8 +400,10 @@ fn functional_column_is_the_brute_force_judge_s(rows: &[warpgrasp::output::Store
             .map(|(link, part)| (link.clone(), parts.part(part).unwrap()))
             .collect();
         assert!(!keys.is_empty(), "{category}: the grasp names its keys");
-        let judged_rows: Vec<_> =
-            rows.iter().filter(|r| r.target_object == target && r.functional.is_some()).collect();
+        let judged_rows: Vec<_> = rows
+            .iter()
+            .filter(|r| r.key.pair.target_object == target && r.functional.is_some())
+            .collect();
         assert!(judged_rows.len() > 10, "{target}: {} judged rows", judged_rows.len());
         for r in judged_rows {
             let weights: Vec<f64> = reference.iter().map(|c| c.2).collect();
@@ -417,8 +419,10 @@ fn functional_column_is_the_brute_force_judge_s(rows: &[warpgrasp::output::Store
                 .collect();
             let (errors, verdict) =
                 brute_judge(&reference, &keys, &judged, config.radius, config.min_share);
-            let what =
-                format!("{target} {:?} variant {} {:?} {}", r.method, r.variant, r.stage, r.sample);
+            let what = format!(
+                "{target} {:?} variant {} {:?} {}",
+                r.key.method, r.variant, r.stage, r.sample
+            );
             assert_eq!(r.functional, Some(verdict), "{what}: {errors:?}");
             assert_eq!(r.judge_errors.len(), errors.len(), "{what}");
             for (stored, brute) in r.judge_errors.iter().zip(&errors) {
@@ -459,8 +463,10 @@ fn tables_count_the_database_s_rows(
     for method in [Method::Warped, Method::Naive] {
         let m = method.name();
         for (_, _, target, _) in EVAL_TRANSFERS {
-            let of: Vec<_> =
-                rows.iter().filter(|r| r.target_object == target && r.method == method).collect();
+            let of: Vec<_> = rows
+                .iter()
+                .filter(|r| r.key.pair.target_object == target && r.key.method == method)
+                .collect();
             let selected: Vec<_> = of.iter().filter(|r| r.selected).collect();
             assert!(selected.len() <= 1, "{target} {m}: {} selected", selected.len());
             let chosen = selected.first().filter(|r| r.status == Status::Ok);

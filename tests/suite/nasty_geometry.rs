@@ -214,7 +214,7 @@ fn objects_of_the_wrong_size_fail_their_units_saying_so() {
     assert_eq!(summary.failed, summary.units);
     for row in warpgrasp::output::read_rows(&summary.part).unwrap() {
         let message = row.message.unwrap();
-        let expected = if row.target_object == "tiny" {
+        let expected = if row.key.pair.target_object == "tiny" {
             ["1.2 mm across", "too small for a hand"]
         } else {
             ["12.31 m across", "parameters.max_surflets"]

@@ -7,7 +7,9 @@ use arrow_array::types::{Float64Type, UInt32Type};
 use arrow_array::{Array, DictionaryArray};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use warpgrasp::output::{CandidateRow, CandidateWriter, RowIds, TransferKey, write_candidates};
+use warpgrasp::output::{
+    CandidateRow, CandidateWriter, RowIds, TransferKey, TransferPair, write_candidates,
+};
 use warpgrasp::replan::{Candidate, CandidateContact, Stage, Status};
 
 fn row(sample: usize, fc: bool) -> CandidateRow {
@@ -25,10 +27,12 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
     CandidateRow {
         ids: RowIds {
             key: TransferKey {
-                category: "mug".into(),
-                source_object: "mug_00".into(),
-                source_grasp: "handle".into(),
-                target_object: format!("mug_0{}", 1 + sample % 2),
+                pair: TransferPair {
+                    category: "mug".into(),
+                    source_object: "mug_00".into(),
+                    source_grasp: "handle".into(),
+                    target_object: format!("mug_0{}", 1 + sample % 2),
+                },
                 method: warpgrasp::replan::Method::Warped,
             },
             variant: 3,
@@ -85,7 +89,7 @@ fn rows_read_back_with_their_values_types_and_metadata() {
     };
     assert_eq!(
         strings("target_object"),
-        rows.iter().map(|r| r.ids.key.target_object.clone()).collect::<Vec<_>>()
+        rows.iter().map(|r| r.ids.key.pair.target_object.clone()).collect::<Vec<_>>()
     );
     assert_eq!(strings("status")[..2], ["not_fc".to_string(), "ok".to_string()]);
     assert_eq!(strings("stage")[0], "feasibility");
@@ -118,6 +122,65 @@ fn an_unfinished_file_never_appears_under_its_name() {
     assert!(!path.exists());
     drop(writer);
     assert!(!path.exists(), "a writer dropped without finish leaves no file under the name");
+}
+
+/// `read_rows` gives back what the writer wrote, column by column as the schema stores it:
+/// the key, ids, outcome, pose, joints, contacts, warped contacts and truth columns, with an
+/// infinite f_g as null and no validation as a null `sim_pass`.
+#[test]
+fn rows_read_back_as_stored_rows_equal_the_rows_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("part.parquet");
+    let mut rows: Vec<_> = (0..5).map(|i| row(i, i % 2 == 1)).collect();
+    rows[1].truth.functional = Some(true);
+    rows[1].truth.keys_ok = Some(false);
+    rows[1].truth.judge_errors = vec![Some(0.004), None];
+    rows[1].truth.judge_weights = vec![2.0, 1.0];
+    rows[1].truth.align_error = Some(0.003);
+    rows[1].source_epsilon = Some(0.07);
+    rows[2].candidate.f_g = 0.25;
+    rows[3].warped = vec![(
+        "link1".into(),
+        Point3::new(0.1, 0.2, 0.3),
+        UnitVector3::new_normalize(Vector3::x()),
+    )];
+    write_candidates(&path, &rows, &[]).unwrap();
+    let stored = warpgrasp::output::read_rows(&path).unwrap();
+    assert_eq!(stored.len(), rows.len());
+    let triple = |p: &Point3<f64>| [p.x, p.y, p.z];
+    for (written, read) in rows.iter().zip(&stored) {
+        let c = &written.candidate;
+        assert_eq!(read.key, written.ids.key);
+        assert_eq!((read.variant, read.stage, read.sample as usize), (3, c.stage, c.sample));
+        assert_eq!(
+            (read.status, &read.message, read.selected),
+            (c.status, &written.message, written.selected)
+        );
+        assert_eq!((read.epsilon, read.f_g), (c.epsilon, Some(c.f_g).filter(|f| f.is_finite())));
+        assert_eq!(read.source_epsilon, written.source_epsilon);
+        let truth = &written.truth;
+        assert_eq!((read.functional, read.keys_ok), (truth.functional, truth.keys_ok));
+        assert_eq!(
+            (&read.judge_errors, &read.judge_weights),
+            (&truth.judge_errors, &truth.judge_weights)
+        );
+        assert_eq!((read.align_error, read.warp_error), (truth.align_error, truth.warp_error));
+        assert_eq!((read.time_us, read.sim_pass), (1234, None));
+        assert!((read.pose().inverse() * c.pose).translation.vector.norm() < 1e-12);
+        assert_eq!(read.joints, c.q);
+        assert_eq!(read.contact_links, written.contact_links);
+        let points: Vec<_> = c.contacts.iter().map(|k| triple(&k.point)).collect();
+        assert_eq!(read.contact_points, points);
+        let normals: Vec<_> =
+            c.contacts.iter().map(|k| [k.normal.x, k.normal.y, k.normal.z]).collect();
+        assert_eq!(read.contact_normals, normals);
+        let links: Vec<_> = written.warped.iter().map(|w| w.0.clone()).collect();
+        assert_eq!(read.warped_links, links);
+        let points: Vec<_> = written.warped.iter().map(|w| triple(&w.1)).collect();
+        assert_eq!(read.warped_points, points);
+        let normals: Vec<_> = written.warped.iter().map(|w| [w.2.x, w.2.y, w.2.z]).collect();
+        assert_eq!(read.warped_normals, normals);
+    }
 }
 
 fn arrow_select_concat(batches: &[arrow_array::RecordBatch]) -> arrow_array::RecordBatch {

@@ -169,7 +169,9 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
     let (full, fast) = (read_rows(&full).unwrap(), read_rows(&fast).unwrap());
     let of = |rows: &[warpgrasp::output::StoredRow], target: &str, method: Method, variant: u32| {
         rows.iter()
-            .filter(|r| r.target_object == target && r.method == method && r.variant == variant)
+            .filter(|r| {
+                r.key.pair.target_object == target && r.key.method == method && r.variant == variant
+            })
             .map(|r| (r.stage, r.status, r.epsilon.map(f64::to_bits)))
             .collect::<Vec<_>>()
     };
@@ -194,7 +196,9 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
             let f_g: Vec<Option<f64>> = full
                 .iter()
                 .filter(|r| {
-                    r.target_object == target && r.method == Method::Warped && r.variant == variant
+                    r.key.pair.target_object == target
+                        && r.key.method == Method::Warped
+                        && r.variant == variant
                 })
                 .map(|r| (r.status == Status::Ok).then_some(()).and(r.f_g))
                 .collect();
@@ -274,7 +278,7 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
     let mut some_held = false;
     for target in ["bottle_00", "bottle_01"] {
         let unit = |rows: &[warpgrasp::output::StoredRow]| -> Vec<_> {
-            rows.iter().filter(|r| r.target_object == target).cloned().collect()
+            rows.iter().filter(|r| r.key.pair.target_object == target).cloned().collect()
         };
         let (rows, all) = (unit(&selected_mode), unit(&fc_mode));
         let mut order: Vec<usize> =

@@ -179,7 +179,8 @@ fn a_mesh_that_vanishes_mid_run_fails_only_its_units() {
     };
     let summary = warpgrasp::pipeline::generate(&manifest, &options, &|_| {}).unwrap();
     let rows = read_rows(&summary.part).unwrap();
-    let (gone, kept): (Vec<_>, Vec<_>) = rows.iter().partition(|r| b.contains(&r.target_object));
+    let (gone, kept): (Vec<_>, Vec<_>) =
+        rows.iter().partition(|r| b.contains(&r.key.pair.target_object));
     assert!(!gone.is_empty() && gone.iter().all(|r| r.status == Status::Failed), "{gone:?}");
     let named = |r: &&StoredRow| r.message.as_ref().is_some_and(|m| m.contains("bottle_02.ply"));
     assert!(gone.iter().all(named), "{:?}", gone[0].message);

@@ -110,11 +110,11 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
     assert_eq!(summary.failed, 0, "{summary:?}");
     let rows = warpgrasp::output::read_rows(dir.path()).unwrap();
     for target in ["025_mug", "006_mustard_bottle", "021_bleach_cleanser"] {
-        assert!(rows.iter().any(|r| r.target_object == target), "{target}");
+        assert!(rows.iter().any(|r| r.key.pair.target_object == target), "{target}");
     }
     let poses = |target: &str| -> Vec<[u64; 7]> {
         rows.iter()
-            .filter(|r| r.target_object == target)
+            .filter(|r| r.key.pair.target_object == target)
             .map(|r| r.hand_pose.map(f64::to_bits))
             .collect()
     };
@@ -132,12 +132,12 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
         let raw_vertices = load_mesh(&target.mesh, &LoadOptions::default()).unwrap();
         let vertices = raw_vertices.vertices();
         assert_eq!(vertices.len(), labels.vertex_parts.len(), "no vertex of the scans is dropped");
-        for r in rows.iter().filter(|r| r.target_object == target.name) {
+        for r in rows.iter().filter(|r| r.key.pair.target_object == target.name) {
             assert_eq!(r.functional, None, "{target:?}: no ground truth, no functional verdict");
             if r.joints.is_empty() || r.contact_links.is_empty() {
                 continue;
             }
-            let (link, part) = match r.source_grasp.as_str() {
+            let (link, part) = match r.key.pair.source_grasp.as_str() {
                 "handle" => ("index_distal", "handle"),
                 "neck" => ("index_distal", "neck"),
                 _ => ("middle_distal", "body"),
@@ -153,7 +153,13 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
                     .unwrap();
                 l == link && labels.parts[labels.vertex_parts[nearest] as usize] == part
             });
-            assert_eq!(r.keys_ok, Some(expected), "{} {}: {r:?}", target.name, r.source_grasp);
+            assert_eq!(
+                r.keys_ok,
+                Some(expected),
+                "{} {}: {r:?}",
+                target.name,
+                r.key.pair.source_grasp
+            );
             judged += 1;
         }
     }
@@ -168,7 +174,9 @@ fn the_ycb_manifest_names_its_targets_by_folder_and_transfers_onto_the_scans() {
     let text = std::fs::read_to_string(report.path().join("report.md")).unwrap();
     use warpgrasp::replan::{Method, Status};
     let stable = |method: Method| {
-        rows.iter().filter(|r| r.selected && r.method == method && r.status == Status::Ok).count()
+        rows.iter()
+            .filter(|r| r.selected && r.key.method == method && r.status == Status::Ok)
+            .count()
     };
     let transfers = evaluation.transfers.len();
     let line = format!(
