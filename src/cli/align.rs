@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use warpgrasp::align::{AlignConfig, AlignSeeds, align};
+use warpgrasp::align::{AlignSeeds, align};
 use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
 use warpgrasp::io::{LoadOptions, Units, load_mesh};
 
@@ -41,7 +41,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         Ok(SurfletCloud::new(samples.surflets))
     };
     let (source, target) = (cloud(&args.source, seeds.source)?, cloud(&args.target, seeds.target)?);
-    let mut config = AlignConfig { seed: seeds.align, ..Default::default() };
+    let mut config = seeds.config();
     if args.no_refine {
         config.refine_iterations = 0;
     }

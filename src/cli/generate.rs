@@ -9,8 +9,8 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use warpgrasp::pipeline::{
-    EarlyStop, GenerateManifest, GenerateOptions, PerMethod, Plan, Shard, UnitReport, ValidateMode,
-    generate, load_manifest,
+    EarlyStop, GenerateManifest, GenerateOptions, Generation, PerMethod, Shard, UnitReport,
+    ValidateMode, load_manifest,
 };
 use warpgrasp::profile::{self, Measured};
 use warpgrasp::replan::{Pregrasp, Selection};
@@ -92,7 +92,8 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         resume: args.resume,
         threads: args.threads,
     };
-    let total = Plan::new(&manifest).shard(args.shard).units.len();
+    let generation = Generation::new(&manifest, &options);
+    let total = generation.units();
     let bar = (!output.quiet && std::io::stderr().is_terminal()).then(|| {
         let bar = ProgressBar::new(total as u64);
         bar.set_style(
@@ -128,7 +129,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     if args.profile {
         profile::enable();
     }
-    let summary = generate(&manifest, &options, &progress)?;
+    let summary = generation.run(&progress)?;
     let measured = if args.profile { profile::report() } else { Vec::new() };
     if let Some(bar) = &bar {
         bar.finish_and_clear();

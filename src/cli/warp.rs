@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use warpgrasp::align::{AlignConfig, AlignSeeds, align};
+use warpgrasp::align::{AlignSeeds, align};
 use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
 use warpgrasp::io::{LoadOptions, Units, load_mesh};
 use warpgrasp::warp::{WarpConfig, load_source_contacts, warp_contacts};
@@ -48,8 +48,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     for c in &mut contacts {
         c.point.coords *= args.units.metres_per_unit();
     }
-    let alignment =
-        align(&source, &target, &AlignConfig { seed: seeds.align, ..Default::default() })?;
+    let alignment = align(&source, &target, &seeds.config())?;
     let result =
         warp_contacts(&source, &target, &alignment.transform, &contacts, &WarpConfig::default())?;
     if output.json {

@@ -17,10 +17,9 @@ use super::manifest::{EarlyStop, Parameters, ValidateMode};
 pub struct StageConfigs {
     /// Reading the meshes (their length unit).
     pub load: LoadOptions,
-    /// The seeds of the source and target surflets and of the alignment.
+    /// The seeds of the source and target surflets and of the alignment (its settings:
+    /// [`align`](Self::align)).
     pub seeds: AlignSeeds,
-    /// The alignment.
-    pub align: AlignConfig,
     /// The warp.
     pub warp: WarpConfig,
     /// Closing the source grasp's fingers onto its source object.
@@ -81,7 +80,6 @@ impl StageConfigs {
         Self {
             load: LoadOptions { units: p.units, ..Default::default() },
             seeds,
-            align: AlignConfig { seed: seeds.align, ..Default::default() },
             warp: WarpConfig::default(),
             source_closing: ClosingConfig::default(),
             source_quality: quality(QualityMeasures::Epsilon),
@@ -100,6 +98,11 @@ impl StageConfigs {
             },
             max_surflets: p.max_surflets,
         }
+    }
+
+    /// The alignment's settings: the defaults, seeded by the run seed ([`AlignSeeds::config`]).
+    pub fn align(&self) -> AlignConfig {
+        self.seeds.config()
     }
 
     /// The replanner's settings for a variant seeded `seed`; `early` applies the manifest's

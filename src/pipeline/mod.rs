@@ -29,5 +29,5 @@ pub use metadata::{
 pub use names::unique_names;
 pub use plan::{Plan, Shard, ShardError, Unit};
 pub use request::{TransferReport, TransferRequest};
-pub use run::{GenerateOptions, PerMethod, Summary, UnitReport, generate};
+pub use run::{GenerateOptions, Generation, PerMethod, Summary, UnitReport, generate};
 pub use transfer::{Transfer, VariantRun, transfer_one};

@@ -134,8 +134,8 @@ impl<'a> Caches<'a> {
     pub(crate) fn alignment(&self, s: usize, t: usize) -> Result<Arc<Alignment>> {
         self.alignments[s][t].get(|| {
             let (source, target) = (self.source(s)?, self.target(t)?);
-            let config = &self.configs().align;
-            measure(Operation::Alignment, || align(&source.cloud, &target.cloud, config))
+            let config = self.configs().align();
+            measure(Operation::Alignment, || align(&source.cloud, &target.cloud, &config))
         })
     }
 

@@ -106,104 +106,132 @@ pub struct Summary {
 
 /// Runs the manifest's units of `options.shard` and writes its part file. Units that fail
 /// become `failed` rows; an error is returned only for what stops the whole run (the hand, the
-/// output folder).
+/// output folder). The same as [`Generation::new`] then [`Generation::run`].
 pub fn generate(
     manifest: &GenerateManifest,
     options: &GenerateOptions,
     progress: &(dyn Fn(&UnitReport) + Sync),
 ) -> Result<Summary> {
-    let clock = Instant::now();
-    let hand = load_hand_description(&manifest.hand)?;
-    let shapes = HandShapes::new(&hand)?;
-    let shard = options.shard;
-    let plan = Plan::new(manifest).shard(shard);
-    let units = &plan.units;
-    let checkpoints =
-        options.out.join(".units").join(format!("{}-of-{}", shard.index, shard.count));
-    fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-        move |e| Error::write(path, e)
+    Generation::new(manifest, options).run(progress)
+}
+
+/// A run of the generator before it starts: the [`Plan`] of the manifest's shard, built once,
+/// so that a caller can learn how many units will run ([`units`](Self::units)) before it
+/// [`run`](Self::run)s them.
+#[derive(Debug)]
+pub struct Generation<'a> {
+    manifest: &'a GenerateManifest,
+    options: &'a GenerateOptions,
+    plan: Plan,
+}
+
+impl<'a> Generation<'a> {
+    /// The run of `manifest`'s units of `options.shard`.
+    pub fn new(manifest: &'a GenerateManifest, options: &'a GenerateOptions) -> Self {
+        Self { manifest, options, plan: Plan::new(manifest).shard(options.shard) }
     }
-    if !options.resume && checkpoints.exists() {
-        std::fs::remove_dir_all(&checkpoints).map_err(io(&checkpoints))?;
+
+    /// How many units the run has.
+    pub fn units(&self) -> usize {
+        self.plan.units.len()
     }
-    std::fs::create_dir_all(&checkpoints).map_err(io(&checkpoints))?;
-    let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.checkpoint()));
-    let run = RunMetadata::new(manifest, &hand, shard);
-    let metadata = run.pairs();
-    let threads = options
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::InvalidParameter { name: "threads", detail: e.to_string() })?;
-    let caches = Caches::new(&plan, &hand, &shapes);
-    // Units are worked on target by target (the rows still go out in `units`' order), so that
-    // an object's caches are dropped soon after its first unit starts, not at the end of its
-    // category: memory follows the units in flight, not the manifest's size.
-    let mut order: Vec<usize> = (0..units.len()).collect();
-    order.sort_by_key(|&i| {
-        let (key, slots) = (&units[i].key, units[i].slots());
-        (&key.pair.category, slots.target, slots.source, slots.grasp, key.method)
-    });
-    let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
-    let total = units.len();
-    // Set when the writer fails (a full disk): the workers start no more units.
-    let stopped = AtomicBool::new(false);
-    let tally = std::thread::scope(|scope| -> Result<Tally> {
-        // The writer: one checkpoint per unit, as units finish.
-        let (stopped, metadata, checkpoint) = (&stopped, &metadata, &checkpoint);
-        let writer = scope.spawn(move || -> Result<Tally> {
-            let written = write_checkpoints(receiver, units, checkpoint, metadata, progress);
-            if written.is_err() {
-                stopped.store(true, Ordering::Relaxed);
-            }
-            written
+
+    /// Runs the units and writes the shard's part file (see [`generate`]).
+    pub fn run(self, progress: &(dyn Fn(&UnitReport) + Sync)) -> Result<Summary> {
+        let Self { manifest, options, plan } = self;
+        let clock = Instant::now();
+        let hand = load_hand_description(&manifest.hand)?;
+        let shapes = HandShapes::new(&hand)?;
+        let shard = options.shard;
+        let units = &plan.units;
+        let checkpoints =
+            options.out.join(".units").join(format!("{}-of-{}", shard.index, shard.count));
+        fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+            move |e| Error::write(path, e)
+        }
+        if !options.resume && checkpoints.exists() {
+            std::fs::remove_dir_all(&checkpoints).map_err(io(&checkpoints))?;
+        }
+        std::fs::create_dir_all(&checkpoints).map_err(io(&checkpoints))?;
+        let checkpoint = |unit: &Unit| checkpoints.join(format!("{}.parquet", unit.checkpoint()));
+        let run = RunMetadata::new(manifest, &hand, shard);
+        let metadata = run.pairs();
+        let threads = options
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::InvalidParameter { name: "threads", detail: e.to_string() })?;
+        let caches = Caches::new(&plan, &hand, &shapes);
+        // Units are worked on target by target (the rows still go out in `units`' order), so that
+        // an object's caches are dropped soon after its first unit starts, not at the end of its
+        // category: memory follows the units in flight, not the manifest's size.
+        let mut order: Vec<usize> = (0..units.len()).collect();
+        order.sort_by_key(|&i| {
+            let (key, slots) = (&units[i].key, units[i].slots());
+            (&key.pair.category, slots.target, slots.source, slots.grasp, key.method)
         });
-        pool.install(|| {
-            order.par_iter().for_each_with(sender, |sender, &index| {
-                let unit = &units[index];
-                if stopped.load(Ordering::Relaxed) {
-                    return;
+        let (sender, receiver) = bounded::<(usize, Option<Vec<CandidateRow>>)>(2 * threads);
+        let total = units.len();
+        // Set when the writer fails (a full disk): the workers start no more units.
+        let stopped = AtomicBool::new(false);
+        let tally = std::thread::scope(|scope| -> Result<Tally> {
+            // The writer: one checkpoint per unit, as units finish.
+            let (stopped, metadata, checkpoint) = (&stopped, &metadata, &checkpoint);
+            let writer = scope.spawn(move || -> Result<Tally> {
+                let written = write_checkpoints(receiver, units, checkpoint, metadata, progress);
+                if written.is_err() {
+                    stopped.store(true, Ordering::Relaxed);
                 }
-                // A checkpoint counts only if written with this manifest and these parameters.
-                let reusable = |path: &Path| {
-                    path.is_file() && read_metadata(path).is_ok_and(|found| run.same_run(&found))
-                };
-                let rows = if options.resume && reusable(&checkpoint(unit)) {
-                    None
-                } else {
-                    // A unit that cannot run is one `failed` row saying why.
-                    Some(match transfer_unit(unit, &hand, &caches) {
-                        Ok(transfer) => transfer.rows,
-                        Err(error) => vec![CandidateRow::failed(unit.row_ids(0), &error)],
-                    })
-                };
-                caches.release(unit);
-                // The writer only stops receiving after an error, which it reports itself.
-                let _ = sender.send((index, rows));
+                written
             });
-        });
-        writer.join().expect("the writer thread does not panic")
-    })?;
-    let (_, resumed) = tally;
-    let inputs: Vec<PathBuf> = units.iter().map(checkpoint).collect();
-    let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
-    let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
-    // Counted from the checkpoints read back, so resumed units count as they did when run.
-    let Counts { valid, failed, selected, functional } = count_checkpoints(&inputs)?;
-    Ok(Summary {
-        part,
-        units: total,
-        resumed,
-        failed,
-        candidates,
-        valid,
-        selected,
-        functional,
-        wall_s: clock.elapsed().as_secs_f64(),
-        threads,
-    })
+            pool.install(|| {
+                order.par_iter().for_each_with(sender, |sender, &index| {
+                    let unit = &units[index];
+                    if stopped.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    // A checkpoint counts only if written with this manifest and these parameters.
+                    let reusable = |path: &Path| {
+                        path.is_file()
+                            && read_metadata(path).is_ok_and(|found| run.same_run(&found))
+                    };
+                    let rows = if options.resume && reusable(&checkpoint(unit)) {
+                        None
+                    } else {
+                        // A unit that cannot run is one `failed` row saying why.
+                        Some(match transfer_unit(unit, &hand, &caches) {
+                            Ok(transfer) => transfer.rows,
+                            Err(error) => vec![CandidateRow::failed(unit.row_ids(0), &error)],
+                        })
+                    };
+                    caches.release(unit);
+                    // The writer only stops receiving after an error, which it reports itself.
+                    let _ = sender.send((index, rows));
+                });
+            });
+            writer.join().expect("the writer thread does not panic")
+        })?;
+        let (_, resumed) = tally;
+        let inputs: Vec<PathBuf> = units.iter().map(checkpoint).collect();
+        let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
+        let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
+        // Counted from the checkpoints read back, so resumed units count as they did when run.
+        let Counts { valid, failed, selected, functional } = count_checkpoints(&inputs)?;
+        Ok(Summary {
+            part,
+            units: total,
+            resumed,
+            failed,
+            candidates,
+            valid,
+            selected,
+            functional,
+            wall_s: clock.elapsed().as_secs_f64(),
+            threads,
+        })
+    }
 }
 
 /// The writer's loop: one checkpoint per unit as units finish, with progress reports and the
