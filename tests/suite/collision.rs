@@ -10,11 +10,7 @@ use rand::{RngExt, SeedableRng};
 use warpgrasp::geometry::{Mesh, primitives};
 use warpgrasp::hand::*;
 
-use crate::common::{repo, shared};
-
-fn dlr() -> Hand {
-    load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()
-}
+use crate::common::{dlr, repo, shared};
 
 /// The Allegro hand; where ../shared/hands is absent, a failure, or `None` with
 /// `WARPGRASP_NO_SHARED` set.

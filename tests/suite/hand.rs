@@ -7,6 +7,8 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::Error;
 use warpgrasp::hand::{Kinematics, direction_jacobian, load_hand, point_jacobian};
 
+use crate::common::dlr;
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
@@ -236,11 +238,6 @@ fn a_hand_description_s_effort_replaces_the_urdf_s() {
             (other, _) => panic!("{effort}: {:?}", other.map(|h| h.model.name)),
         }
     }
-}
-
-fn dlr() -> warpgrasp::hand::Hand {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/hands/dlr_hit2/dlr_hit2.toml");
-    warpgrasp::hand::load_hand_description(path).unwrap()
 }
 
 #[test]

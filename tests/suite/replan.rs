@@ -6,11 +6,7 @@ use warpgrasp::hand::*;
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::*;
 
-use crate::common::repo;
-
-fn dlr() -> Hand {
-    load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()
-}
+use crate::common::dlr;
 
 fn cylinder(motion: &Isometry3<f64>) -> Mesh {
     let along_y = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);

@@ -14,7 +14,7 @@ use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 use warpgrasp::quality::WrenchFrame;
 use warpgrasp::replan::{ReplanConfig, Scene, Status, replan_naive};
 
-use crate::common::{repo, repo_str};
+use crate::common::{dlr, repo, repo_str, write_hand};
 
 /// A collision solid of a link, placed (object frame, m).
 #[derive(Debug, Clone, Copy)]
@@ -128,10 +128,6 @@ fn deepest_overlap(
     deepest
 }
 
-fn dlr() -> Hand {
-    load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()
-}
-
 /// A 2 cm cube 1 m from the hand: an object no finger can reach.
 fn far_away() -> ObjectCollider {
     ObjectCollider::new(
@@ -151,7 +147,6 @@ fn two_fingers(dir: &Path) -> Hand {
   <joint name="left" type="revolute"><parent link="palm"/><child link="left_finger"/><origin xyz="-0.03 0 0"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5" effort="1" velocity="1"/></joint>
   <joint name="right" type="revolute"><parent link="palm"/><child link="right_finger"/><origin xyz="0.03 0 0"/><axis xyz="0 -1 0"/><limit lower="0" upper="1.5" effort="1" velocity="1"/></joint>
 </robot>"#;
-    std::fs::write(dir.join("two_fingers.urdf"), urdf).unwrap();
     let description = r#"urdf = "two_fingers.urdf"
 palm = "palm"
 [[finger]]
@@ -163,8 +158,7 @@ name = "right"
 joints = ["right"]
 closing = [1.0]
 "#;
-    std::fs::write(dir.join("two_fingers.toml"), description).unwrap();
-    load_hand_description(dir.join("two_fingers.toml")).unwrap()
+    write_hand(dir, "two_fingers", urdf, description)
 }
 
 /// A plate 2 mm thick, 4 cm wide and 5 cm tall stands between the two fingers' bases. The left
@@ -268,11 +262,9 @@ fn thumb_over_a_palm(dir: &Path) -> Hand {
   <joint name="thumb_joint" type="revolute"><parent link="palm"/><child link="thumb_base"/><origin xyz="0.05 0 0.02"/><axis xyz="0 -1 0"/><limit lower="0" upper="2.5" effort="1" velocity="1"/></joint>
   <joint name="thumb_fixed" type="fixed"><parent link="thumb_base"/><child link="thumb"/></joint>
 </robot>"#;
-    std::fs::write(dir.join("thumb.urdf"), urdf).unwrap();
     let description = "urdf = \"thumb.urdf\"\npalm = \"palm\"\n[[finger]]\nname = \"thumb\"\n\
                        joints = [\"thumb_joint\"]\nclosing = [1.0]\n";
-    std::fs::write(dir.join("thumb.toml"), description).unwrap();
-    load_hand_description(dir.join("thumb.toml")).unwrap()
+    write_hand(dir, "thumb", urdf, description)
 }
 
 /// With no object in reach a thumb curling over the palm stops at the palm: the axis's tip,

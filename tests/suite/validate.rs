@@ -23,14 +23,13 @@ use std::path::Path;
 use nalgebra::{Isometry3, Translation3};
 use warpgrasp::geometry::primitives::cuboid;
 use warpgrasp::hand::{
-    ClosingConfig, Exactness, Hand, HandShapes, Kinematics, ObjectCollider, load_hand_description,
-    object_penetrations,
+    ClosingConfig, Exactness, Hand, HandShapes, Kinematics, ObjectCollider, object_penetrations,
 };
 use warpgrasp::io::load_mesh;
 use warpgrasp::replan::load_source_grasp;
 use warpgrasp::validate::{SimObject, Squeeze, ValidateConfig, Validation, validate_grasp};
 
-use crate::common::repo;
+use crate::common::{dlr, repo, write_hand};
 
 /// A parallel gripper: a palm box and two flat pads (1 x 2 x 2 cm) on prismatic joints that
 /// close along x towards the palm's axis, their inner faces 6 cm from it when open.
@@ -42,7 +41,6 @@ fn gripper(dir: &Path) -> Hand {
   <joint name="left" type="prismatic"><parent link="palm"/><child link="left_pad"/><origin xyz="-0.065 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.06" effort="1" velocity="1"/></joint>
   <joint name="right" type="prismatic"><parent link="palm"/><child link="right_pad"/><origin xyz="0.065 0 0"/><axis xyz="-1 0 0"/><limit lower="0" upper="0.06" effort="1" velocity="1"/></joint>
 </robot>"#;
-    std::fs::write(dir.join("gripper.urdf"), urdf).unwrap();
     let description = r#"urdf = "gripper.urdf"
 palm = "palm"
 [[finger]]
@@ -62,8 +60,7 @@ link = "right_pad"
 point = [-0.005, 0.0, 0.0]
 normal = [-1.0, 0.0, 0.0]
 "#;
-    std::fs::write(dir.join("gripper.toml"), description).unwrap();
-    load_hand_description(dir.join("gripper.toml")).unwrap()
+    write_hand(dir, "gripper", urdf, description)
 }
 
 #[test]
@@ -100,7 +97,7 @@ fn a_cube_between_two_pads_stays_with_friction_and_slips_without() {
 /// onto it: hand, shapes, mesh, collider, hand pose, closed joints.
 fn bottle_wrap()
 -> (Hand, HandShapes, warpgrasp::geometry::Mesh, ObjectCollider, Isometry3<f64>, Vec<f64>) {
-    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let hand = dlr();
     let shapes = HandShapes::new(&hand).unwrap();
     let mesh = load_mesh(repo("datasets/default/bottle_00.ply"), &Default::default()).unwrap();
     let collider = ObjectCollider::new(&mesh).unwrap();

@@ -10,7 +10,9 @@ use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 mod database;
+mod hands;
 pub use database::{Table, assert_same_rows, assert_same_tables, table};
+pub use hands::{dlr, write_hand};
 
 /// `default` trials, or `full` when `WARPGRASP_FULL_TESTS` is set (to anything but `0`): the
 /// statistical tests whose full counts take the longest run reduced in the default suite.
