@@ -164,7 +164,7 @@ pub fn load_hand(path: impl AsRef<Path>) -> Result<HandModel> {
 // The body, not generic over the path type: compiled once, here, not again in every
 // crate that calls it.
 fn load_hand_at(path: &Path) -> Result<HandModel> {
-    let bad = |detail: String| Error::InvalidFile { path: path.into(), kind: "URDF", detail };
+    let bad = invalid(path);
     if !path.exists() {
         return Err(Error::Io {
             path: path.into(),
@@ -174,6 +174,49 @@ fn load_hand_at(path: &Path) -> Result<HandModel> {
     let robot = urdf_rs::read_file(path).map_err(|e| bad(crate::error::one_line(e)))?;
     let link_index: HashMap<&str, usize> =
         robot.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
+    let root = root_link(&robot, &link_index, &bad)?;
+    let (order, joint_order) = tree_order(&robot, &link_index, root, &bad)?;
+    let new_index: HashMap<usize, usize> =
+        order.iter().enumerate().map(|(new, &old)| (old, new)).collect();
+    let links = order.iter().map(|&l| robot.links[l].name.clone()).collect();
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let collisions = order
+        .iter()
+        .map(|&l| link_collisions(&robot.links[l], folder, &bad))
+        .collect::<Result<Vec<_>>>()?;
+    // Actuated joints in URDF order.
+    let actuated: Vec<usize> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.mimic.is_none() && !matches!(j.joint_type, urdf_rs::JointType::Fixed))
+        .map(|(i, _)| i)
+        .collect();
+    let link = |name: &str| new_index[&link_index[name]];
+    let joints = joint_order
+        .iter()
+        .map(|&j| hand_joint(&robot, j, &actuated, &link, &bad))
+        .collect::<Result<Vec<_>>>()?;
+    // q's layout follows URDF order; map each dof to its position in `joints`.
+    let dofs = actuated
+        .iter()
+        .map(|&a| joint_order.iter().position(|&j| j == a).expect("every joint is in the tree"))
+        .collect();
+    Ok(HandModel { name: robot.name.clone(), links, collisions, joints, dofs })
+}
+
+/// The error of a URDF at `path` that is not a valid hand, with `detail`.
+fn invalid(path: &Path) -> impl Fn(String) -> Error + '_ {
+    move |detail| Error::InvalidFile { path: path.into(), kind: "URDF", detail }
+}
+
+/// The one link that no joint has as its child, after checking that every joint names links
+/// that exist and that no link is the child of two joints.
+fn root_link(
+    robot: &urdf_rs::Robot,
+    link_index: &HashMap<&str, usize>,
+    bad: &impl Fn(String) -> Error,
+) -> Result<usize> {
     let find = |name: &str, joint: &str, role: &str| {
         link_index.get(name).copied().ok_or_else(|| {
             bad(format!("joint {joint:?} names {role} link {name:?}, which does not exist"))
@@ -189,19 +232,24 @@ fn load_hand_at(path: &Path) -> Result<HandModel> {
         }
     }
     let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
-    let root = match roots.as_slice() {
-        [root] => *root,
-        [] => return Err(bad("every link has a parent: the joints form a cycle".into())),
+    match roots.as_slice() {
+        [root] => Ok(*root),
+        [] => Err(bad("every link has a parent: the joints form a cycle".into())),
         many => {
             let names: Vec<_> = many.iter().map(|&l| robot.links[l].name.as_str()).collect();
-            return Err(bad(format!(
-                "{} root links ({}); a hand has one",
-                many.len(),
-                names.join(", ")
-            )));
+            Err(bad(format!("{} root links ({}); a hand has one", many.len(), names.join(", "))))
         }
-    };
-    // Breadth-first from the root: links renumbered, joints in tree order.
+    }
+}
+
+/// The links breadth-first from `root` (their URDF indices, root first) and the joints in the
+/// same tree order; an error where some link cannot be reached.
+fn tree_order(
+    robot: &urdf_rs::Robot,
+    link_index: &HashMap<&str, usize>,
+    root: usize,
+    bad: &impl Fn(String) -> Error,
+) -> Result<(Vec<usize>, Vec<usize>)> {
     let mut order = vec![root];
     let mut joint_order = Vec::new();
     let mut k = 0;
@@ -220,103 +268,90 @@ fn load_hand_at(path: &Path) -> Result<HandModel> {
             "some links are not reachable from the root: the joints form a cycle".into()
         ));
     }
-    let new_index: HashMap<usize, usize> =
-        order.iter().enumerate().map(|(new, &old)| (old, new)).collect();
-    let links = order.iter().map(|&l| robot.links[l].name.clone()).collect();
-    let folder = path.parent().unwrap_or(Path::new("."));
-    let mut collisions = Vec::with_capacity(order.len());
-    for &l in &order {
-        let link = &robot.links[l];
-        let shapes = link
-            .collision
-            .iter()
-            .map(|c| {
-                collision_shape(c, folder).map_err(|e| bad(format!("link {:?}: {e}", link.name)))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        collisions.push(shapes);
-    }
+    Ok((order, joint_order))
+}
 
-    // Actuated joints in URDF order.
-    let actuated: Vec<usize> = robot
-        .joints
+/// The collision shapes of `link`, meshes found from `folder`.
+fn link_collisions(
+    link: &urdf_rs::Link,
+    folder: &Path,
+    bad: &impl Fn(String) -> Error,
+) -> Result<Vec<CollisionShape>> {
+    link.collision
         .iter()
-        .enumerate()
-        .filter(|(_, j)| j.mimic.is_none() && !matches!(j.joint_type, urdf_rs::JointType::Fixed))
-        .map(|(i, _)| i)
-        .collect();
-    let mut joints = Vec::with_capacity(joint_order.len());
-    for &j in &joint_order {
-        let joint = &robot.joints[j];
-        let kind = match &joint.joint_type {
-            urdf_rs::JointType::Revolute => JointKind::Revolute,
-            urdf_rs::JointType::Continuous => JointKind::Continuous,
-            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-            urdf_rs::JointType::Fixed => JointKind::Fixed,
-            other => {
-                return Err(bad(format!(
-                    "joint {:?} is {other:?}; hands use revolute, continuous, prismatic or fixed joints",
-                    joint.name
-                )));
-            }
-        };
-        let limits = match kind {
-            JointKind::Revolute | JointKind::Prismatic => (joint.limit.lower, joint.limit.upper),
-            _ => (f64::NEG_INFINITY, f64::INFINITY),
-        };
-        if limits.0 > limits.1 {
+        .map(|c| collision_shape(c, folder).map_err(|e| bad(format!("link {:?}: {e}", link.name))))
+        .collect()
+}
+
+/// URDF joint `j` as a [`HandJoint`]: its kind, limits, origin, axis and mimic, its links
+/// renumbered by `link` (URDF name to tree index), its dof among the `actuated` joints.
+fn hand_joint(
+    robot: &urdf_rs::Robot,
+    j: usize,
+    actuated: &[usize],
+    link: &impl Fn(&str) -> usize,
+    bad: &impl Fn(String) -> Error,
+) -> Result<HandJoint> {
+    let joint = &robot.joints[j];
+    let kind = match &joint.joint_type {
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        other => {
             return Err(bad(format!(
-                "joint {:?} has lower limit {} above upper limit {}",
-                joint.name, limits.0, limits.1
+                "joint {:?} is {other:?}; hands use revolute, continuous, prismatic or fixed joints",
+                joint.name
             )));
         }
-        let xyz = Vector3::from(joint.origin.xyz.0);
-        let [r, p, y] = joint.origin.rpy.0;
-        let origin = Isometry3::from_parts(
-            Translation3::from(xyz),
-            UnitQuaternion::from_euler_angles(r, p, y),
-        );
-        let axis = UnitVector3::try_new(Vector3::from(joint.axis.xyz.0), 1e-12)
-            .ok_or_else(|| bad(format!("joint {:?} has a zero axis", joint.name)))?;
-        let mimic = match &joint.mimic {
-            Some(m) => {
-                let leader =
-                    robot.joints.iter().position(|o| o.name == m.joint).ok_or_else(|| {
-                        bad(format!(
-                            "joint {:?} mimics {:?}, which does not exist",
-                            joint.name, m.joint
-                        ))
-                    })?;
-                let dof = actuated.iter().position(|&a| a == leader).ok_or_else(|| {
-                    bad(format!(
-                        "joint {:?} mimics {:?}, which is not actuated",
-                        joint.name, m.joint
-                    ))
-                })?;
-                Some((dof, m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)))
-            }
-            None => None,
-        };
-        joints.push(HandJoint {
-            name: joint.name.clone(),
-            kind,
-            parent: new_index[&link_index[joint.parent.link.as_str()]],
-            child: new_index[&link_index[joint.child.link.as_str()]],
-            origin,
-            axis,
-            limits,
-            mimic,
-            dof: actuated.iter().position(|&a| a == j),
-            effort: (kind != JointKind::Fixed && joint.limit.effort > 0.0)
-                .then_some(joint.limit.effort),
-        });
+    };
+    let limits = match kind {
+        JointKind::Revolute | JointKind::Prismatic => (joint.limit.lower, joint.limit.upper),
+        _ => (f64::NEG_INFINITY, f64::INFINITY),
+    };
+    if limits.0 > limits.1 {
+        return Err(bad(format!(
+            "joint {:?} has lower limit {} above upper limit {}",
+            joint.name, limits.0, limits.1
+        )));
     }
-    // q's layout follows URDF order; map each dof to its position in `joints`.
-    let dofs = actuated
-        .iter()
-        .map(|&a| joint_order.iter().position(|&j| j == a).expect("every joint is in the tree"))
-        .collect();
-    Ok(HandModel { name: robot.name.clone(), links, collisions, joints, dofs })
+    let axis = UnitVector3::try_new(Vector3::from(joint.axis.xyz.0), 1e-12)
+        .ok_or_else(|| bad(format!("joint {:?} has a zero axis", joint.name)))?;
+    let mimic = match &joint.mimic {
+        Some(m) => Some(mimic(robot, joint, m, actuated, bad)?),
+        None => None,
+    };
+    Ok(HandJoint {
+        name: joint.name.clone(),
+        kind,
+        parent: link(&joint.parent.link),
+        child: link(&joint.child.link),
+        origin: pose(&joint.origin),
+        axis,
+        limits,
+        mimic,
+        dof: actuated.iter().position(|&a| a == j),
+        effort: (kind != JointKind::Fixed && joint.limit.effort > 0.0)
+            .then_some(joint.limit.effort),
+    })
+}
+
+/// The (leader's dof, multiplier, offset) of `joint`'s mimic `m`; an error where the leader
+/// does not exist or is not actuated.
+fn mimic(
+    robot: &urdf_rs::Robot,
+    joint: &urdf_rs::Joint,
+    m: &urdf_rs::Mimic,
+    actuated: &[usize],
+    bad: &impl Fn(String) -> Error,
+) -> Result<(usize, f64, f64)> {
+    let leader = robot.joints.iter().position(|o| o.name == m.joint).ok_or_else(|| {
+        bad(format!("joint {:?} mimics {:?}, which does not exist", joint.name, m.joint))
+    })?;
+    let dof = actuated.iter().position(|&a| a == leader).ok_or_else(|| {
+        bad(format!("joint {:?} mimics {:?}, which is not actuated", joint.name, m.joint))
+    })?;
+    Ok((dof, m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)))
 }
 
 /// A URDF origin (xyz, roll-pitch-yaw) as an isometry.

@@ -87,6 +87,10 @@ pub struct Removal {
 
 /// Pushes the hand at `pose` with joints `q` out of the object and out of itself. A
 /// configuration that is already free comes back unchanged with `iterations == 0`.
+///
+/// A free push takes damped least-squares steps and, where they get stuck, slides out along a
+/// straight line (the summed penetration normals, else away from the object's centre); a
+/// directed push only slides, along its direction.
 #[allow(clippy::too_many_arguments)]
 pub fn remove_collisions(
     hand: &Hand,
@@ -99,140 +103,220 @@ pub fn remove_collisions(
     kinematics: &mut Kinematics,
 ) -> Removal {
     let start = (*pose, q.to_vec());
-    let palm = palm_origin(hand);
-    let mut penetrations = Vec::new();
-    let mut state = start.clone();
-    let mut exactness = Exactness::Sampled;
-    let depth_of = |state: &(Isometry3<f64>, Vec<f64>),
-                    k: &mut Kinematics,
-                    out: &mut Vec<Penetration>,
-                    exactness: Exactness| {
-        k.update(&hand.model, &state.0, &state.1);
-        out.clear();
-        object_penetrations(shapes, k, object, config.tolerance, exactness, out);
-        if config.self_collision {
-            self_penetrations(shapes, k, config.tolerance, out);
-        }
-        out.iter().map(|p| p.depth).fold(0.0, f64::max)
+    let mut remover = Remover {
+        hand,
+        shapes,
+        object,
+        config,
+        palm: palm_origin(hand),
+        kinematics,
+        state: start.clone(),
+        penetrations: Vec::new(),
+        depth: 0.0,
+        iterations: 0,
     };
-    let mut depth = depth_of(&state, kinematics, &mut penetrations, exactness);
-    let mut iterations = 0;
+    remover.measure(Exactness::Sampled);
     let directions = match push {
-        Push::Free => {
-            while iterations < config.max_iterations {
-                if depth <= config.tolerance {
-                    // Free by the fast measure: confirm with the exact one, else go on with it.
-                    if exactness == Exactness::Exact {
-                        break;
-                    }
-                    exactness = Exactness::Exact;
-                    depth = depth_of(&state, kinematics, &mut penetrations, exactness);
-                    continue;
-                }
-                iterations += 1;
-                let step = free_step(hand, &palm, kinematics, &state, &penetrations, config);
-                state = apply(hand, &palm, &state, &step);
-                depth = depth_of(&state, kinematics, &mut penetrations, exactness);
-            }
-            if exactness == Exactness::Sampled {
-                depth = depth_of(&state, kinematics, &mut penetrations, Exactness::Exact);
-            }
-            // Stuck (pushes from opposite sides cancel, or the nearest surface flips from side to
-            // side inside a thin part): slide out along the summed penetration normals, else
-            // straight away from the object's centre, which always ends outside.
-            let sum: Vector3<f64> =
-                penetrations.iter().map(|p| p.direction.into_inner() * p.depth).sum();
-            let away = state.0 * palm - object.centre();
-            [sum, away]
-                .iter()
-                .filter_map(|d| d.try_normalize(1e-12))
-                .map(|d| {
-                    let mut along = vec![0.0; 6 + hand.model.dof()];
-                    along[..3].copy_from_slice(d.as_slice());
-                    along
-                })
-                .collect()
-        }
+        Push::Free => remover.push_free(),
         Push::Along(direction) => vec![direction.clone()],
     };
     // A free push that got stuck slides with the joints it started from (its own joint changes
     // may have made the hand self-collide); a directed push starts where it was asked to.
-    let from = (state.0, start.1.clone());
-    kinematics.update(&hand.model, &from.0, &from.1);
-    let reach = shapes
-        .shapes
-        .iter()
-        .map(|s| (kinematics.link_pose(s.link) * s.centre - from.0 * palm).norm() + s.radius)
-        .fold(0.0, f64::max);
+    let from = (remover.state.0, start.1.clone());
+    let reach = remover.reach(&from);
     for (attempt, direction) in directions.iter().enumerate() {
-        if depth <= config.tolerance {
+        if remover.depth <= config.tolerance {
             break;
         }
         // The last resort may travel until the whole hand is out of the object's bounding ball.
         let travel = if attempt > 0 {
-            config.max_travel + object.radius() + (object.centre() - from.0 * palm).norm() + reach
+            let palm = from.0 * remover.palm;
+            config.max_travel + object.radius() + (object.centre() - palm).norm() + reach
         } else {
             config.max_travel
         };
-        let norm = weighted_norm(hand, direction, config);
-        let trial = |s: f64| apply(hand, &palm, &from, &scaled(direction, s));
+        if let Some(out) = remover.slide(&from, direction, travel) {
+            remover.iterations += 1;
+            remover.state = apply(hand, &remover.palm, &from, &scaled(direction, out));
+            remover.measure(Exactness::Exact);
+        }
+    }
+    remover.removal(&start)
+}
+
+/// A hand pose and its joints.
+type State = (Isometry3<f64>, Vec<f64>);
+
+/// One collision removal under way: what it pushes out of what, and where it stands.
+struct Remover<'a> {
+    hand: &'a Hand,
+    shapes: &'a HandShapes,
+    object: &'a ObjectCollider,
+    config: &'a RemovalConfig,
+    /// The palm's origin in the hand frame.
+    palm: Point3<f64>,
+    kinematics: &'a mut Kinematics,
+    /// The configuration reached.
+    state: State,
+    /// Its penetrations, as last measured.
+    penetrations: Vec<Penetration>,
+    /// The deepest of them.
+    depth: f64,
+    /// Least-squares iterations plus configurations tried along a direction.
+    iterations: usize,
+}
+
+impl Remover<'_> {
+    /// Measures the penetrations of the state reached (of the hand into the object and, where
+    /// the config asks, into itself) and their deepest, by `exactness`.
+    fn measure(&mut self, exactness: Exactness) {
+        let (k, out, config) = (&mut *self.kinematics, &mut self.penetrations, self.config);
+        k.update(&self.hand.model, &self.state.0, &self.state.1);
+        out.clear();
+        object_penetrations(self.shapes, k, self.object, config.tolerance, exactness, out);
+        if config.self_collision {
+            self_penetrations(self.shapes, k, config.tolerance, out);
+        }
+        self.depth = out.iter().map(|p| p.depth).fold(0.0, f64::max);
+    }
+
+    /// The free push: least-squares steps until the state is free by the exact measure (the
+    /// fast one first, then confirmed) or the iterations run out. Returns the directions to
+    /// slide along should it be stuck.
+    fn push_free(&mut self) -> Vec<Vec<f64>> {
+        let config = self.config;
+        let mut exactness = Exactness::Sampled;
+        while self.iterations < config.max_iterations {
+            if self.depth <= config.tolerance {
+                // Free by the fast measure: confirm with the exact one, else go on with it.
+                if exactness == Exactness::Exact {
+                    break;
+                }
+                exactness = Exactness::Exact;
+                self.measure(exactness);
+                continue;
+            }
+            self.iterations += 1;
+            let step = free_step(
+                self.hand,
+                &self.palm,
+                self.kinematics,
+                &self.state,
+                &self.penetrations,
+                config,
+            );
+            self.state = apply(self.hand, &self.palm, &self.state, &step);
+            self.measure(exactness);
+        }
+        if exactness == Exactness::Sampled {
+            self.measure(Exactness::Exact);
+        }
+        // Stuck (pushes from opposite sides cancel, or the nearest surface flips from side to
+        // side inside a thin part): slide out along the summed penetration normals, else
+        // straight away from the object's centre, which always ends outside.
+        let sum: Vector3<f64> =
+            self.penetrations.iter().map(|p| p.direction.into_inner() * p.depth).sum();
+        let away = self.state.0 * self.palm - self.object.centre();
+        [sum, away]
+            .iter()
+            .filter_map(|d| d.try_normalize(1e-12))
+            .map(|d| {
+                let mut along = vec![0.0; 6 + self.hand.model.dof()];
+                along[..3].copy_from_slice(d.as_slice());
+                along
+            })
+            .collect()
+    }
+
+    /// How far the hand's shapes reach from the palm's origin at `from` (m).
+    fn reach(&mut self, from: &State) -> f64 {
+        self.kinematics.update(&self.hand.model, &from.0, &from.1);
+        let k = &*self.kinematics;
+        self.shapes
+            .shapes
+            .iter()
+            .map(|s| (k.link_pose(s.link) * s.centre - from.0 * self.palm).norm() + s.radius)
+            .fold(0.0, f64::max)
+    }
+
+    /// The first free configuration along `direction` from `from`, as its multiple of the
+    /// direction, within a weighted `travel`: marching out in 2 mm steps and bisecting back to
+    /// the first free one by the fast measure, confirmed with the exact one (marching on with
+    /// it where the fast one was wrong). `None` where none is free within the travel.
+    fn slide(&mut self, from: &State, direction: &[f64], travel: f64) -> Option<f64> {
+        let norm = weighted_norm(self.hand, direction, self.config);
         // Only whether a trial collides matters until the last: stop at its first penetration.
         let mut hint = 0;
-        let mut collides_at = |s: f64, k: &mut Kinematics, exactness: Exactness| {
-            iterations += 1;
-            let trial = trial(s);
-            k.update(&hand.model, &trial.0, &trial.1);
-            let tolerance = config.tolerance;
-            collides(shapes, k, object, tolerance, exactness, config.self_collision, &mut hint)
-        };
-        // March out in 2 mm steps and bisect back to the first free configuration by the fast
-        // measure; confirm with the exact one, marching on with it where the fast one was wrong.
         let unit = if norm > 0.0 { 0.002 / norm } else { 0.0 };
-        let (mut inside, mut outside) = (0.0, None);
+        let mut inside = 0.0;
         let mut s = 0.0;
         let mut exactness = Exactness::Sampled;
         while unit > 0.0 && s * norm < travel {
             s += unit;
-            if collides_at(s, kinematics, exactness) {
+            if self.collides_at(from, direction, s, exactness, &mut hint) {
                 inside = s;
                 continue;
             }
             if exactness == Exactness::Sampled {
                 for _ in 0..8 {
                     let mid = 0.5 * (inside + s);
-                    if collides_at(mid, kinematics, exactness) {
+                    if self.collides_at(from, direction, mid, exactness, &mut hint) {
                         inside = mid;
                     } else {
                         s = mid;
                     }
                 }
-                if !collides_at(s, kinematics, Exactness::Exact) {
-                    outside = Some(s);
-                    break;
+                if !self.collides_at(from, direction, s, Exactness::Exact, &mut hint) {
+                    return Some(s);
                 }
                 exactness = Exactness::Exact;
                 inside = s;
                 continue;
             }
-            outside = Some(s);
-            break;
+            return Some(s);
         }
-        if let Some(out) = outside {
-            iterations += 1;
-            state = trial(out);
-            depth = depth_of(&state, kinematics, &mut penetrations, Exactness::Exact);
-        }
+        None
     }
-    let centre = |p: &Isometry3<f64>| p * palm;
-    Removal {
-        translation: (centre(&state.0) - centre(&start.0)).norm(),
-        rotation: state.0.rotation.angle_to(&start.0.rotation),
-        joints: state.1.iter().zip(&start.1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max),
-        resolved: depth <= config.tolerance,
-        depth,
-        pose: state.0,
-        q: state.1,
-        iterations,
+
+    /// Whether the configuration `s` times `direction` from `from` collides (counted as an
+    /// iteration); `hint` is the shape that collided last, tried first.
+    fn collides_at(
+        &mut self,
+        from: &State,
+        direction: &[f64],
+        s: f64,
+        exactness: Exactness,
+        hint: &mut usize,
+    ) -> bool {
+        self.iterations += 1;
+        let trial = apply(self.hand, &self.palm, from, &scaled(direction, s));
+        let (k, config) = (&mut *self.kinematics, self.config);
+        k.update(&self.hand.model, &trial.0, &trial.1);
+        collides(
+            self.shapes,
+            k,
+            self.object,
+            config.tolerance,
+            exactness,
+            config.self_collision,
+            hint,
+        )
+    }
+
+    /// The result, measured from `start`.
+    fn removal(self, start: &State) -> Removal {
+        let centre = |p: &Isometry3<f64>| p * self.palm;
+        let (pose, q) = self.state;
+        Removal {
+            translation: (centre(&pose) - centre(&start.0)).norm(),
+            rotation: pose.rotation.angle_to(&start.0.rotation),
+            joints: q.iter().zip(&start.1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max),
+            resolved: self.depth <= self.config.tolerance,
+            depth: self.depth,
+            pose,
+            q,
+            iterations: self.iterations,
+        }
     }
 }
 
