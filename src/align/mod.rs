@@ -11,6 +11,7 @@ mod mean_shift;
 mod overlap;
 mod pose;
 mod refine;
+mod request;
 mod seeds;
 
 pub use config::AlignConfig;
@@ -18,4 +19,5 @@ pub use estimate::{AlignStats, Alignment, Mode, align};
 pub use feature::PairFeature;
 pub use overlap::overlap;
 pub use pose::pair_transform;
+pub use request::{AlignReport, AlignRequest};
 pub use seeds::AlignSeeds;

@@ -4,10 +4,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use warpgrasp::align::{AlignSeeds, align};
-use warpgrasp::geometry::{SamplingConfig, SurfletCloud, sample_surface};
-use warpgrasp::io::{LoadOptions, Units, load_mesh};
-use warpgrasp::warp::{WarpConfig, load_source_contacts, warp_contacts};
+use warpgrasp::align::AlignRequest;
+use warpgrasp::io::Units;
+use warpgrasp::warp::WarpRequest;
 
 use super::Output;
 
@@ -34,62 +33,21 @@ pub struct Args {
 
 /// Prints every contact's alternatives and the best variants.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
-    let options = LoadOptions { units: args.units, ..Default::default() };
-    // The seeds `generate` uses for the same run seed.
-    let seeds = AlignSeeds::new(args.seed);
-    let cloud = |path: &PathBuf, seed: u64| -> anyhow::Result<SurfletCloud> {
-        let mesh = load_mesh(path, &options)?;
-        Ok(SurfletCloud::new(
-            sample_surface(&mesh, &SamplingConfig { seed, ..Default::default() })?.surflets,
-        ))
+    let request = WarpRequest {
+        align: AlignRequest {
+            source: args.source,
+            target: args.target,
+            seed: args.seed,
+            units: args.units,
+            refine: true,
+        },
+        contacts: args.contacts,
     };
-    let (source, target) = (cloud(&args.source, seeds.source)?, cloud(&args.target, seeds.target)?);
-    let mut contacts = load_source_contacts(&args.contacts)?;
-    for c in &mut contacts {
-        c.point.coords *= args.units.metres_per_unit();
-    }
-    let alignment = align(&source, &target, &seeds.config())?;
-    let result =
-        warp_contacts(&source, &target, &alignment.transform, &contacts, &WarpConfig::default())?;
+    let report = request.run()?;
     if output.json {
-        outln!("{}", serde_json::json!({ "overlap": alignment.overlap, "warp": result }));
-        return Ok(ExitCode::SUCCESS);
+        outln!("{}", serde_json::to_string(&report)?);
+    } else {
+        outln!("{report}");
     }
-    outln!(
-        "{} -> {} (overlap {:.3})",
-        args.source.display(),
-        args.target.display(),
-        alignment.overlap
-    );
-    for c in &result.contacts {
-        let link = c.link.as_deref().unwrap_or("-");
-        outln!("  contact {} ({link}, weight {}):", c.source_index, c.weight);
-        for (k, a) in c.alternatives.iter().enumerate() {
-            outln!(
-                "    {k}: ({:.4}, {:.4}, {:.4}) m  D {:.3} = position {:.1} mm, angle {:.1} deg, shape {:.2} mm; alphas {:?}",
-                a.point.x,
-                a.point.y,
-                a.point.z,
-                a.distance,
-                a.position_distance * 1e3,
-                a.angle.to_degrees(),
-                a.shape_distance * 1e3,
-                a.alphas.iter().map(|x| (x * 1000.0).round() / 1000.0).collect::<Vec<_>>()
-            );
-        }
-    }
-    outln!(
-        "  variants: {} (best total D {:.3})",
-        result.variants.len(),
-        result.variants.first().map_or(0.0, |v| v.total_distance)
-    );
-    outln!(
-        "  {} candidates, {} assignments begun ({:.0} % skipped), {} solved to the end, {:.1} ms",
-        result.stats.candidates,
-        result.stats.assignments,
-        100.0 * result.stats.skipped_fraction,
-        result.stats.completed,
-        result.stats.time_us as f64 / 1e3
-    );
     Ok(ExitCode::SUCCESS)
 }
