@@ -16,6 +16,6 @@ pub use self::parquet::{
 pub use key::{TransferKey, TransferPair};
 pub use read::{part_files, read_metadata, read_rows};
 pub use row::{CandidateRow, RowIds, Truth, VariantContext};
-pub use schema::{COLUMNS, Column, Store, Values, schema_markdown};
+pub use schema::{COLUMNS, Column, Store, StoreName, Values, schema_markdown};
 pub use select::{RowFilter, SelectError, pick_grasp};
 pub use stored::StoredRow;

@@ -13,6 +13,9 @@ use crate::named::UnknownName;
 /// How the reader stores a value of type `T` in a [`StoredRow`].
 pub type Store<T> = Option<fn(&mut StoredRow, T)>;
 
+/// How the reader stores a name in a [`StoredRow`], parsing it where its field is an enum.
+pub type StoreName = Option<fn(&mut StoredRow, &str) -> Result<(), UnknownName>>;
+
 /// The values of one column: how the writer reads them from a [`CandidateRow`], then how the
 /// reader stores them in a [`StoredRow`] (`None`: the reader does not keep the column). The
 /// column's Arrow type follows from the variant, so writer and reader agree on it.
@@ -20,10 +23,7 @@ pub type Store<T> = Option<fn(&mut StoredRow, T)>;
 pub enum Values {
     /// A dictionary-encoded string (ids and enum names); read back as a name (null as empty),
     /// which the store parses where its field is an enum.
-    Dictionary(
-        fn(&CandidateRow) -> &str,
-        Option<fn(&mut StoredRow, &str) -> Result<(), UnknownName>>,
-    ),
+    Dictionary(fn(&CandidateRow) -> &str, StoreName),
     /// A nullable string.
     Text(fn(&CandidateRow) -> Option<&str>, Option<fn(&mut StoredRow, Option<&str>)>),
     /// A boolean; `nullable` columns write `None` as null.
