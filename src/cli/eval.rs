@@ -5,11 +5,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use serde::Serialize;
-use warpgrasp::eval::{Sheets, evaluate, generated, success, write_report};
+use warpgrasp::eval::EvalRequest;
 use warpgrasp::judge::JudgeConfig;
-use warpgrasp::output::{part_files, read_metadata, read_rows};
-use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
+use warpgrasp::pipeline::{UnitReport, load_manifest};
 
 use super::Output;
 
@@ -43,79 +41,30 @@ pub struct Args {
     min_share: f64,
 }
 
-#[derive(Serialize)]
-struct Report {
-    report: PathBuf,
-    transfers: usize,
-    warped_functional: usize,
-    naive_functional: usize,
-    /// Transfers in which some valid candidate is functional, with warps and naive.
-    warped_generated: usize,
-    naive_generated: usize,
-    files: Vec<PathBuf>,
-}
-
 /// Runs the evaluation and prints the headline figures.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     let mut manifest = load_manifest(&args.manifest)?;
     args.overrides.apply(&mut manifest);
-    let db = match &args.db {
-        Some(db) => db.clone(),
-        None => {
-            let out = args.out.join("db");
-            let options = GenerateOptions {
-                out: out.clone(),
-                shard: Shard::ALL,
-                resume: args.resume,
-                threads: args.threads,
-            };
-            let progress = |report: &warpgrasp::pipeline::UnitReport| {
-                if !output.quiet && !output.json {
-                    eprintln!("unit {}/{} {}", report.done, report.total, report.key);
-                }
-            };
-            generate(&manifest, &options, &progress)?;
-            out
+    let request = EvalRequest {
+        manifest,
+        manifest_path: args.manifest,
+        out: args.out,
+        db: args.db,
+        threads: args.threads,
+        resume: args.resume,
+        sheets: !args.no_sheets,
+        judge: JudgeConfig { radius: args.radius, min_share: args.min_share },
+    };
+    let progress = |report: &UnitReport| {
+        if !output.quiet && !output.json {
+            eprintln!("unit {}/{} {}", report.done, report.total, report.key);
         }
     };
-    let judge = JudgeConfig { radius: args.radius, min_share: args.min_share };
-    let rows = read_rows(&db)?;
-    let evaluation = evaluate(&rows, &judge);
-    let metadata = match part_files(&db)?.first() {
-        Some(part) => read_metadata(part)?,
-        None => Vec::new(),
-    };
-    let catalogue = manifest.catalogue();
-    let sheets = Sheets { catalogue: &catalogue, rows: &rows, tile: (240, 240) };
-    let files = write_report(
-        &evaluation,
-        &args.manifest,
-        &metadata,
-        &args.out,
-        (!args.no_sheets).then_some(sheets),
-    )?;
-    let (warped, naive, transfers) = success(&evaluation, &[]);
-    let (warped_generated, naive_generated) = generated(&evaluation, &[]);
-    let report = Report {
-        report: args.out.join("report.md"),
-        transfers,
-        warped_functional: warped,
-        naive_functional: naive,
-        warped_generated,
-        naive_generated,
-        files,
-    };
+    let report = request.run(&progress)?;
     if output.json {
         outln!("{}", serde_json::to_string_pretty(&report)?);
     } else if !output.quiet {
-        outln!("wrote {}", report.report.display());
-        if evaluation.judged() {
-            outln!(
-                "stable and functional: {warped}/{transfers} with warps, {naive}/{transfers} naive"
-            );
-        } else {
-            outln!("no target has ground truth: no transfer is judged functional (see the report)");
-        }
+        outln!("{report}");
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -8,6 +8,7 @@
 mod author;
 mod recipe;
 mod report;
+mod request;
 mod sheet;
 mod tables;
 mod write;
@@ -15,6 +16,7 @@ mod write;
 pub use author::{AuthorConfig, Authored, RecipeTargets, author_grasp, recipe_targets};
 pub use recipe::{ContactLink, Recipe, RecipeContact, load_recipe};
 pub use report::{Candidates, Evaluation, Outcome, Transfer, evaluate};
+pub use request::{EvalReport, EvalRequest};
 pub use sheet::{grasp_sheet, load_object, write_sheets};
 pub use tables::{
     Table, selection, sensitivity, stages, table_one, table_three, table_two, transfers,
