@@ -87,7 +87,7 @@ fn group_keys(key: &TransferKey) -> [GroupKey; 3] {
 /// A transfer's selected grasp: its row's ids, pose, joints and labels.
 #[derive(Debug, Clone, PartialEq)]
 struct Selected {
-    id: (u32, Stage, u32),
+    id: (u32, Stage, u32, bool),
     pose: Vec<u64>,
     joints: Vec<u64>,
     labels: [Option<bool>; 4],
@@ -115,10 +115,12 @@ impl Transfer {
 fn transfers(rows: &[StoredRow]) -> BTreeMap<TransferKey, Transfer> {
     let mut transfers: BTreeMap<TransferKey, Transfer> = BTreeMap::new();
     for row in rows {
-        let transfer = transfers.entry(row.key()).or_default();
+        let transfer = transfers.entry(row.key.clone()).or_default();
         match row.status {
             Status::Failed => transfer.failed = true,
-            Status::Skipped => {}
+            // Neither is a computed candidate: skipped by an early stop, or the approach twin
+            // of a pose whose hand could not approach.
+            Status::Skipped | Status::NoApproach => {}
             status => {
                 transfer.candidates += 1;
                 transfer.valid += usize::from(status == Status::Ok);
@@ -128,7 +130,7 @@ fn transfers(rows: &[StoredRow]) -> BTreeMap<TransferKey, Transfer> {
         if row.selected && transfer.selected.is_none() {
             let bits = |values: &[f64]| values.iter().map(|v| v.to_bits()).collect();
             transfer.selected = Some(Selected {
-                id: (row.variant, row.stage, row.sample),
+                id: (row.variant, row.stage, row.sample, row.approached),
                 pose: bits(&row.hand_pose),
                 joints: bits(&row.joints),
                 labels: Label::ALL.map(|l| l.of(row)),
@@ -268,10 +270,11 @@ fn time_ratio(time: &Side<(usize, u64)>) -> Option<f64> {
     }
 }
 
-/// The rows matched by their ids ([`RowIds`], stage, sample).
+/// The rows matched by their ids ([`RowIds`], stage, sample, approached).
 fn row_counts(old: &[StoredRow], new: &[StoredRow]) -> RowCounts {
-    let id =
-        |row: &StoredRow| (RowIds { key: row.key(), variant: row.variant }, row.stage, row.sample);
+    let id = |row: &StoredRow| {
+        (RowIds { key: row.key.clone(), variant: row.variant }, row.stage, row.sample, row.approached)
+    };
     let statuses: HashMap<_, Status> = old.iter().map(|row| (id(row), row.status)).collect();
     let (mut matched, mut status_changed) = (0, 0);
     let mut seen = std::collections::HashSet::new();
