@@ -81,7 +81,7 @@ type GroupKey = (Option<String>, Option<Method>);
 
 /// The groups a transfer counts in: its category and method, its method, everything.
 fn group_keys(key: &TransferKey) -> [GroupKey; 3] {
-    [(Some(key.category.clone()), Some(key.method)), (None, Some(key.method)), (None, None)]
+    [(Some(key.pair.category.clone()), Some(key.method)), (None, Some(key.method)), (None, None)]
 }
 
 /// A transfer's selected grasp: its row's ids, pose, joints and labels.
@@ -273,7 +273,12 @@ fn time_ratio(time: &Side<(usize, u64)>) -> Option<f64> {
 /// The rows matched by their ids ([`RowIds`], stage, sample, approached).
 fn row_counts(old: &[StoredRow], new: &[StoredRow]) -> RowCounts {
     let id = |row: &StoredRow| {
-        (RowIds { key: row.key.clone(), variant: row.variant }, row.stage, row.sample, row.approached)
+        (
+            RowIds { key: row.key.clone(), variant: row.variant },
+            row.stage,
+            row.sample,
+            row.approached,
+        )
     };
     let statuses: HashMap<_, Status> = old.iter().map(|row| (id(row), row.status)).collect();
     let (mut matched, mut status_changed) = (0, 0);
@@ -299,14 +304,17 @@ fn only_in(
         transfers
             .keys()
             .flat_map(|k| {
-                [&k.source_object, &k.target_object].map(|o| format!("{}/{o}", k.category))
+                [&k.pair.source_object, &k.pair.target_object]
+                    .map(|o| format!("{}/{o}", k.pair.category))
             })
             .collect()
     };
     let grasps = |transfers: &BTreeMap<TransferKey, Transfer>| -> BTreeSet<String> {
         transfers
             .keys()
-            .map(|k| format!("{}/{}/{}", k.category, k.source_object, k.source_grasp))
+            .map(|k| {
+                format!("{}/{}/{}", k.pair.category, k.pair.source_object, k.pair.source_grasp)
+            })
             .collect()
     };
     let (other_objects, other_grasps) = (objects(others), grasps(others));
