@@ -15,6 +15,26 @@ use crate::pipeline::{
     Catalogue, FRICTION, PHYSICS, Parameters, Physics, VALIDATE, VALIDATE_LIMIT, ValidateMode,
     keys, metadata_value,
 };
+use crate::validate::Squeeze;
+
+/// How the protocol's motors squeeze, as the report's physics paragraph says it.
+fn squeezing(protocol: &crate::validate::ValidateConfig) -> String {
+    match protocol.squeeze_rule {
+        Squeeze::Uniform => {
+            format!("the closing joints squeeze with {} of their effort", protocol.squeeze)
+        }
+        Squeeze::Contacts => format!(
+            "each link touching the object aims {} mm past its contact along the normal \
+             (`squeeze_rule = \"contacts\"`), the other joints holding",
+            protocol.squeeze_depth * 1e3
+        ),
+        Squeeze::Balanced => format!(
+            "the joints squeeze with the torques of internal contact forces in equilibrium, \
+             within {} of their effort (`squeeze_rule = \"balanced\"`)",
+            protocol.squeeze
+        ),
+    }
+}
 
 /// What "holds in simulation" means, for the report, with the protocol's settings from the
 /// database's metadata; a database that does not store them (written by an older warpgrasp) is
@@ -66,8 +86,8 @@ fn physics_text(metadata: &[(String, String)]) -> String {
          stays with it: the object is a free body with its exact mesh ({density} kg/m^3, mu \
          {friction}); the hand ({hand}) is a multibody on the fixed palm whose joints are \
          position-controlled with torques bounded by their efforts (`warpgrasp hand` lists \
-         them), mimic joints coupled. From the grasp the closing joints squeeze with {squeeze} \
-         of their effort (stiffness: effort / {compliance} rad); {load} along each axis of the \
+         them), mimic joints coupled. From the grasp {squeezing} (stiffness: effort / \
+         {compliance} rad); {load} along each axis of the \
          hand frame in turn, for up to {load_time} s. It holds when neither the squeeze nor \
          any load moves it more than {displacement} cm or turns it more than {rotation} \
          degrees; a grasp that starts more than {penetration} mm inside the object fails. Like \
@@ -76,7 +96,7 @@ fn physics_text(metadata: &[(String, String)]) -> String {
          fixed 0.1 kg whatever the object, 2 s each, 5 cm); DexGraspNet rotates gravity \
          instead and judges by remaining contact. {selection}\n",
         density = protocol.density,
-        squeeze = protocol.squeeze,
+        squeezing = squeezing(&protocol),
         compliance = protocol.compliance,
         load_time = protocol.load_time,
         displacement = protocol.max_displacement * 100.0,
@@ -314,6 +334,7 @@ mod tests {
             compliance: 0.2,
             load_factor: 0.0,
             load_mass: None,
+            ..Physics::default()
         };
         let metadata = vec![
             (PHYSICS.to_string(), serde_json::to_string(&physics).unwrap()),
