@@ -181,11 +181,13 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
     let approach = match file.approach {
         Some(a) => UnitVector3::try_new(Vector3::from(a), 1e-12)
             .ok_or_else(|| bad("approach: a zero vector; give the palm's normal".into()))?,
-        None => derived_approach(&model, &fingers, &open, &reference_points).ok_or_else(|| {
-            bad("approach: no reference point faces a common direction to derive the \
-                 palm's normal from; give `approach = [x, y, z]` (hand frame)"
-                .into())
-        })?,
+        None => {
+            derived_approach(&model, &fingers, &open, &reference_points, palm).ok_or_else(|| {
+                bad("approach: the palm's normal cannot be derived from the reference points \
+                 (none, or centred on the palm); give `approach = [x, y, z]` (hand frame)"
+                    .into())
+            })?
+        }
     };
     Ok(Hand { model, palm, fingers, open, reference_points, self_collision_ignore, approach })
 }
@@ -193,12 +195,17 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
 /// The approach direction of a description without `approach`: the mean, in the hand frame at
 /// the open configuration, of the normals of the reference points on the fingers' proximal
 /// links (they face the object as the palm does, in a hand whose open fingers are extended), or
-/// of every reference point where no finger has a proximal one. `None` where they cancel out.
+/// of every reference point where no finger has a proximal one. Where those normals mostly
+/// cancel (fingers facing each other, as a gripper's do; their mean shorter than half a unit),
+/// the direction from the palm's middle (its collision shapes' centre, else its origin) to the
+/// reference points' centroid, along which such fingers reach. `None` where that too is
+/// undefined.
 fn derived_approach(
     model: &HandModel,
     fingers: &[Finger],
     open: &[f64],
     reference_points: &[ReferencePoint],
+    palm: usize,
 ) -> Option<UnitVector3<f64>> {
     let mut kinematics = Kinematics::new(model);
     kinematics.update(model, &Isometry3::identity(), open);
@@ -210,9 +217,33 @@ fn derived_approach(
     } else {
         reference_points.iter().collect()
     };
-    let sum: Vector3<f64> =
-        chosen.iter().map(|r| kinematics.link_pose(r.link).rotation * r.normal.into_inner()).sum();
-    UnitVector3::try_new(sum, 1e-6 * chosen.len().max(1) as f64)
+    if chosen.is_empty() {
+        return None;
+    }
+    let n = chosen.len() as f64;
+    let mean: Vector3<f64> = chosen
+        .iter()
+        .map(|r| kinematics.link_pose(r.link).rotation * r.normal.into_inner())
+        .sum::<Vector3<f64>>()
+        / n;
+    if mean.norm() >= 0.5 {
+        return UnitVector3::try_new(mean, 1e-12);
+    }
+    let centroid: Vector3<f64> = reference_points
+        .iter()
+        .map(|r| kinematics.point(r.link, &r.point).coords)
+        .sum::<Vector3<f64>>()
+        / reference_points.len() as f64;
+    // The palm's middle: its collision shapes' centre, else its origin.
+    let palm_pose = kinematics.link_pose(palm);
+    let shapes = &model.collisions[palm];
+    let palm_middle = if shapes.is_empty() {
+        palm_pose.translation.vector
+    } else {
+        shapes.iter().map(|c| (palm_pose * c.origin).translation.vector).sum::<Vector3<f64>>()
+            / shapes.len() as f64
+    };
+    UnitVector3::try_new(centroid - palm_middle, 1e-6)
 }
 
 /// Reference points from the collision geometry, for a description that lists none: for every

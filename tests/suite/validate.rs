@@ -20,7 +20,7 @@
 
 use std::path::Path;
 
-use nalgebra::{Isometry3, Translation3};
+use nalgebra::{Isometry3, Translation3, Vector3};
 use warpgrasp::geometry::primitives::cuboid;
 use warpgrasp::hand::{
     ClosingConfig, Exactness, Hand, HandShapes, Kinematics, ObjectCollider, object_penetrations,
@@ -61,6 +61,14 @@ point = [-0.005, 0.0, 0.0]
 normal = [-1.0, 0.0, 0.0]
 "#;
     write_hand(dir, "gripper", urdf, description)
+}
+
+#[test]
+fn a_gripper_without_an_approach_key_approaches_from_its_palm_towards_its_pads() {
+    let dir = tempfile::tempdir().unwrap();
+    let hand = gripper(dir.path());
+    // The pads' normals face each other; the palm box lies 6 cm below them.
+    assert!((hand.approach.into_inner() - Vector3::z()).norm() < 1e-12, "{:?}", hand.approach);
 }
 
 #[test]
