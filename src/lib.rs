@@ -25,6 +25,8 @@
 //! - [`diff`]: what changed between two databases (`warpgrasp diff`).
 //! - [`render`]: software rendering of meshes to PNG.
 //! - [`inspect`]: a summary of one mesh, as `warpgrasp inspect` prints it.
+//! - [`contact_quality`]: the quality of one contact set on one object, as `warpgrasp quality`
+//!   prints it.
 //!
 //! Units are metres and radians throughout, in `f64`.
 //!
@@ -49,6 +51,7 @@
 #![warn(missing_docs)]
 
 pub mod align;
+pub mod contact_quality;
 pub mod datasets;
 pub mod diff;
 pub mod error;

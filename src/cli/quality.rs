@@ -3,8 +3,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use warpgrasp::io::{LoadOptions, Units, load_contacts, load_mesh};
-use warpgrasp::quality::{QualityConfig, QualityEvaluator, QualityMeasures, WrenchFrame};
+use warpgrasp::contact_quality::QualityRequest;
+use warpgrasp::io::Units;
+use warpgrasp::quality::QualityConfig;
 
 use super::Output;
 
@@ -34,49 +35,21 @@ pub struct Args {
 
 /// Prints the quality of the contact set.
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
-    let measures = if args.epsilon_only {
-        QualityMeasures::Epsilon
-    } else {
-        QualityMeasures::EpsilonAndVolume
+    let request = QualityRequest {
+        object: args.object,
+        contacts: args.contacts,
+        config: QualityConfig {
+            friction: args.mu,
+            cone_edges: args.edges,
+            measures: QualityRequest::measures(args.epsilon_only),
+        },
+        units: args.units,
     };
-    let config = QualityConfig { friction: args.mu, cone_edges: args.edges, measures };
-    config.validate()?;
-    let mesh = load_mesh(&args.object, &LoadOptions { units: args.units, ..Default::default() })?;
-    let scale = args.units.metres_per_unit();
-    let mut contacts = load_contacts(&args.contacts)?;
-    for c in &mut contacts {
-        c.point.coords *= scale;
-    }
-    let frame = WrenchFrame::of(&mesh.mass_properties());
-    let quality = QualityEvaluator::new(frame, config).evaluate(&contacts);
+    let report = request.run()?;
     if output.json {
-        let report = serde_json::json!({
-            "object": args.object,
-            "contacts_file": args.contacts,
-            "friction": config.friction,
-            "cone_edges": config.cone_edges,
-            "quality": quality,
-        });
-        outln!("{report}");
+        outln!("{}", serde_json::to_value(&report)?);
     } else {
-        let value = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
-        outln!("{} on {}", args.contacts.display(), args.object.display());
-        outln!("  contacts       {}", quality.contacts);
-        outln!("  friction       mu = {}, {} cone edges", config.friction, config.cone_edges);
-        outln!(
-            "  force closure  {} (LP margin {:.3e})",
-            if quality.fc { "yes" } else { "no" },
-            quality.fc_margin
-        );
-        outln!(
-            "  status         {}",
-            serde_json::to_value(quality.status)?.as_str().unwrap_or("?")
-        );
-        outln!("  epsilon        {}", value(quality.epsilon));
-        outln!("  volume         {}", value(quality.volume));
-        if let Some(message) = &quality.message {
-            outln!("  message        {message}");
-        }
+        outln!("{report}");
     }
     Ok(ExitCode::SUCCESS)
 }
