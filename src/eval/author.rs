@@ -275,32 +275,31 @@ pub fn author_grasp(
     // force closure may lose a contact there.
     accepted.sort_by(|a, b| a.0.f_g.total_cmp(&b.0.f_g));
     let mut evaluator = QualityEvaluator::new(scene.frame, config.replan.quality);
-    let mut reproduces = |grasp: &SourceGrasp| {
-        grasp.contacts(hand, shapes, &collider, &config.replan.closing).is_ok_and(
-            |(_, contacts)| {
-                let points: Vec<Contact> =
-                    contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
-                evaluator.evaluate(&points).fc
-            },
-        )
-    };
     let body = config.physics.as_ref().map(|p| SimObject::new(mesh, p)).transpose()?;
     let mut simulated = 0;
-    let mut holds = |grasp: &SourceGrasp| {
+    // The grasp as every user of its file sees it: closed again from the file once, then force
+    // closure there and, where the config asks, holding on the object (at most
+    // `max_simulated` simulated).
+    let mut passes = |grasp: &SourceGrasp| {
+        let Ok((q, contacts)) = grasp.contacts(hand, shapes, &collider, &config.replan.closing)
+        else {
+            return false;
+        };
+        let points: Vec<Contact> =
+            contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
+        if !evaluator.evaluate(&points).fc {
+            return false;
+        }
         let (Some(physics), Some(body)) = (&config.physics, &body) else { return true };
         simulated += 1;
         if simulated > config.max_simulated {
             return false;
         }
-        let Ok((q, _)) = grasp.contacts(hand, shapes, &collider, &config.replan.closing) else {
-            return false;
-        };
         validate_grasp(hand, shapes, body, &collider, &grasp.pose, &q, physics).pass
     };
     let found = accepted.into_iter().find_map(|(candidate, judgement)| {
         let grasp = grasp_of(&candidate);
-        let read_back = grasp.as_read_back();
-        (reproduces(&read_back) && holds(&read_back)).then_some((grasp, candidate, judgement))
+        passes(&grasp.as_read_back()).then_some((grasp, candidate, judgement))
     });
     let Some((grasp, candidate, judgement)) = found else {
         return Err(Error::InvalidParameter {

@@ -113,14 +113,10 @@ fn contact_targets(
     let mut jacobian = vec![Vector3::zeros(); 6 + dof];
     // Rows: three per touch (x, y, z of its contact point's motion); columns: the joints.
     let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
-    for link in 0..model.links.len() {
-        let Some(c) = surface_contact(shapes, kinematics, collider, link, config.touch_distance)
-        else {
-            continue;
-        };
-        let local = kinematics.link_pose(link).inverse() * c.link_point;
-        point_jacobian(model, kinematics, link, &local, &mut jacobian);
-        let aim = -c.normal.into_inner() * config.squeeze_depth;
+    for touch in touches(hand, shapes, collider, kinematics, config) {
+        let local = kinematics.link_pose(touch.link).inverse() * touch.link_point;
+        point_jacobian(model, kinematics, touch.link, &local, &mut jacobian);
+        let aim = -touch.normal * config.squeeze_depth;
         for axis in 0..3 {
             rows.push((jacobian[6..].iter().map(|j| j[axis]).collect(), aim[axis]));
         }
@@ -148,11 +144,34 @@ fn contact_targets(
 /// it, and a direction no joint moves well costs more than it gains.
 const CONTACT_DAMPING: f64 = 1e-5;
 
-/// One contact of the balanced squeeze: where on which link, the object's outward normal there.
+/// One contact of the squeeze at the grasp: which link, the object's surface point and the
+/// link's own nearest point, the object's outward normal there.
 struct Touch {
     link: usize,
     point: Point3<f64>,
+    link_point: Point3<f64>,
     normal: Vector3<f64>,
+}
+
+/// Every link within `config.touch_distance` of the object at the grasp, with its contact.
+fn touches(
+    hand: &Hand,
+    shapes: &HandShapes,
+    collider: &ObjectCollider,
+    kinematics: &Kinematics,
+    config: &ValidateConfig,
+) -> Vec<Touch> {
+    (0..hand.model.links.len())
+        .filter_map(|link| {
+            let c = surface_contact(shapes, kinematics, collider, link, config.touch_distance)?;
+            Some(Touch {
+                link,
+                point: c.surface,
+                link_point: c.link_point,
+                normal: c.normal.into_inner(),
+            })
+        })
+        .collect()
 }
 
 /// The joint torques (N m or N, per dof) of the balanced squeeze; zeros where no equilibrium of
@@ -166,12 +185,7 @@ fn balanced_torques(
 ) -> Vec<f64> {
     let model = &hand.model;
     let dof = model.dof();
-    let touches: Vec<Touch> = (0..model.links.len())
-        .filter_map(|link| {
-            let c = surface_contact(shapes, kinematics, collider, link, config.touch_distance)?;
-            Some(Touch { link, point: c.surface, normal: c.normal.into_inner() })
-        })
-        .collect();
+    let touches = touches(hand, shapes, collider, kinematics, config);
     let mut torques = vec![0.0; dof];
     if touches.len() < 2 {
         return torques;

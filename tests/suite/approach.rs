@@ -8,11 +8,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use warpgrasp::geometry::{Mesh, primitives};
 use warpgrasp::hand::*;
 
-use crate::common::repo;
-
-fn dlr() -> Hand {
-    load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap()
-}
+use crate::common::dlr;
 
 /// The farthest any point of the hand's collision shapes reaches along `direction` (object
 /// frame), from the shapes' own geometry: a capsule's segment end plus its radius, a box's
