@@ -36,20 +36,24 @@ fn validation(c: &mut Criterion) {
     group.bench_function("bottle_sim_object", |b| {
         b.iter(|| SimObject::new(black_box(&mesh), &config).unwrap())
     });
-    let object = SimObject::new(&mesh, &config).unwrap();
-    group.bench_function("bottle_six_directions", |b| {
-        b.iter(|| {
-            validate_grasp(
-                &hand,
-                &shapes,
-                &object,
-                &collider,
-                &grasp.pose,
-                black_box(&closed.q),
-                &config,
-            )
-        })
-    });
+    // The default simulation mesh (simplified within `mesh_tolerance`) and the exact one.
+    for (name, tolerance) in [("", config.mesh_tolerance), ("_exact_mesh", 0.0)] {
+        let config = ValidateConfig { mesh_tolerance: tolerance, ..config };
+        let object = SimObject::new(&mesh, &config).unwrap();
+        group.bench_function(format!("bottle_six_directions{name}"), |b| {
+            b.iter(|| {
+                validate_grasp(
+                    &hand,
+                    &shapes,
+                    &object,
+                    &collider,
+                    &grasp.pose,
+                    black_box(&closed.q),
+                    &config,
+                )
+            })
+        });
+    }
     group.finish();
 }
 

@@ -188,7 +188,6 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     if output.quiet {
         return Ok(exit);
     }
-    let per_core = summary.candidates as f64 / summary.wall_s / summary.threads as f64;
     outln!(
         "{}: {} units ({} resumed, {} failed)",
         summary.part.display(),
@@ -211,10 +210,17 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
             summary.functional.naive
         );
     }
+    let skipped = match summary.skipped {
+        0 => String::new(),
+        n => format!(" ({n} skipped rows not counted)"),
+    };
     outln!(
-        "  {:.1} s on {} threads: {per_core:.1} candidates/s per core",
+        "  {:.1} s on {} threads: {:.1} computed candidates/s per core{skipped}, {:.2} core-s per \
+         transfer",
         summary.wall_s,
-        summary.threads
+        summary.threads,
+        summary.computed_per_core_s,
+        summary.core_s_per_transfer
     );
     if args.profile {
         print_profile(&measured, summary.candidates)?;

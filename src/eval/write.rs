@@ -43,7 +43,19 @@ fn physics_text(metadata: &[(String, String)]) -> String {
     let setting = |key: &str| metadata_value(metadata, key);
     let defaults = Parameters::default();
     let stored: Option<Physics> = setting(PHYSICS).and_then(|json| serde_json::from_str(json).ok());
-    let physics = stored.unwrap_or_default();
+    let mut physics = stored.unwrap_or_default();
+    // Databases written before the simplified contact mesh simulated the exact one.
+    if setting(PHYSICS).is_some_and(|json| !json.contains("\"mesh_tolerance\"")) {
+        physics.mesh_tolerance = 0.0;
+    }
+    let mesh = match physics.mesh_tolerance {
+        0.0 => "its exact mesh".to_string(),
+        t => format!(
+            "its mesh simplified within {} mm for the contacts (the start penetration is measured \
+             against the exact one)",
+            t * 1e3
+        ),
+    };
     let friction = setting(FRICTION).map_or_else(|| defaults.friction.to_string(), str::to_string);
     // The protocol as the simulation runs it: the stored settings and the fixed ones.
     let protocol = physics.config(defaults.friction);
@@ -83,7 +95,7 @@ fn physics_text(metadata: &[(String, String)]) -> String {
     };
     format!(
         "{unstated}A grasp holds when, simulated in rapier with an actuated hand, the object \
-         stays with it: the object is a free body with its exact mesh ({density} kg/m^3, mu \
+         stays with it: the object is a free body with {mesh} ({density} kg/m^3, mu \
          {friction}); the hand ({hand}) is a multibody on the fixed palm whose joints are \
          position-controlled with torques bounded by their efforts (`warpgrasp hand` lists \
          them), mimic joints coupled. From the grasp {squeezing} (stiffness: effort / \
@@ -351,6 +363,7 @@ mod tests {
             "effort / 0.2 rad",
             "no load follows",
             "at most 24 per transfer",
+            "simplified within 0.5 mm",
         ] {
             assert!(text.contains(expected), "{expected:?} missing from: {text}");
         }
@@ -363,6 +376,7 @@ mod tests {
             "0.5 of their effort",
             "effort / 0.5 rad",
             "the object's weight pulls it",
+            "simplified within 0.5 mm",
         ] {
             assert!(text.contains(expected), "{expected:?} missing from: {text}");
         }
@@ -374,6 +388,13 @@ mod tests {
         let text = physics_text(&metadata);
         assert!(text.contains("then the weight of 0.1 kg (whatever"), "{text}");
         assert!(text.contains("Every valid candidate was simulated"), "{text}");
+        // A protocol stored before the contact mesh was simplified simulated the exact mesh.
+        let old = r#"{"density":500.0,"squeeze":0.5,"squeeze_rule":"uniform","squeeze_depth":0.01,"compliance":0.5,"load_factor":1.0,"load_mass":null}"#;
+        let text = physics_text(&[(PHYSICS.to_string(), old.to_string())]);
+        assert!(text.contains("with its exact mesh"), "{text}");
+        let exact = Physics { mesh_tolerance: 0.0, ..Physics::default() };
+        let text = physics_text(&[(PHYSICS.to_string(), serde_json::to_string(&exact).unwrap())]);
+        assert!(text.contains("with its exact mesh"), "{text}");
         let metadata = vec![(VALIDATE.to_string(), "none".to_string())];
         assert!(physics_text(&metadata).contains("No candidate was simulated"));
     }

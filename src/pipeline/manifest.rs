@@ -228,6 +228,9 @@ impl std::str::FromStr for ValidateMode {
 pub struct Physics {
     /// The object's density (kg/m^3). Default 500 ([`ValidateConfig::density`]).
     pub density: f64,
+    /// How far the simulated contact mesh may depart from the exact one (m); 0 simulates the
+    /// exact mesh. Default 0.0005 ([`ValidateConfig::mesh_tolerance`]).
+    pub mesh_tolerance: f64,
     /// The share of its effort each closing joint squeezes with at the grasp. Default 0.5
     /// ([`ValidateConfig::squeeze`]).
     pub squeeze: f64,
@@ -254,6 +257,7 @@ impl Default for Physics {
         let d = ValidateConfig::default();
         Self {
             density: d.density,
+            mesh_tolerance: d.mesh_tolerance,
             squeeze: d.squeeze,
             squeeze_rule: d.squeeze_rule,
             squeeze_depth: d.squeeze_depth,
@@ -270,6 +274,7 @@ impl Physics {
         ValidateConfig {
             friction,
             density: self.density,
+            mesh_tolerance: self.mesh_tolerance,
             squeeze: self.squeeze,
             squeeze_rule: self.squeeze_rule,
             squeeze_depth: self.squeeze_depth,
@@ -602,6 +607,13 @@ fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
         && !(mass.is_finite() && mass > 0.0)
     {
         problems.push(format!("parameters.physics.load_mass = {mass} must be positive"));
+    }
+    if !(p.physics.mesh_tolerance.is_finite() && p.physics.mesh_tolerance >= 0.0) {
+        problems.push(format!(
+            "parameters.physics.mesh_tolerance = {} must be at least 0 (m; 0 simulates the exact \
+             mesh)",
+            p.physics.mesh_tolerance
+        ));
     }
     if !(p.physics.load_factor.is_finite() && p.physics.load_factor >= 0.0) {
         problems.push(format!(

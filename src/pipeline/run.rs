@@ -92,6 +92,9 @@ pub struct Summary {
     pub failed: usize,
     /// Candidate rows written.
     pub candidates: usize,
+    /// Of them, the rows of variants the early stop skipped (status `skipped`): no candidate
+    /// was computed for them.
+    pub skipped: usize,
     /// Of them, valid (status ok: collision-free and FC).
     pub valid: usize,
     /// Selected grasps that are valid, per method.
@@ -102,6 +105,23 @@ pub struct Summary {
     pub wall_s: f64,
     /// Worker threads.
     pub threads: usize,
+    /// Computed candidates (every row but the skipped ones) per second and worker thread: the
+    /// throughput figure, comparable across thread counts. Like `core_s_per_transfer`, it
+    /// counts the rows of resumed units too: compare the figures of complete runs only.
+    pub computed_per_core_s: f64,
+    /// Thread-seconds per unit (a transfer): wall time times threads over the units.
+    pub core_s_per_transfer: f64,
+    /// The process's peak resident memory (MiB), where the system says (Linux: `VmHWM`).
+    pub peak_rss_mib: Option<f64>,
+}
+
+/// The process's peak resident set size (MiB) from `/proc/self/status`, on systems that have it.
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 =
+        line.trim_start_matches("VmHWM:").trim().trim_end_matches("kB").trim().parse().ok()?;
+    Some(kib / 1024.0)
 }
 
 /// Runs the manifest's units of `options.shard` and writes its part file. Units that fail
@@ -218,18 +238,24 @@ impl<'a> Generation<'a> {
         let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
         let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
         // Counted from the checkpoints read back, so resumed units count as they did when run.
-        let Counts { valid, failed, selected, functional } = count_checkpoints(&inputs)?;
+        let Counts { valid, skipped, failed, selected, functional } = count_checkpoints(&inputs)?;
+        let wall_s = clock.elapsed().as_secs_f64();
+        let core_s = wall_s * threads as f64;
         Ok(Summary {
             part,
             units: total,
             resumed,
             failed,
             candidates,
+            skipped,
             valid,
             selected,
             functional,
-            wall_s: clock.elapsed().as_secs_f64(),
+            wall_s,
             threads,
+            computed_per_core_s: (candidates - skipped) as f64 / core_s,
+            core_s_per_transfer: core_s / total.max(1) as f64,
+            peak_rss_mib: peak_rss_mib(),
         })
     }
 }
@@ -275,6 +301,7 @@ fn write_checkpoints(
 /// What the summary counts of the finished units.
 struct Counts {
     valid: usize,
+    skipped: usize,
     failed: usize,
     selected: PerMethod,
     functional: PerMethod,
@@ -285,6 +312,7 @@ struct Counts {
 fn count_checkpoints(files: &[PathBuf]) -> Result<Counts> {
     let mut counts = Counts {
         valid: 0,
+        skipped: 0,
         failed: 0,
         selected: PerMethod::default(),
         functional: PerMethod::default(),
@@ -292,6 +320,7 @@ fn count_checkpoints(files: &[PathBuf]) -> Result<Counts> {
     for file in files {
         let rows = crate::output::read_rows(file)?;
         counts.valid += rows.iter().filter(|r| r.status == Status::Ok).count();
+        counts.skipped += rows.iter().filter(|r| r.status == Status::Skipped).count();
         counts.failed += usize::from(rows.iter().any(|r| r.status == Status::Failed));
         for r in rows.iter().filter(|r| r.selected && r.status == Status::Ok) {
             *counts.selected.of(r.key.method) += 1;

@@ -10,6 +10,11 @@ pub struct ValidateConfig {
     /// hollow plastic tool or a wooden handle: 0.2 to 0.6 kg for the default dataset;
     /// DexGraspNet's value).
     pub density: f64,
+    /// How far the simulation's object mesh may depart from the exact mesh (m): contacts are
+    /// computed against the mesh simplified within this (meshoptimizer's edge collapse); the
+    /// start penetration and the mass use the exact mesh. 0 simulates the exact mesh. Default
+    /// 0.0005.
+    pub mesh_tolerance: f64,
     /// Coulomb friction between hand and object. Default 0.5 (the quality model's mu).
     pub friction: f64,
     /// The share of its effort each closing joint squeezes with: its motor's target lies past
@@ -120,6 +125,7 @@ impl Default for ValidateConfig {
     fn default() -> Self {
         Self {
             density: 500.0,
+            mesh_tolerance: 0.0005,
             friction: 0.5,
             squeeze: 0.5,
             squeeze_rule: Squeeze::Uniform,

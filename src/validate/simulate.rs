@@ -31,30 +31,38 @@ use rapier3d_f64::math::{Pose, Vector};
 use rapier3d_f64::pipeline::{ActiveHooks, PairFilterContext, PhysicsHooks, PhysicsPipeline};
 
 use super::config::ValidateConfig;
+use super::contact_mesh::contact_mesh;
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
 use crate::hand::{Hand, HandShapes, JointKind, Kinematics};
 
 /// The object as the simulation sees it, built once per object and shared: its triangle mesh
-/// (the shape grasps are planned against) and its mass properties as a solid of uniform density.
+/// simplified within `config.mesh_tolerance` (the contact geometry; the start penetration is
+/// measured against the exact mesh before a run) and the exact mesh's mass properties as a solid
+/// of uniform density.
 pub struct SimObject {
     shape: SharedShape,
     mass: MassProperties,
+    triangles: usize,
 }
 
 impl std::fmt::Debug for SimObject {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SimObject").field("mass", &self.mass.mass()).finish()
+        f.debug_struct("SimObject")
+            .field("mass", &self.mass.mass())
+            .field("triangles", &self.triangles)
+            .finish()
     }
 }
 
 impl SimObject {
-    /// The object of `mesh` (object frame, outward faces) with `config.density`.
+    /// The object of `mesh` (object frame, outward faces) with `config.density`, its contact
+    /// mesh simplified within `config.mesh_tolerance`.
     pub fn new(mesh: &Mesh, config: &ValidateConfig) -> Result<Self> {
-        let vertices: Vec<Vector> =
-            mesh.vertices().iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-        let triangles: Vec<[u32; 3]> = mesh.triangles().to_vec();
-        let mass = MassProperties::from_trimesh(config.density, &vertices, &triangles);
+        let points = |mesh: &Mesh| -> Vec<Vector> {
+            mesh.vertices().iter().map(|p| Vector::new(p.x, p.y, p.z)).collect()
+        };
+        let mass = MassProperties::from_trimesh(config.density, &points(mesh), mesh.triangles());
         if !(mass.mass() > 0.0 && mass.mass().is_finite()) {
             return Err(Error::InvalidParameter {
                 name: "object mesh",
@@ -63,13 +71,23 @@ impl SimObject {
                     .into(),
             });
         }
-        let shape =
-            SharedShape::trimesh_with_flags(vertices, triangles, TriMeshFlags::FIX_INTERNAL_EDGES)
-                .map_err(|e| Error::InvalidParameter {
-                    name: "object mesh",
-                    detail: format!("rapier refuses it as a triangle mesh: {e}"),
-                })?;
-        Ok(Self { shape, mass })
+        let contact = contact_mesh(mesh, config.mesh_tolerance);
+        let triangles = contact.triangles().len();
+        let shape = SharedShape::trimesh_with_flags(
+            points(&contact),
+            contact.triangles().to_vec(),
+            TriMeshFlags::FIX_INTERNAL_EDGES,
+        )
+        .map_err(|e| Error::InvalidParameter {
+            name: "object mesh",
+            detail: format!("rapier refuses it as a triangle mesh: {e}"),
+        })?;
+        Ok(Self { shape, mass, triangles })
+    }
+
+    /// The number of triangles the simulation's contacts are computed against.
+    pub fn triangles(&self) -> usize {
+        self.triangles
     }
 
     /// The object's mass (kg).
