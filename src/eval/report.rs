@@ -30,6 +30,8 @@ pub struct Outcome {
     pub failure: Option<String>,
     /// Whether the selected grasp held in the physics validation (null where not simulated).
     pub sim_pass: Option<bool>,
+    /// Whether it held under DexGraspBench's fixed load instead (null where not simulated).
+    pub sim_pass_fixed: Option<bool>,
     /// On a target with part labels but no ground truth (a labelled scan): whether the selected
     /// valid grasp's key contacts lie on their parts. `None` elsewhere.
     pub keys_on_parts: Option<bool>,
@@ -213,6 +215,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
             share: None,
             failure: Some(failure),
             sim_pass: None,
+            sim_pass_fixed: None,
             keys_on_parts: None,
             candidates,
             judged: None,
@@ -265,6 +268,7 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         share,
         failure,
         sim_pass: selected.sim_pass,
+        sim_pass_fixed: selected.sim_pass_fixed,
         keys_on_parts: keys_only(selected),
         candidates,
         judged,
@@ -313,6 +317,7 @@ mod tests {
             warp_error: None,
             time_us: 1,
             sim_pass: None,
+            sim_pass_fixed: None,
             hand_pose: [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
             joints: Vec::new(),
             contact_links: Vec::new(),

@@ -132,14 +132,17 @@ pub fn table_three_unjudged(evaluation: &Evaluation) -> Table {
 
 fn table_three_of(evaluation: &Evaluation, judged: bool) -> Table {
     let holds: Test = |o| o.valid && o.sim_pass == Some(true);
+    let holds_fixed: Test = |o| o.valid && o.sim_pass_fixed == Some(true);
     // Label, method, test, and whether the test needs the judge.
-    let rows: [(&str, Pick, Test, bool); 7] = [
+    let rows: [(&str, Pick, Test, bool); 9] = [
         ("with warps", warped, |o| o.functional, true),
         ("naive", naive, |o| o.functional, true),
         ("with warps, stable", warped, |o| o.valid, false),
         ("naive, stable", naive, |o| o.valid, false),
         ("with warps, holds in simulation", warped, holds, false),
         ("naive, holds in simulation", naive, holds, false),
+        ("with warps, holds under a fixed 0.98 N", warped, holds_fixed, false),
+        ("naive, holds under a fixed 0.98 N", naive, holds_fixed, false),
         (
             "with warps, functional and holds",
             warped,
@@ -151,7 +154,8 @@ fn table_three_of(evaluation: &Evaluation, judged: bool) -> Table {
         name: "table3",
         title: "Table III: stable and functional transfers with warps and with the naive method \
                 (stable = collision-free force closure; holds = the selected grasp keeps the \
-                object in the six-direction physics test)"
+                object in the six-direction physics test under its own weight; under a fixed \
+                0.98 N = under DexGraspBench's load, the weight of 0.1 kg)"
             .into(),
         header: header("method", evaluation),
         rows: rows

@@ -69,7 +69,7 @@ fn physics_text(metadata: &[(String, String)]) -> String {
         1.0 => format!("then {weight} pulls it"),
         f => format!("then {f} times {weight} pulls it"),
     };
-    let selection = match setting(VALIDATE).and_then(|mode| mode.parse().ok()) {
+    let selection = match setting(VALIDATE).and_then(|mode| mode.parse::<ValidateMode>().ok()) {
         Some(ValidateMode::Fc) => {
             "Every valid candidate was simulated (`validate = \"fc\"`); the selected \
                        grasp is the best-scored one that holds, else the best-scored one."
@@ -85,6 +85,17 @@ fn physics_text(metadata: &[(String, String)]) -> String {
              first (at most {} per transfer and method), else the best-scored one.",
             setting(VALIDATE_LIMIT)
                 .map_or_else(|| defaults.validate_limit.to_string(), str::to_string)
+        ),
+    };
+    let mode = setting(VALIDATE).and_then(|mode| mode.parse().ok());
+    let fixed = match mode {
+        Some(ValidateMode::None) => String::new(),
+        _ => format!(
+            " Each selected grasp is also simulated under DexGraspBench's fixed load, the weight \
+             of {} kg ({:.2} N) whatever the object weighs (Table III's rows \"holds under a \
+             fixed 0.98 N\").",
+            crate::validate::FIXED_LOAD_MASS,
+            crate::validate::FIXED_LOAD_MASS * 9.81
         ),
     };
     let unstated = if stored.is_none() {
@@ -106,7 +117,7 @@ fn physics_text(metadata: &[(String, String)]) -> String {
          DexGraspBench (BODex) the joints are position-controlled and squeeze past the grasp \
          and the load acts on the object along six axes (DexGraspBench: 1 N, the weight of a \
          fixed 0.1 kg whatever the object, 2 s each, 5 cm); DexGraspNet rotates gravity \
-         instead and judges by remaining contact. {selection}\n",
+         instead and judges by remaining contact. {selection}{fixed}\n",
         density = protocol.density,
         squeezing = squeezing(&protocol),
         compliance = protocol.compliance,
@@ -388,6 +399,7 @@ mod tests {
         let text = physics_text(&metadata);
         assert!(text.contains("then the weight of 0.1 kg (whatever"), "{text}");
         assert!(text.contains("Every valid candidate was simulated"), "{text}");
+        assert!(text.contains("fixed load, the weight of 0.1 kg (0.98 N)"), "{text}");
         // A protocol stored before the contact mesh was simplified simulated the exact mesh.
         let old = r#"{"density":500.0,"squeeze":0.5,"squeeze_rule":"uniform","squeeze_depth":0.01,"compliance":0.5,"load_factor":1.0,"load_mass":null}"#;
         let text = physics_text(&[(PHYSICS.to_string(), old.to_string())]);
@@ -396,6 +408,7 @@ mod tests {
         let text = physics_text(&[(PHYSICS.to_string(), serde_json::to_string(&exact).unwrap())]);
         assert!(text.contains("with its exact mesh"), "{text}");
         let metadata = vec![(VALIDATE.to_string(), "none".to_string())];
-        assert!(physics_text(&metadata).contains("No candidate was simulated"));
+        let text = physics_text(&metadata);
+        assert!(text.contains("No candidate was simulated") && !text.contains("fixed load"));
     }
 }

@@ -57,6 +57,10 @@ pub struct CandidateRow {
     pub truth: Truth,
     /// The physics validation, where the candidate was simulated.
     pub validation: Option<crate::validate::Validation>,
+    /// Whether the selected grasp also holds under DexGraspBench's fixed load
+    /// ([`ValidateConfig::fixed_load`](crate::validate::ValidateConfig::fixed_load)); `None`
+    /// on the other rows and where the selected grasp was not simulated.
+    pub fixed_load_pass: Option<bool>,
     /// The warped contacts the variant reached for (warped method only): link, target point
     /// (m) and outward normal, as the replanner's targets.
     pub warped: Vec<(String, Point3<f64>, UnitVector3<f64>)>,
@@ -82,6 +86,7 @@ impl CandidateRow {
             source_epsilon: context.source_epsilon,
             truth,
             validation: None,
+            fixed_load_pass: None,
             warped: context.warped.clone(),
         }
     }
@@ -131,6 +136,7 @@ impl CandidateRow {
             source_epsilon: None,
             truth: Truth::default(),
             validation: None,
+            fixed_load_pass: None,
             warped: Vec::new(),
         }
     }

@@ -114,7 +114,7 @@ fn normals<'a>(normals: impl Iterator<Item = &'a UnitVector3<f64>>) -> Vec<[f64;
 use Values::*;
 
 /// Every column of the candidate table, in file order.
-pub const COLUMNS: [Column; 45] = [
+pub const COLUMNS: [Column; 46] = [
     column(
         "category",
         false,
@@ -407,6 +407,13 @@ pub const COLUMNS: [Column; 45] = [
         true,
         "the grasp held the object in the six-direction physics test (null: not simulated)",
         Bool(|r| r.validation.as_ref().map(|v| v.pass), Some(|s, v| s.sim_pass = v)),
+    ),
+    column(
+        "sim_pass_fixed",
+        true,
+        "the selected grasp also held under DexGraspBench's fixed load (the weight of 0.1 kg, \
+         0.98 N, whatever the object weighs; null on other rows and where not simulated)",
+        Bool(|r| r.fixed_load_pass, Some(|s, v| s.sim_pass_fixed = v)),
     ),
     column(
         "sim_max_disp",

@@ -63,6 +63,9 @@ pub struct StoredRow {
     pub time_us: u32,
     /// Whether it held in the physics validation (null where not simulated).
     pub sim_pass: Option<bool>,
+    /// Whether the selected grasp also held under DexGraspBench's fixed load (null on other
+    /// rows and where not simulated).
+    pub sim_pass_fixed: Option<bool>,
     /// The hand pose: x, y, z (m), quaternion w, x, y, z.
     pub hand_pose: [f64; 7],
     /// The joints after closing (rad).
@@ -115,6 +118,7 @@ impl StoredRow {
             warp_error: None,
             time_us: 0,
             sim_pass: None,
+            sim_pass_fixed: None,
             hand_pose: [0.0; 7],
             joints: Vec::new(),
             contact_links: Vec::new(),

@@ -286,10 +286,24 @@ fn select_and_validate(
     for (i, validation) in validations {
         rows[i].validation = Some(validation);
     }
+    let selected = held.unwrap_or(best);
     if let Some(i) = held {
         rows[best].selected = false;
         rows[i].selected = true;
     }
+    // The selected grasp under DexGraspBench's fixed load too, for the report's comparison (the
+    // same verdict where the protocol's load is that one already).
+    let Some(validation) = &rows[selected].validation else { return };
+    let fixed = config.fixed_load();
+    rows[selected].fixed_load_pass = Some(if fixed == *config {
+        validation.pass
+    } else {
+        let c = &rows[selected].candidate;
+        measure(Operation::Validation, || {
+            validate_grasp(hand, caches.shapes(), &object, &target.collider, &c.pose, &c.q, &fixed)
+        })
+        .pass
+    });
 }
 
 /// Validates the candidates `queue` (row indices, best first) in order until one holds, and

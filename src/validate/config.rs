@@ -111,7 +111,17 @@ pub struct ValidateConfig {
     pub max_penetration: f64,
 }
 
+/// DexGraspBench's fixed load: the weight of this mass (kg), 0.98 N here (its `obj_mass: 0.1`,
+/// 1 N with its g = 10), whatever the object weighs.
+pub const FIXED_LOAD_MASS: f64 = 0.1;
+
 impl ValidateConfig {
+    /// The same protocol with DexGraspBench's fixed load ([`FIXED_LOAD_MASS`]'s weight, once)
+    /// instead of this one's.
+    pub fn fixed_load(&self) -> Self {
+        Self { load_mass: Some(FIXED_LOAD_MASS), load_factor: 1.0, ..*self }
+    }
+
     /// The compliance of a joint of `kind` (rad or m).
     pub fn compliance_of(&self, kind: crate::hand::JointKind) -> f64 {
         match kind {

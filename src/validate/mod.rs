@@ -16,7 +16,7 @@ mod grasp;
 mod simulate;
 mod squeeze;
 
-pub use config::{Squeeze, ValidateConfig};
+pub use config::{FIXED_LOAD_MASS, Squeeze, ValidateConfig};
 pub use contact_mesh::{contact_mesh, deviation};
 pub use grasp::{Validation, validate_grasp};
 pub use simulate::{Drive, Motion, Outcome, SimObject, simulate};

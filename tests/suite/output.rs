@@ -64,6 +64,7 @@ fn row(sample: usize, fc: bool) -> CandidateRow {
         source_epsilon: None,
         truth: Default::default(),
         validation: None,
+        fixed_load_pass: None,
         warped: Vec::new(),
     }
 }
@@ -141,6 +142,8 @@ fn rows_read_back_as_stored_rows_equal_the_rows_written() {
     rows[1].truth.align_error = Some(0.003);
     rows[1].source_epsilon = Some(0.07);
     rows[2].candidate.f_g = 0.25;
+    rows[2].fixed_load_pass = Some(false);
+    rows[4].fixed_load_pass = Some(true);
     rows[3].warped = vec![(
         "link1".into(),
         Point3::new(0.1, 0.2, 0.3),
@@ -168,6 +171,7 @@ fn rows_read_back_as_stored_rows_equal_the_rows_written() {
         );
         assert_eq!((read.align_error, read.warp_error), (truth.align_error, truth.warp_error));
         assert_eq!((read.time_us, read.sim_pass), (1234, None));
+        assert_eq!(read.sim_pass_fixed, written.fixed_load_pass);
         assert!((read.pose().inverse() * c.pose).translation.vector.norm() < 1e-12);
         assert_eq!(read.joints, c.q);
         assert_eq!(read.contact_links, written.contact_links);

@@ -309,12 +309,14 @@ fn validation_simulates_best_first_until_one_holds_and_selects_it() {
 /// valid candidate simulated, a load of 30 times the weight (some 90 N on a bottle, against
 /// fingers of about 1 N m), the weight of 10 kg or a 40 times denser object lets none hold
 /// where the default protocol has some hold, a feeble squeeze or soft motors hold fewer, and
-/// the squeeze alone (no load) holds at least every grasp that also survives the loads.
+/// the squeeze alone (no load) holds at least every grasp that also survives the loads. Only
+/// the selected row has a verdict under DexGraspBench's fixed load, and it is the one a whole
+/// run under that load (`load_mass = 0.1`) gives the same candidate.
 #[test]
 fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
     use warpgrasp::output::{part_files, read_metadata, read_rows};
     use warpgrasp::pipeline::{PHYSICS, metadata_value};
-    let run = |physics: &str| {
+    let run_all = |physics: &str| {
         let parameters = format!(
             "variants = 2\npose_samples = 12\nrealignments = 2\nnaive = false\n\
              validate = \"fc\"\n[parameters.physics]\n{physics}"
@@ -322,11 +324,24 @@ fn the_manifest_s_physics_settings_are_the_ones_simulated_and_reported() {
         let (_dir, out) = bottle_database(&parameters, &["bottle_00"]);
         let metadata = read_metadata(&part_files(&out).unwrap()[0]).unwrap();
         let physics = metadata_value(&metadata, PHYSICS).unwrap().to_string();
-        let verdicts: Vec<Option<bool>> =
-            read_rows(&out).unwrap().iter().map(|r| r.sim_pass).collect();
+        let rows = read_rows(&out).unwrap();
+        let verdicts: Vec<Option<bool>> = rows.iter().map(|r| r.sim_pass).collect();
+        // Only the selected row is simulated under the fixed load as well.
+        let fixed: Vec<(usize, bool)> =
+            (0..rows.len()).filter_map(|i| rows[i].sim_pass_fixed.map(|pass| (i, pass))).collect();
+        let selected: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].selected).collect();
+        assert_eq!(fixed.iter().map(|f| f.0).collect::<Vec<_>>(), selected, "{physics}");
+        (verdicts, physics, fixed)
+    };
+    let run = |physics: &str| {
+        let (verdicts, physics, _) = run_all(physics);
         (verdicts, physics)
     };
-    let (default, default_physics) = run("");
+    // The selected grasp's fixed-load verdict is what a whole run under that load finds for it.
+    let (default, default_physics, fixed) = run_all("");
+    let (by_fixed_run, _) = run("load_mass = 0.1");
+    assert_eq!(fixed.len(), 1);
+    assert_eq!(by_fixed_run[fixed[0].0], Some(fixed[0].1));
     let (heavy, heavy_physics) = run("load_factor = 30.0");
     let (unloaded, unloaded_physics) = run("load_factor = 0.0");
     let (fixed_heavy, fixed_physics) = run("load_mass = 10.0");

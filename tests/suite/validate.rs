@@ -32,15 +32,22 @@ use warpgrasp::validate::{SimObject, Squeeze, ValidateConfig, Validation, valida
 use crate::common::{dlr, repo, write_hand};
 
 /// A parallel gripper: a palm box and two flat pads (1 x 2 x 2 cm) on prismatic joints that
-/// close along x towards the palm's axis, their inner faces 6 cm from it when open.
+/// close along x towards the palm's axis, their inner faces 6 cm from it when open; 1 N each.
 fn gripper(dir: &Path) -> Hand {
+    gripper_of(dir, 1.0)
+}
+
+/// [`gripper`] with pads that push with up to `effort` (N).
+fn gripper_of(dir: &Path, effort: f64) -> Hand {
+    std::fs::create_dir_all(dir).unwrap();
     let urdf = r#"<robot name="gripper">
   <link name="palm"><collision><origin xyz="0 0 -0.06"/><geometry><box size="0.14 0.04 0.02"/></geometry></collision></link>
   <link name="left_pad"><collision><geometry><box size="0.01 0.02 0.02"/></geometry></collision></link>
   <link name="right_pad"><collision><geometry><box size="0.01 0.02 0.02"/></geometry></collision></link>
   <joint name="left" type="prismatic"><parent link="palm"/><child link="left_pad"/><origin xyz="-0.065 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.06" effort="1" velocity="1"/></joint>
   <joint name="right" type="prismatic"><parent link="palm"/><child link="right_pad"/><origin xyz="0.065 0 0"/><axis xyz="-1 0 0"/><limit lower="0" upper="0.06" effort="1" velocity="1"/></joint>
-</robot>"#;
+</robot>"#
+        .replace("effort=\"1\"", &format!("effort=\"{effort}\""));
     let description = r#"urdf = "gripper.urdf"
 palm = "palm"
 [[finger]]
@@ -60,7 +67,7 @@ link = "right_pad"
 point = [-0.005, 0.0, 0.0]
 normal = [-1.0, 0.0, 0.0]
 "#;
-    write_hand(dir, "gripper", urdf, description)
+    write_hand(dir, "gripper", &urdf, description)
 }
 
 #[test]
@@ -99,6 +106,39 @@ fn a_cube_between_two_pads_stays_with_friction_and_slips_without() {
 
     let open = validate_grasp(&hand, &shapes, &object, &collider, &pose, &[0.0, 0.0], &config);
     assert!(!open.pass && open.max_displacement > 0.02, "{open:?}");
+}
+
+/// DexGraspBench's fixed load is the weight of 0.1 kg whatever the object weighs: pads that hold
+/// a light cube's own weight let it slip under 0.98 N, stronger pads that cannot hold a heavy
+/// cube's weight hold 0.98 N (friction capacity: mu times the two pads' squeeze forces).
+#[test]
+fn the_fixed_load_weighs_the_same_on_a_light_and_a_heavy_object() {
+    let dir = tempfile::tempdir().unwrap();
+    let cube = cuboid([0.04, 0.04, 0.04]);
+    let collider = ObjectCollider::new(&cube).unwrap();
+    let (q, pose) = ([0.04, 0.04], Isometry3::identity());
+    let config = ValidateConfig::default();
+    let capacity = |effort: f64| 2.0 * config.friction * config.squeeze * effort;
+    let fixed = warpgrasp::validate::FIXED_LOAD_MASS * 9.81;
+    let run = |hand: &Hand, density: f64, config: &ValidateConfig| {
+        let shapes = HandShapes::new(hand).unwrap();
+        let config = ValidateConfig { density, ..*config };
+        let object = SimObject::new(&cube, &config).unwrap();
+        validate_grasp(hand, &shapes, &object, &collider, &pose, &q, &config)
+    };
+    // 1 N pads, a 32 g cube (0.31 N): its weight is within their capacity, 0.98 N is not.
+    let weak = gripper_of(&dir.path().join("weak"), 1.0);
+    assert!(0.04f64.powi(3) * 500.0 * 9.81 < capacity(1.0) && capacity(1.0) < fixed);
+    assert!(run(&weak, 500.0, &config).pass);
+    let slipped = run(&weak, 500.0, &config.fixed_load());
+    assert!(!slipped.pass, "{slipped:?}");
+    // 4 N pads, a 320 g cube (3.1 N): beyond their capacity; 0.98 N is within it.
+    let strong = gripper_of(&dir.path().join("strong"), 4.0);
+    assert!(fixed < capacity(4.0) && capacity(4.0) < 0.04f64.powi(3) * 5000.0 * 9.81);
+    let fell = run(&strong, 5000.0, &config);
+    assert!(!fell.pass, "{fell:?}");
+    let held = run(&strong, 5000.0, &config.fixed_load());
+    assert!(held.pass, "{held:?}");
 }
 
 /// The DLR/HIT hand, bottle_00 and its authored body grasp (a power wrap), the fingers closed
