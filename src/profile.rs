@@ -72,11 +72,13 @@ pub enum Operation {
     Kinematics,
     /// The physics validation of one grasp.
     Validation,
+    /// The selected grasp's second validation, under DexGraspBench's fixed load.
+    FixedLoadValidation,
 }
 
 impl Operation {
     /// Every operation, in report order.
-    pub const ALL: [Self; 20] = [
+    pub const ALL: [Self; 21] = [
         Self::Alignment,
         Self::Warp,
         Self::Reach,
@@ -97,6 +99,7 @@ impl Operation {
         Self::ContactQuery,
         Self::Kinematics,
         Self::Validation,
+        Self::FixedLoadValidation,
     ];
 
     /// The name in reports.
@@ -122,6 +125,7 @@ impl Operation {
             Self::ContactQuery => "contact_query",
             Self::Kinematics => "kinematics",
             Self::Validation => "validation",
+            Self::FixedLoadValidation => "fixed_load_validation",
         }
     }
 }

@@ -299,7 +299,7 @@ fn select_and_validate(
         validation.pass
     } else {
         let c = &rows[selected].candidate;
-        measure(Operation::Validation, || {
+        measure(Operation::FixedLoadValidation, || {
             validate_grasp(hand, caches.shapes(), &object, &target.collider, &c.pose, &c.q, &fixed)
         })
         .pass

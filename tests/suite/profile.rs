@@ -45,6 +45,9 @@ fn the_profile_counts_what_the_database_holds() {
     assert_eq!(calls("removal"), removed, "{summary}");
     assert_eq!(calls("closing"), closed, "{summary}");
     assert_eq!(calls("validation"), simulated, "{summary}");
+    // The selected grasp once more, under the fixed load.
+    let fixed = rows.iter().filter(|r| r.sim_pass_fixed.is_some()).count() as u64;
+    assert_eq!((calls("fixed_load_validation"), fixed), (1, 1), "{summary}");
     // One alignment for the one source-target pair, one warp for the warped unit.
     assert_eq!((calls("alignment"), calls("warp")), (1, 1), "{summary}");
     assert!(calls("point_projection") > removed, "{summary}");

@@ -132,12 +132,12 @@ fn the_fixed_load_weighs_the_same_on_a_light_and_a_heavy_object() {
     assert!(run(&weak, 500.0, &config).pass);
     let slipped = run(&weak, 500.0, &config.fixed_load());
     assert!(!slipped.pass, "{slipped:?}");
-    // 4 N pads, a 320 g cube (3.1 N): beyond their capacity; 0.98 N is within it.
+    // 4 N pads, a 512 g cube (5.0 N): beyond their capacity; 0.98 N is within it.
     let strong = gripper_of(&dir.path().join("strong"), 4.0);
-    assert!(fixed < capacity(4.0) && capacity(4.0) < 0.04f64.powi(3) * 5000.0 * 9.81);
-    let fell = run(&strong, 5000.0, &config);
+    assert!(fixed < capacity(4.0) && capacity(4.0) < 0.04f64.powi(3) * 8000.0 * 9.81);
+    let fell = run(&strong, 8000.0, &config);
     assert!(!fell.pass, "{fell:?}");
-    let held = run(&strong, 5000.0, &config.fixed_load());
+    let held = run(&strong, 8000.0, &config.fixed_load());
     assert!(held.pass, "{held:?}");
 }
 
