@@ -36,8 +36,8 @@ fn validation(c: &mut Criterion) {
     group.bench_function("bottle_sim_object", |b| {
         b.iter(|| SimObject::new(black_box(&mesh), &config).unwrap())
     });
-    // The default simulation mesh (simplified within `mesh_tolerance`) and the exact one.
-    for (name, tolerance) in [("", config.mesh_tolerance), ("_exact_mesh", 0.0)] {
+    // The default (exact) simulation mesh and the one simplified within 0.5 mm.
+    for (name, tolerance) in [("", config.mesh_tolerance), ("_simplified_mesh", 0.0005)] {
         let config = ValidateConfig { mesh_tolerance: tolerance, ..config };
         let object = SimObject::new(&mesh, &config).unwrap();
         group.bench_function(format!("bottle_six_directions{name}"), |b| {

@@ -353,6 +353,7 @@ mod tests {
     fn the_physics_paragraph_states_the_database_s_protocol() {
         let physics = Physics {
             density: 800.0,
+            mesh_tolerance: 0.0005,
             squeeze: 0.75,
             compliance: 0.2,
             load_factor: 0.0,
@@ -387,7 +388,7 @@ mod tests {
             "0.5 of their effort",
             "effort / 0.5 rad",
             "the object's weight pulls it",
-            "simplified within 0.5 mm",
+            "with its exact mesh",
         ] {
             assert!(text.contains(expected), "{expected:?} missing from: {text}");
         }

@@ -89,6 +89,11 @@ enum BatchError {
     BadName { row: usize, column: &'static str, source: UnknownName },
 }
 
+/// Stored columns that databases of earlier versions lack, read there as their placeholder in
+/// [`StoredRow`]: `approached` false (no approach before it existed), `sim_pass_fixed` null (not
+/// simulated under the fixed load).
+const ADDED_LATER: [&str; 2] = ["approached", "sim_pass_fixed"];
+
 /// Appends the rows of `batch` to `rows`: every column the schema stores, looked up by name.
 fn read_batch(
     batch: &RecordBatch,
@@ -96,8 +101,12 @@ fn read_batch(
 ) -> std::result::Result<(), BatchError> {
     let mut read = vec![StoredRow::unread(); batch.num_rows()];
     for column in COLUMNS.iter().filter(|c| c.values.is_stored()) {
-        let array =
-            batch.column_by_name(column.name).ok_or(BatchError::MissingColumn(column.name))?;
+        let Some(array) = batch.column_by_name(column.name) else {
+            if ADDED_LATER.contains(&column.name) {
+                continue;
+            }
+            return Err(BatchError::MissingColumn(column.name));
+        };
         store(column, array.as_ref(), &mut read)?;
     }
     rows.extend(read);

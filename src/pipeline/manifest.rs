@@ -229,7 +229,7 @@ pub struct Physics {
     /// The object's density (kg/m^3). Default 500 ([`ValidateConfig::density`]).
     pub density: f64,
     /// How far the simulated contact mesh may depart from the exact one (m); 0 simulates the
-    /// exact mesh. Default 0.0005 ([`ValidateConfig::mesh_tolerance`]).
+    /// exact mesh (the default; 0.0005 is 7 times faster, see [`ValidateConfig::mesh_tolerance`]).
     pub mesh_tolerance: f64,
     /// The share of its effort each closing joint squeezes with at the grasp. Default 0.5
     /// ([`ValidateConfig::squeeze`]).

@@ -12,8 +12,11 @@ pub struct ValidateConfig {
     pub density: f64,
     /// How far the simulation's object mesh may depart from the exact mesh (m): contacts are
     /// computed against the mesh simplified within this (meshoptimizer's edge collapse); the
-    /// start penetration and the mass use the exact mesh. 0 simulates the exact mesh. Default
-    /// 0.0005.
+    /// start penetration and the mass use the exact mesh. 0 (the default) simulates the exact
+    /// mesh. 0.0005 (0.5 mm) makes a validation about 7 times faster and agrees with the exact
+    /// mesh's verdicts on 97 % of `datasets/generate.toml`'s candidates, but failed the README's
+    /// acceptance rule on `datasets/eval.toml` (selected warped grasps that hold: 38 against
+    /// 40 over seeds 0 to 2), so it is not the default.
     pub mesh_tolerance: f64,
     /// Coulomb friction between hand and object. Default 0.5 (the quality model's mu).
     pub friction: f64,
@@ -135,7 +138,7 @@ impl Default for ValidateConfig {
     fn default() -> Self {
         Self {
             density: 500.0,
-            mesh_tolerance: 0.0005,
+            mesh_tolerance: 0.0,
             friction: 0.5,
             squeeze: 0.5,
             squeeze_rule: Squeeze::Uniform,

@@ -211,3 +211,43 @@ fn the_readme_schema_table_is_the_written_schema() {
     let defined: Vec<&str> = warpgrasp::output::COLUMNS.iter().map(|c| c.name).collect();
     assert_eq!(names, defined);
 }
+
+/// A database written before the columns `approached` and `sim_pass_fixed` existed (the file
+/// rewritten without them) reads back with no approach and no fixed-load verdict; one without a
+/// column every version wrote is refused, naming it.
+#[test]
+fn a_database_of_an_earlier_version_reads_without_the_columns_added_since() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("part.parquet");
+    let mut rows: Vec<_> = (0..3).map(|i| row(i, true)).collect();
+    rows[1].fixed_load_pass = Some(true);
+    write_candidates(&path, &rows, &[]).unwrap();
+    let without = |dropped: &[&str], name: &str| {
+        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).unwrap())
+            .unwrap()
+            .build()
+            .unwrap();
+        let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
+        let batch = arrow_select_concat(&batches);
+        let keep: Vec<usize> = (0..batch.num_columns())
+            .filter(|&i| !dropped.contains(&batch.schema().field(i).name().as_str()))
+            .collect();
+        let batch = batch.project(&keep).unwrap();
+        let old = dir.path().join(name);
+        let mut writer =
+            parquet::arrow::ArrowWriter::try_new(File::create(&old).unwrap(), batch.schema(), None)
+                .unwrap();
+        writer.write(&batch).unwrap();
+        writer.close().unwrap();
+        old
+    };
+    let old = without(&["approached", "sim_pass_fixed"], "old.parquet");
+    let read = warpgrasp::output::read_rows(&old).unwrap();
+    assert_eq!(read.len(), 3);
+    assert!(read.iter().all(|r| !r.approached && r.sim_pass_fixed.is_none()));
+    let current = warpgrasp::output::read_rows(&path).unwrap();
+    assert_eq!(current[1].sim_pass_fixed, Some(true));
+    let broken = without(&["fc"], "broken.parquet");
+    let error = warpgrasp::output::read_rows(&broken).unwrap_err().to_string();
+    assert!(error.contains("\"fc\"") && error.contains("broken.parquet"), "{error}");
+}

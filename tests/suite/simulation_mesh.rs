@@ -12,7 +12,7 @@ use warpgrasp::validate::{contact_mesh as simplify, deviation};
 
 use crate::common::{repo, shared};
 
-/// The default tolerance of the physics test (`ValidateConfig::mesh_tolerance`).
+/// The tolerance measured against the exact mesh (`ValidateConfig::mesh_tolerance = 0.0005`).
 const TOLERANCE: f64 = 0.0005;
 
 /// A box of `size` (m) whose every face is cut into `n` x `n` squares of two triangles each.
