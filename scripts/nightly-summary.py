@@ -30,15 +30,24 @@ def throughput(night):
     if not runs:
         return None
     candidates = sum(r["candidates"] for r in runs)
+    # Rows the early stop skipped are not computed candidates (older summaries have no count).
+    computed = candidates - sum(r.get("skipped", 0) for r in runs)
     wall = sum(r["wall_s"] for r in runs)
+    core_s = sum(r["wall_s"] * r["threads"] for r in runs)
+    units = sum(r["units"] for r in runs)
+    memory = [r["peak_rss_mib"] for r in runs if r.get("peak_rss_mib") is not None]
     return {
         "night": night.name,
         "candidates": candidates,
+        "computed": computed,
         "valid": sum(r["valid"] for r in runs),
         "failed_units": sum(r["failed"] for r in runs),
         "wall_s": wall,
         "threads": max(r["threads"] for r in runs),
         "candidates_per_s": candidates / wall if wall > 0 else None,
+        "computed_per_core_s": computed / core_s if core_s > 0 else None,
+        "core_s_per_transfer": core_s / units if units > 0 else None,
+        "peak_rss_mib": max(memory) if memory else None,
     }
 
 
@@ -109,11 +118,13 @@ def main():
         page.append("Previous night: none (first night: the diff is the database against itself).")
     page.append("")
     if run:
-        rate = run["candidates_per_s"]
+        rate, per_core = run["candidates_per_s"], run["computed_per_core_s"]
+        memory = "" if run["peak_rss_mib"] is None else f", peak RSS {run['peak_rss_mib']:.0f} MiB"
         page.append(
             f"Generated {run['candidates']} candidates ({run['valid']} valid, "
             f"{run['failed_units']} failed units) in {run['wall_s']:.1f} s on {run['threads']} "
-            f"threads: {rate:.1f} candidates/s." if rate else "Generated nothing.")
+            f"threads: {rate:.1f} candidates/s, {per_core:.1f} computed per core, "
+            f"{run['core_s_per_transfer']:.2f} core-s per transfer{memory}." if rate else "Generated nothing.")
     if evaluation:
         page.append(
             f"Evaluation: {evaluation['warped_functional']}/{evaluation['transfers']} functional "

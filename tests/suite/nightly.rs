@@ -87,6 +87,15 @@ fn two_nights_each_summarised_the_second_against_the_first() {
         (Some("night1"), Some("night2"))
     );
     assert_eq!(nights[0]["candidates"], nights[1]["candidates"], "the same design, another seed");
+    // Per core: the night's computed candidates over its thread-seconds (two shards, each on
+    // NIGHTLY_THREADS = 2 threads, one after the other).
+    for night in &nights {
+        let (computed, wall) =
+            (night["computed"].as_f64().unwrap(), night["wall_s"].as_f64().unwrap());
+        let per_core = night["computed_per_core_s"].as_f64().unwrap();
+        assert!((per_core - computed / (2.0 * wall)).abs() < 1e-6 * per_core, "{night}");
+        assert!(night["peak_rss_mib"].as_f64().unwrap() > 1.0, "{night}");
+    }
     let plot = std::fs::read(out.join("rates.png")).unwrap();
     assert_eq!(&plot[..8], b"\x89PNG\r\n\x1a\n");
 }
