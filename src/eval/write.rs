@@ -69,7 +69,8 @@ fn physics_text(metadata: &[(String, String)]) -> String {
         1.0 => format!("then {weight} pulls it"),
         f => format!("then {f} times {weight} pulls it"),
     };
-    let selection = match setting(VALIDATE).and_then(|mode| mode.parse::<ValidateMode>().ok()) {
+    let mode = setting(VALIDATE).and_then(|mode| mode.parse::<ValidateMode>().ok());
+    let selection = match mode {
         Some(ValidateMode::Fc) => {
             "Every valid candidate was simulated (`validate = \"fc\"`); the selected \
                        grasp is the best-scored one that holds, else the best-scored one."
@@ -87,7 +88,6 @@ fn physics_text(metadata: &[(String, String)]) -> String {
                 .map_or_else(|| defaults.validate_limit.to_string(), str::to_string)
         ),
     };
-    let mode = setting(VALIDATE).and_then(|mode| mode.parse().ok());
     let fixed = match mode {
         Some(ValidateMode::None) => String::new(),
         _ => format!(

@@ -62,6 +62,16 @@ pub fn read_rows(path: impl AsRef<Path>) -> Result<Vec<StoredRow>> {
 // calls it.
 fn read_rows_at(path: &Path) -> Result<Vec<StoredRow>> {
     let mut rows = Vec::new();
+    each_batch(path, |batch| read_batch(batch, &mut rows).map_err(|e| e.to_string()))?;
+    Ok(rows)
+}
+
+/// Hands every record batch of the database at `path` (its part files in order) to `visit`; a
+/// file that does not read, or a message `visit` returns, is the file's `InvalidFile` error.
+pub(super) fn each_batch(
+    path: &Path,
+    mut visit: impl FnMut(&RecordBatch) -> std::result::Result<(), String>,
+) -> Result<()> {
     for file in part_files(path)? {
         let bad =
             |detail: String| Error::InvalidFile { path: file.clone(), kind: "database", detail };
@@ -72,10 +82,10 @@ fn read_rows_at(path: &Path) -> Result<Vec<StoredRow>> {
             .map_err(|e| bad(e.to_string()))?;
         for batch in reader {
             let batch = batch.map_err(|e| bad(e.to_string()))?;
-            read_batch(&batch, &mut rows).map_err(|e| bad(e.to_string()))?;
+            visit(&batch).map_err(bad)?;
         }
     }
-    Ok(rows)
+    Ok(())
 }
 
 /// What is wrong with a record batch of a database.
@@ -89,11 +99,6 @@ enum BatchError {
     BadName { row: usize, column: &'static str, source: UnknownName },
 }
 
-/// Stored columns that databases of earlier versions lack, read there as their placeholder in
-/// [`StoredRow`]: `approached` false (no approach before it existed), `sim_pass_fixed` null (not
-/// simulated under the fixed load).
-const ADDED_LATER: [&str; 2] = ["approached", "sim_pass_fixed"];
-
 /// Appends the rows of `batch` to `rows`: every column the schema stores, looked up by name.
 fn read_batch(
     batch: &RecordBatch,
@@ -101,8 +106,10 @@ fn read_batch(
 ) -> std::result::Result<(), BatchError> {
     let mut read = vec![StoredRow::unread(); batch.num_rows()];
     for column in COLUMNS.iter().filter(|c| c.values.is_stored()) {
+        // A column added since a database was written keeps its placeholder there
+        // (`approached` false, `sim_pass_fixed` null).
         let Some(array) = batch.column_by_name(column.name) else {
-            if ADDED_LATER.contains(&column.name) {
+            if column.added_later {
                 continue;
             }
             return Err(BatchError::MissingColumn(column.name));

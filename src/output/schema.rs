@@ -73,9 +73,17 @@ pub struct Column {
     pub doc: &'static str,
     /// Its values.
     pub values: Values,
+    /// Whether databases of earlier versions lack it: the reader then leaves its field at the
+    /// [`StoredRow`](super::StoredRow) placeholder instead of refusing the file.
+    pub added_later: bool,
 }
 
 impl Column {
+    /// The column marked as one that databases of earlier versions lack.
+    const fn added_later(self) -> Self {
+        Self { added_later: true, ..self }
+    }
+
     /// Its type as the README spells it.
     pub fn type_name(&self) -> &'static str {
         match self.values {
@@ -100,7 +108,7 @@ impl std::fmt::Debug for Column {
 }
 
 const fn column(name: &'static str, nullable: bool, doc: &'static str, values: Values) -> Column {
-    Column { name, nullable, doc, values }
+    Column { name, nullable, doc, values, added_later: false }
 }
 
 fn triples<'a>(points: impl Iterator<Item = &'a Point3<f64>>) -> Vec<[f64; 3]> {
@@ -204,7 +212,8 @@ pub const COLUMNS: [Column; 46] = [
         false,
         "whether the open hand approached to contact along its palm normal before closing (with `approach = \"both\"`, every pose gives one row without and one with; stage, sample and this identify a row of a variant)",
         Bool(|r| Some(r.candidate.approached), Some(|s, v| s.approached = v.unwrap_or(false))),
-    ),
+    )
+    .added_later(),
     column(
         "approach_m",
         true,
@@ -414,7 +423,8 @@ pub const COLUMNS: [Column; 46] = [
         "the selected grasp also held under DexGraspBench's fixed load (the weight of 0.1 kg, \
          0.98 N, whatever the object weighs; null on other rows and where not simulated)",
         Bool(|r| r.fixed_load_pass, Some(|s, v| s.sim_pass_fixed = v)),
-    ),
+    )
+    .added_later(),
     column(
         "sim_max_disp",
         true,

@@ -4,7 +4,6 @@
 //! `StoredRow`s, this reads the columns the files have, so a column added to the schema is
 //! compared without anyone remembering to.
 
-use std::fs::File;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -15,10 +14,9 @@ use arrow_array::types::{
 };
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use super::read::part_files;
-use crate::error::{Error, Result};
+use super::read::each_batch;
+use crate::error::Result;
 
 /// The columns that identify a row: the transfer's key and the variant (a
 /// [`RowIds`](super::RowIds)), then the candidate's stage and sample.
@@ -101,41 +99,29 @@ pub fn read_table(path: impl AsRef<Path>, leave_out: &[&str]) -> Result<Table> {
 
 fn read_table_at(path: &Path, leave_out: &[&str]) -> Result<Table> {
     let mut table: Option<Table> = None;
-    for file in part_files(path)? {
-        let bad =
-            |detail: String| Error::InvalidFile { path: file.clone(), kind: "database", detail };
-        let handle =
-            File::open(&file).map_err(|source| Error::Io { path: file.clone(), source })?;
-        let reader = ParquetRecordBatchReaderBuilder::try_new(handle)
-            .and_then(|b| b.build())
-            .map_err(|e| bad(e.to_string()))?;
-        for batch in reader {
-            let batch = batch.map_err(|e| bad(e.to_string()))?;
-            let schema = batch.schema();
-            let kept: Vec<usize> = (0..batch.num_columns())
-                .filter(|&c| !leave_out.contains(&schema.field(c).name().as_str()))
-                .collect();
-            let names: Vec<String> = kept.iter().map(|&c| schema.field(c).name().clone()).collect();
-            let table = table.get_or_insert_with(|| Table { columns: names.clone(), rows: vec![] });
-            if table.columns != names {
-                return Err(bad(format!(
-                    "its columns {names:?} are not those of the database's first part file \
-                     {:?}",
-                    table.columns
-                )));
-            }
-            let columns: Vec<Vec<Cell>> = kept
-                .iter()
-                .zip(&names)
-                .map(|(&c, name)| {
-                    cells(batch.column(c)).map_err(|e| bad(format!("column {name}: {e}")))
-                })
-                .collect::<Result<_>>()?;
-            for i in 0..batch.num_rows() {
-                table.rows.push(columns.iter().map(|c| c[i].clone()).collect());
-            }
+    each_batch(path, |batch| {
+        let schema = batch.schema();
+        let kept: Vec<usize> = (0..batch.num_columns())
+            .filter(|&c| !leave_out.contains(&schema.field(c).name().as_str()))
+            .collect();
+        let names: Vec<String> = kept.iter().map(|&c| schema.field(c).name().clone()).collect();
+        let table = table.get_or_insert_with(|| Table { columns: names.clone(), rows: vec![] });
+        if table.columns != names {
+            return Err(format!(
+                "its columns {names:?} are not those of the database's first part file {:?}",
+                table.columns
+            ));
         }
-    }
+        let columns: Vec<Vec<Cell>> = kept
+            .iter()
+            .zip(&names)
+            .map(|(&c, name)| cells(batch.column(c)).map_err(|e| format!("column {name}: {e}")))
+            .collect::<std::result::Result<_, _>>()?;
+        for i in 0..batch.num_rows() {
+            table.rows.push(columns.iter().map(|c| c[i].clone()).collect());
+        }
+        Ok(())
+    })?;
     Ok(table.unwrap_or_default())
 }
 

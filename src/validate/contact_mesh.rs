@@ -27,10 +27,13 @@ pub fn contact_mesh(mesh: &Mesh, tolerance: f64) -> Mesh {
     if tolerance.is_nan() || tolerance <= 0.0 {
         return mesh.clone();
     }
+    // The exact surface, built once for every try's measurement.
+    let Some(exact) = surface(mesh) else { return mesh.clone() };
     let mut target = tolerance;
     for _ in 0..TRIES {
         let Some(coarse) = collapse(mesh, target) else { return mesh.clone() };
-        let measured = deviation(mesh, &coarse);
+        let Some(simplified) = surface(&coarse) else { return mesh.clone() };
+        let measured = farthest(mesh, &simplified).max(farthest(&coarse, &exact));
         if measured <= tolerance {
             return coarse;
         }
@@ -80,20 +83,26 @@ fn collapse(mesh: &Mesh, target: f64) -> Option<Mesh> {
 }
 
 /// The symmetric distance between the surfaces of `a` and `b` (m), measured at every vertex,
-/// edge midpoint and face centre of each against the other's surface.
+/// edge midpoint and face centre of each against the other's surface (infinite if parry refuses
+/// either as a triangle mesh).
 pub fn deviation(a: &Mesh, b: &Mesh) -> f64 {
-    one_way(a, b).max(one_way(b, a))
+    match (surface(a), surface(b)) {
+        (Some(sa), Some(sb)) => farthest(a, &sb).max(farthest(b, &sa)),
+        _ => f64::INFINITY,
+    }
 }
 
-/// The largest distance from a vertex, edge midpoint or face centre of `from` to the surface of
-/// `to` (infinite if `to` has no triangles parry accepts).
-fn one_way(from: &Mesh, to: &Mesh) -> f64 {
-    let vector = |p: &Point3<f64>| Vector::new(p.x, p.y, p.z);
-    let Ok(surface) =
-        TriMesh::new(to.vertices().iter().map(vector).collect(), to.triangles().to_vec())
-    else {
-        return f64::INFINITY;
-    };
+/// `mesh` as a parry triangle mesh, for distance queries; `None` if parry refuses it.
+fn surface(mesh: &Mesh) -> Option<TriMesh> {
+    TriMesh::new(mesh.vertices().iter().map(vector).collect(), mesh.triangles().to_vec()).ok()
+}
+
+fn vector(p: &Point3<f64>) -> Vector {
+    Vector::new(p.x, p.y, p.z)
+}
+
+/// The largest distance from a vertex, edge midpoint or face centre of `from` to `surface`.
+fn farthest(from: &Mesh, surface: &TriMesh) -> f64 {
     let distance = |p: Point3<f64>| surface.distance_to_local_point(vector(&p), false);
     let mut farthest = from.vertices().iter().map(|&p| distance(p)).fold(0.0, f64::max);
     for f in 0..from.triangles().len() {

@@ -52,6 +52,18 @@ fn wall(x: f64) -> ObjectCollider {
     ObjectCollider::new(&slab).unwrap()
 }
 
+/// The open DLR/HIT hand at the origin: hand, shapes, its kinematics there, the pose, and how
+/// far its shapes reach along +x (its approach direction).
+fn open_at_origin() -> (Hand, HandShapes, Kinematics, Isometry3<f64>, f64) {
+    let hand = dlr();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let mut kinematics = Kinematics::new(&hand.model);
+    let pose = Isometry3::identity();
+    kinematics.update(&hand.model, &pose, &hand.open);
+    let front = reach_along(&hand, &kinematics, &Vector3::x());
+    (hand, shapes, kinematics, pose, front)
+}
+
 #[test]
 fn the_dlr_hand_approaches_along_its_palm_normal() {
     let hand = dlr();
@@ -109,12 +121,7 @@ fn the_approach_stops_where_the_foremost_point_of_the_hand_meets_a_wall() {
 
 #[test]
 fn a_hand_that_reaches_nothing_within_the_distance_backs_off() {
-    let hand = dlr();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let mut kinematics = Kinematics::new(&hand.model);
-    let pose = Isometry3::identity();
-    kinematics.update(&hand.model, &pose, &hand.open);
-    let front = reach_along(&hand, &kinematics, &Vector3::x());
+    let (hand, shapes, mut kinematics, pose, front) = open_at_origin();
     let config = ApproachConfig::default();
     let object = wall(front + config.max_distance + 0.005);
     let approach =
@@ -132,12 +139,7 @@ fn a_hand_that_reaches_nothing_within_the_distance_backs_off() {
 
 #[test]
 fn a_hand_already_touching_does_not_move() {
-    let hand = dlr();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let mut kinematics = Kinematics::new(&hand.model);
-    let pose = Isometry3::identity();
-    kinematics.update(&hand.model, &pose, &hand.open);
-    let front = reach_along(&hand, &kinematics, &Vector3::x());
+    let (hand, shapes, mut kinematics, pose, front) = open_at_origin();
     let object = wall(front + 0.0002);
     let config = ApproachConfig::default();
     let approach =

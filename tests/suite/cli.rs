@@ -1,15 +1,9 @@
 //! The `warpgrasp` binary as a user runs it.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn warpgrasp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use crate::common::warpgrasp;
 
 fn stdout(output: &Output) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()

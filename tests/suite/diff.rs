@@ -4,13 +4,13 @@
 //! and against one without an object (its transfers only in OLD, nothing else changed).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::sync::OnceLock;
 
 use serde_json::Value;
 use warpgrasp::pipeline::{GenerateOptions, Shard, generate, load_manifest};
 
-use crate::common::{TestManifest, repo_str, table};
+use crate::common::{TestManifest, repo_str, table, warpgrasp};
 
 /// The databases: `seed0` and `seed1` over both bottles, `missing` with seed 0 but without
 /// `bottle_02`.
@@ -60,14 +60,6 @@ fn databases() -> &'static Databases {
             missing: build("missing", 0, &["bottle_01"]),
         }
     })
-}
-
-fn warpgrasp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
 }
 
 fn text(path: &Path) -> &str {

@@ -14,6 +14,15 @@ mod hands;
 pub use database::{Table, assert_same_rows, assert_same_tables, table};
 pub use hands::{dlr, write_hand};
 
+/// The `warpgrasp` binary run with `args` from the repository root, as a user runs it.
+pub fn warpgrasp(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_warpgrasp"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
 /// `default` trials, or `full` when `WARPGRASP_FULL_TESTS` is set (to anything but `0`): the
 /// statistical tests whose full counts take the longest run reduced in the default suite.
 pub fn trials(default: usize, full: usize) -> usize {
