@@ -13,10 +13,6 @@ cargo build --release --locked
 bin=./target/release/warpgrasp
 rm -rf datasets/dev
 "$bin" dataset generate --manifest datasets/dev.toml --out datasets/dev -q
-# Prefixed names, so that no target shares a name with a default instance.
-for file in datasets/dev/*; do
-    mv "$file" "datasets/dev/dev_$(basename "$file")"
-done
 for rule in reference contacts; do
     "$bin" eval datasets/eval-dev.toml --out "target/selection-dev/$rule" --selection "$rule" \
         --no-sheets -q "$@"

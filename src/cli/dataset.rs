@@ -52,7 +52,11 @@ struct GenerateArgs {
     /// The set's seed.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// A dataset manifest (TOML, `[[set]]` tables with category, count and seed), for example
+    /// Put before every file name (`--prefix dev_` writes `dev_bottle_00.ply`).
+    #[arg(long, default_value = "", conflicts_with = "manifest")]
+    prefix: String,
+    /// A dataset manifest (TOML, `[[set]]` tables with category, count, seed and an optional
+    /// prefix), for example
     /// datasets/default.toml.
     #[arg(long)]
     manifest: Option<PathBuf>,
@@ -109,6 +113,7 @@ fn generate(args: GenerateArgs, output: Output) -> anyhow::Result<ExitCode> {
                     category: name.clone(),
                     count: args.count,
                     seed: args.seed,
+                    prefix: args.prefix,
                 }],
             }
         }

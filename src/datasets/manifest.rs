@@ -18,6 +18,27 @@ pub struct DatasetSet {
     pub count: u32,
     /// The set's seed.
     pub seed: u64,
+    /// Put before every file name of the set (`dev_` gives `dev_bottle_00.ply`), so that a
+    /// set's instances never share a name with another set's; default none.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub prefix: String,
+}
+
+impl DatasetSet {
+    /// A prefix is part of a file name: letters, digits, `_`, `-` and `.` only.
+    fn check_prefix(&self) -> Result<()> {
+        let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.');
+        if self.prefix.chars().all(allowed) {
+            return Ok(());
+        }
+        Err(Error::InvalidParameter {
+            name: "prefix",
+            detail: format!(
+                "{:?} is not part of a file name; use letters, digits, '_', '-' and '.'",
+                self.prefix
+            ),
+        })
+    }
 }
 
 /// A dataset manifest (TOML): a list of `[[set]]` tables.
@@ -39,6 +60,11 @@ impl DatasetManifest {
     fn load_at(path: &Path) -> Result<Self> {
         let manifest: Self = crate::io::load_toml(path, "dataset manifest")?;
         for set in &manifest.set {
+            set.check_prefix().map_err(|e| Error::InvalidFile {
+                path: path.into(),
+                kind: "dataset manifest",
+                detail: e.to_string(),
+            })?;
             super::category(&set.category).map_err(|e| Error::InvalidFile {
                 path: path.into(),
                 kind: "dataset manifest",
@@ -48,16 +74,17 @@ impl DatasetManifest {
         Ok(manifest)
     }
 
-    /// Writes every instance as `{category}_{index:02}.ply` with a `.json` sidecar into `dir`
+    /// Writes every instance as `{prefix}{category}_{index:02}.ply` with a `.json` sidecar into `dir`
     /// (created if missing) and returns the PLY paths.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.into(), source })?;
         let mut written = Vec::new();
         for set in &self.set {
+            set.check_prefix()?;
             let category = super::category(&set.category)?;
             for index in 0..set.count {
                 let instance = generate_instance(category, set.seed, index);
-                let stem = format!("{}_{index:02}", category.name);
+                let stem = format!("{}{}_{index:02}", set.prefix, category.name);
                 let ply = dir.join(format!("{stem}.ply"));
                 let comments = [
                     format!(

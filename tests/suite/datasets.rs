@@ -177,3 +177,38 @@ fn a_manifest_with_an_unknown_category_names_the_file_and_the_choices() {
         "{message}"
     );
 }
+
+#[test]
+fn a_prefixed_set_writes_the_same_instances_under_prefixed_names() {
+    let text = |prefix: &str| {
+        format!("[[set]]\ncategory = \"mug\"\ncount = 2\nseed = 2\nprefix = \"{prefix}\"\n")
+    };
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("plain.toml"), text("")).unwrap();
+    std::fs::write(dir.path().join("dev.toml"), text("dev_")).unwrap();
+    let plain = DatasetManifest::load(dir.path().join("plain.toml"))
+        .unwrap()
+        .write(&dir.path().join("plain"))
+        .unwrap();
+    let prefixed = DatasetManifest::load(dir.path().join("dev.toml"))
+        .unwrap()
+        .write(&dir.path().join("dev"))
+        .unwrap();
+    let names: Vec<_> =
+        prefixed.iter().map(|p| p.file_name().unwrap().to_str().unwrap().to_owned()).collect();
+    assert_eq!(names, ["dev_mug_00.ply", "dev_mug_01.ply"]);
+    for (a, b) in plain.iter().zip(&prefixed) {
+        let options = warpgrasp::io::LoadOptions::default();
+        let (ma, mb) = (
+            warpgrasp::io::load_mesh(a, &options).unwrap(),
+            warpgrasp::io::load_mesh(b, &options).unwrap(),
+        );
+        assert_eq!(ma.vertices(), mb.vertices());
+        assert_eq!(ma.triangles(), mb.triangles());
+        let sidecar = |p: &Path| std::fs::read(p.with_extension("json")).unwrap();
+        assert!(sidecar(a) == sidecar(b), "{b:?}'s sidecar differs");
+    }
+    std::fs::write(dir.path().join("bad.toml"), text("../up")).unwrap();
+    let message = DatasetManifest::load(dir.path().join("bad.toml")).unwrap_err().to_string();
+    assert!(message.contains("bad.toml") && message.contains("../up"), "{message}");
+}

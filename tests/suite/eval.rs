@@ -519,30 +519,63 @@ fn tables_count_the_database_s_rows(
     }
 }
 
+/// A generation manifest from its `hand = ` line on, less comments, blank lines and the tables
+/// named in `skip`: what two manifests with the same sources and parameters share.
+fn manifest_body(name: &str, skip: &[&str]) -> Vec<String> {
+    let text = std::fs::read_to_string(repo(name)).unwrap();
+    let mut lines = Vec::new();
+    let mut skipping = false;
+    for line in text.lines().skip_while(|l| !l.starts_with("hand = ")) {
+        if line.starts_with('[') {
+            skipping = skip.contains(&line);
+        }
+        let line = line.split('#').next().unwrap().trim_end();
+        if !skipping && !line.is_empty() {
+            lines.push(line.to_string());
+        }
+    }
+    lines
+}
+
 #[test]
 fn the_development_manifest_has_the_evaluations_sources_and_parameters() {
-    // datasets/eval-dev.toml is datasets/eval.toml with other targets: everything from the hand
-    // on, less the [[target]] tables and comments, must be the same text.
-    let body = |name: &str| {
-        let text = std::fs::read_to_string(repo(name)).unwrap();
-        let mut lines = Vec::new();
-        let mut in_target = false;
-        for line in text.lines().skip_while(|l| !l.starts_with("hand = ")) {
-            if line.starts_with("[[") || line.starts_with('[') {
-                in_target = line == "[[target]]";
-            }
-            let line = line.split('#').next().unwrap().trim_end();
-            if !in_target && !line.is_empty() {
-                lines.push(line.to_string());
-            }
-        }
-        lines
-    };
-    let (eval, dev) = (body("datasets/eval.toml"), body("datasets/eval-dev.toml"));
+    // datasets/eval-dev.toml is datasets/eval.toml with other targets.
+    let eval = manifest_body("datasets/eval.toml", &["[[target]]"]);
+    let dev = manifest_body("datasets/eval-dev.toml", &["[[target]]"]);
     assert!(eval.iter().filter(|l| *l == "[[source]]").count() >= 10, "{eval:?}");
     assert_eq!(eval, dev);
     // Every development target is a glob into datasets/dev/, never a default instance.
     let dev_text = std::fs::read_to_string(repo("datasets/eval-dev.toml")).unwrap();
     assert!(!dev_text.contains("meshes = "));
     assert_eq!(dev_text.matches("glob = \"dev/dev_").count(), 7);
+}
+
+#[test]
+fn the_nightly_manifest_is_the_evaluation_onto_thirty_fresh_instances_per_category() {
+    // datasets/nightly.toml is datasets/eval.toml with other targets and the simplified
+    // simulation mesh; its targets are datasets/wide.toml's sets, 30 per category, from a seed
+    // neither the default set nor the development set uses.
+    let skip = ["[[target]]", "[parameters.physics]"];
+    let eval = manifest_body("datasets/eval.toml", &skip);
+    assert_eq!(eval, manifest_body("datasets/nightly.toml", &skip));
+    let nightly = std::fs::read_to_string(repo("datasets/nightly.toml")).unwrap();
+    assert!(nightly.contains("[parameters.physics]\nmesh_tolerance = 0.0005"), "{nightly}");
+    let globs: Vec<&str> = nightly
+        .lines()
+        .filter_map(|l| l.strip_prefix("glob = \"wide/wide_")?.strip_suffix("_*.ply\""))
+        .collect();
+    assert!(!nightly.contains("meshes = "));
+    let sets = |name: &str| warpgrasp::datasets::DatasetManifest::load(repo(name)).unwrap().set;
+    let wide = sets("datasets/wide.toml");
+    let categories: Vec<&str> = wide.iter().map(|s| s.category.as_str()).collect();
+    assert_eq!(globs, categories);
+    let used: Vec<u64> = sets("datasets/default.toml")
+        .iter()
+        .chain(&sets("datasets/dev.toml"))
+        .map(|s| s.seed)
+        .collect();
+    for set in &wide {
+        assert_eq!((set.count, set.prefix.as_str()), (30, "wide_"), "{set:?}");
+        assert!(!used.contains(&set.seed), "{set:?}");
+    }
 }
