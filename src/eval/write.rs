@@ -268,6 +268,20 @@ fn markdown(
               older warpgrasp)."
             .to_string(),
     };
+    // A database written before `sample_share` closed every pose sample.
+    let share = setting(keys::PARAMETERS)
+        .and_then(|json| serde_json::from_str::<serde_json::Value>(json).ok())
+        .and_then(|p| p.get("sample_share")?.as_f64())
+        .unwrap_or(1.0);
+    let replanning = if share < 1.0 {
+        format!(
+            "{replanning} Only the share {share} of each warped variant's pose samples nearest \
+             the warped contacts by f_c (eq. 7) was closed (`sample_share`); the others are \
+             `skipped` rows."
+        )
+    } else {
+        replanning
+    };
     let mut out = format!(
         "# warpgrasp evaluation\n\n\
          Manifest `{}`, {} candidate rows, {} transfers; warpgrasp {}. {replanning}\n\n\

@@ -67,6 +67,7 @@ impl StageConfigs {
             |measures| QualityConfig { friction: p.friction, cone_edges: p.cone_edges, measures };
         let replan = ReplanConfig {
             pose_samples: p.pose_samples,
+            sample_share: p.sample_share,
             realignments: p.realignments,
             quality: quality(if p.volume {
                 QualityMeasures::EpsilonAndVolume

@@ -82,6 +82,10 @@ pub struct Parameters {
     pub variants: usize,
     /// Pose samples per variant (h_p). Default 100.
     pub pose_samples: usize,
+    /// The share of the warped method's pose samples closed: those with the lowest f_c
+    /// (eq. 7) at the sampled pose; the rest are `skipped` rows (`ReplanConfig::sample_share`).
+    /// In (0, 1]. Default 1 (every sample).
+    pub sample_share: f64,
     /// Realignments per variant (h_r). Default 9.
     pub realignments: usize,
     /// Coulomb friction coefficient mu. Default 0.5.
@@ -314,6 +318,7 @@ impl Default for Parameters {
         Self {
             variants: 8,
             pose_samples: 100,
+            sample_share: 1.0,
             realignments: 9,
             friction: 0.5,
             cone_edges: 8,
@@ -565,6 +570,12 @@ fn resolve_targets(
 fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
     if p.variants == 0 {
         problems.push("parameters.variants must be at least 1".into());
+    }
+    if !(p.sample_share > 0.0 && p.sample_share <= 1.0) {
+        problems.push(format!(
+            "parameters.sample_share = {} must be in (0, 1]: the share of pose samples closed",
+            p.sample_share
+        ));
     }
     if !(p.friction.is_finite() && p.friction > 0.0) {
         problems.push(format!("parameters.friction = {} must be positive", p.friction));

@@ -24,6 +24,12 @@ pub struct ReplanConfig {
     pub reach: ReachConfig,
     /// Pose samples h_p. Default 100 (the paper's).
     pub pose_samples: usize,
+    /// The share of the warped method's pose samples that are closed: every sample's f_c
+    /// (eq. 7, at the sampled pose with the optimised joints) is measured first, and only the
+    /// `ceil(share * h_p)` lowest go through collision removal, closing and quality; the others
+    /// become `skipped` rows at their sampled pose with their f_c. 1 closes every sample (the
+    /// paper); the naive baseline, which has no f_c, always closes every sample. Default 1.
+    pub sample_share: f64,
     /// Standard deviation of the sampled palm positions (m, isotropic). Default 1 cm.
     pub position_sigma: f64,
     /// The largest angle (rad) between a sampled orientation and the optimised one. Default
@@ -68,6 +74,7 @@ impl Default for ReplanConfig {
             direction_epsilon: 1e-3,
             reach: ReachConfig::default(),
             pose_samples: 100,
+            sample_share: 1.0,
             position_sigma: 0.01,
             max_angle: 30f64.to_radians(),
             realignments: 9,

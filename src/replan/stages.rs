@@ -402,10 +402,28 @@ fn run_stages(
     candidates.extend(first);
     times.feasibility_us = clock.elapsed().as_micros() as u64;
 
-    // Steps 6-10: pose sampling around the optimised pose (about the palm's origin).
+    // Steps 6-10: pose sampling around the optimised pose (about the palm's origin); only the
+    // samples nearest the warped contacts by f_c are closed (`ReplanConfig::sample_share`).
     let clock = Instant::now();
     let centre = optimised_pose * palm;
-    for sample in 0..config.pose_samples {
+    let poses: Vec<Isometry3<f64>> = (0..config.pose_samples)
+        .map(|sample| {
+            let mut rng = candidate_rng(config.seed, Stage::Sampling, sample);
+            let offset = Vector3::from_fn(|_, _| gaussian(&mut rng)) * config.position_sigma;
+            let turn = sample_rotation_within(&mut rng, config.max_angle);
+            Translation3::from(centre.coords + offset)
+                * turn
+                * Translation3::from(-centre.coords)
+                * optimised_pose
+        })
+        .collect();
+    let closed = match scoring {
+        Scoring::Functional(_) if !(done || skip_local) => {
+            nearest_samples(&poses, config.sample_share, |pose| f_c_at(pose, optimised_q))
+        }
+        _ => vec![true; poses.len()],
+    };
+    for (sample, pose) in poses.into_iter().enumerate() {
         if done || skip_local {
             candidates.extend(skipped_pose(
                 config,
@@ -416,13 +434,12 @@ fn run_stages(
             ));
             continue;
         }
-        let mut rng = candidate_rng(config.seed, Stage::Sampling, sample);
-        let offset = Vector3::from_fn(|_, _| gaussian(&mut rng)) * config.position_sigma;
-        let turn = sample_rotation_within(&mut rng, config.max_angle);
-        let pose = Translation3::from(centre.coords + offset)
-            * turn
-            * Translation3::from(-centre.coords)
-            * optimised_pose;
+        if !closed[sample] {
+            let f_c = f_c_at(&pose, optimised_q);
+            let rows = skipped_pose(config, Stage::Sampling, sample, &pose, optimised_q);
+            candidates.extend(rows.into_iter().map(|row| Candidate { f_c, ..row }));
+            continue;
+        }
         let found = evaluator.candidates(Stage::Sampling, sample, pose, Push::Free);
         done |= stop(&found);
         candidates.extend(found);
@@ -459,6 +476,28 @@ fn run_stages(
 
     let best = best_candidate(&candidates);
     Replan { reach: None, candidates, best, times }
+}
+
+/// Which of `poses` are closed: the `ceil(share * n)` with the lowest `f_c` (ties by index, a
+/// non-finite f_c last), every one for a share of 1 or more.
+fn nearest_samples(
+    poses: &[Isometry3<f64>],
+    share: f64,
+    f_c: impl Fn(&Isometry3<f64>) -> f64,
+) -> Vec<bool> {
+    let keep = (share * poses.len() as f64).ceil() as usize;
+    if keep >= poses.len() {
+        return vec![true; poses.len()];
+    }
+    let costs: Vec<f64> = poses.iter().map(f_c).collect();
+    let mut order: Vec<usize> = (0..poses.len()).collect();
+    let key = |i: usize| if costs[i].is_finite() { costs[i] } else { f64::INFINITY };
+    order.sort_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)));
+    let mut closed = vec![false; poses.len()];
+    for &i in &order[..keep] {
+        closed[i] = true;
+    }
+    closed
 }
 
 /// The realignments' rotation axes (hand frame), in the order of `ReplanConfig::realignments`.
@@ -506,5 +545,24 @@ pub fn sample_rotation_within(rng: &mut ChaCha8Rng, max_angle: f64) -> UnitQuate
         if rotation.angle() <= max_angle {
             return rotation;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_nearest_samples_are_the_lowest_costs_ties_by_index_and_non_finite_last() {
+        // Poses stand for their costs: sample i sits at x = cost i.
+        let costs = [3.0, f64::NAN, 1.0, 2.0, 1.0, f64::INFINITY];
+        let poses: Vec<Isometry3<f64>> =
+            (0..costs.len()).map(|i| Isometry3::translation(i as f64, 0.0, 0.0)).collect();
+        let f_c = |pose: &Isometry3<f64>| costs[pose.translation.x as usize];
+        let closed = |share| nearest_samples(&poses, share, f_c);
+        assert_eq!(closed(0.3), [false, false, true, false, true, false], "ceil(1.8) = 2");
+        assert_eq!(closed(0.5), [false, false, true, true, true, false]);
+        assert_eq!(closed(0.8), [true, true, true, true, true, false], "NaN before inf by index");
+        assert_eq!(closed(1.0), [true; 6]);
     }
 }

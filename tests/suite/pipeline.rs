@@ -216,6 +216,59 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
     assert!(stopped_somewhere, "the bound stopped no unit early; raise it");
 }
 
+/// Closing only the pose samples nearest the warped contacts (`sample_share`), checked against
+/// the exhaustive run of the same manifest: in each warped variant exactly `ceil(share * h_p)`
+/// samples are closed, each the exhaustive run's own candidate; the others are `skipped` rows
+/// with the f_c the exhaustive run measured at the same sampled pose, none lower than a closed
+/// one's. Feasibility, realignment and the naive baseline are untouched.
+#[test]
+fn a_sample_share_closes_the_samples_nearest_the_warped_contacts() {
+    use std::collections::HashMap;
+    let dir = tempfile::tempdir().unwrap();
+    let mut manifest = load_manifest(manifest(dir.path(), false)).unwrap();
+    manifest.parameters.pose_samples = 8;
+    let (full, part) = (dir.path().join("full"), dir.path().join("part"));
+    generate(&manifest, &options(&full, 2, Shard::ALL), &|_| {}).unwrap();
+    manifest.parameters.sample_share = 0.3;
+    generate(&manifest, &options(&part, 2, Shard::ALL), &|_| {}).unwrap();
+    let (full, part) = (table(&full), table(&part));
+    assert_eq!(full.len(), part.len(), "a skipped sample is still a row");
+    let ids = ["target_object", "method", "variant", "stage", "sample", "approached"];
+    // What replanning decided for a candidate (the selection and the simulation, which run
+    // over the candidates a transfer holds, may differ).
+    let outcome = ["status", "hand_pose", "joints", "f_c", "f_g", "epsilon", "contact_points"];
+    let cells = |table: &crate::common::Table, row: &[String], names: &[&str]| -> Vec<String> {
+        names.iter().map(|n| row[table.index(n)].clone()).collect()
+    };
+    let exhaustive: HashMap<Vec<String>, Vec<String>> =
+        full.rows.iter().map(|r| (cells(&full, r, &ids), r.clone())).collect();
+    // Per warped variant: the closed samples' f_c and the skipped ones'.
+    let mut variants: HashMap<Vec<String>, (Vec<f64>, Vec<f64>)> = HashMap::new();
+    for row in &part.rows {
+        let id = cells(&part, row, &ids);
+        let reference = &exhaustive[&id];
+        let sampled = id[1] == "\"warped\"" && id[3] == "\"sampling\"";
+        let skipped = row[part.index("status")] == "\"skipped\"";
+        let f_c = |r: &[String]| r[part.index("f_c")].parse::<f64>().unwrap();
+        if sampled && skipped {
+            assert_eq!(row[part.index("f_c")], reference[full.index("f_c")], "{id:?}");
+            variants.entry(id[..3].to_vec()).or_default().1.push(f_c(row));
+        } else {
+            assert!(!skipped, "{id:?} is skipped outside the warped sampling");
+            assert_eq!(cells(&part, row, &outcome), cells(&full, reference, &outcome), "{id:?}");
+            if sampled {
+                variants.entry(id[..3].to_vec()).or_default().0.push(f_c(row));
+            }
+        }
+    }
+    assert!(!variants.is_empty());
+    for (variant, (closed, skipped)) in &variants {
+        assert_eq!((closed.len(), skipped.len()), (3, 5), "{variant:?}: ceil(0.3 * 8) closed");
+        let highest = closed.iter().copied().fold(f64::MIN, f64::max);
+        assert!(skipped.iter().all(|&f| f >= highest), "{variant:?}: {closed:?} {skipped:?}");
+    }
+}
+
 /// Limits: a manifest over the candidate cap or with a mesh over the size cap is refused before
 /// any work, with the numbers and the key to raise.
 #[test]
