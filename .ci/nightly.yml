@@ -3,7 +3,8 @@
 # throughput history, OUT/throughput.jsonl, and the rates plot grow with them), the summary
 # uploaded, the job failing when a `diff --fail-on` threshold is exceeded (exit status 5).
 # Copy it to .github/workflows/nightly.yml to use it. Not run by .ci/run, and not yet run on
-# GitHub: the manifest is the default one until the category-wide manifest of issue 39 exists.
+# GitHub. The manifest is the category-wide one (datasets/nightly.toml: 600 transfers onto the
+# 210 instances of datasets/wide.toml, regenerated each night in two seconds).
 name: nightly
 on:
   schedule:
@@ -14,7 +15,7 @@ jobs:
     runs-on: ubuntu-latest
     timeout-minutes: 300
     env:
-      MANIFEST: datasets/generate.toml
+      MANIFEST: datasets/nightly.toml
       NIGHTLY_FAIL_ON: "functional-drop=2 sim-pass-drop=2 missing=0 slowdown=1.5"
       NIGHTLY_THREADS: "2"
     steps:
@@ -31,6 +32,8 @@ jobs:
           source scripts/setup.sh
           cargo build --release --locked
           wait_for_python
+      - name: The category-wide objects (deterministic, the same files every night)
+        run: ./target/release/warpgrasp dataset generate --manifest datasets/wide.toml --out datasets/wide -q
       - name: Tonight
         run: bash scripts/nightly.sh "$MANIFEST" nights
       - name: Keep 90 nights, and of them only the last one's database (the next diff's OLD)

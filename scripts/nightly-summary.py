@@ -43,6 +43,10 @@ def throughput(night):
         "valid": sum(r["valid"] for r in runs),
         "failed_units": sum(r["failed"] for r in runs),
         "wall_s": wall,
+        # Shards run one after another take the sum of their wall times; as a job array with
+        # a node per shard, about the longest.
+        "shards": len(runs),
+        "longest_shard_s": max(r["wall_s"] for r in runs),
         "threads": max(r["threads"] for r in runs),
         "candidates_per_s": candidates / wall if wall > 0 else None,
         "computed_per_core_s": computed / core_s if core_s > 0 else None,
@@ -125,6 +129,11 @@ def main():
             f"{run['failed_units']} failed units) in {run['wall_s']:.1f} s on {run['threads']} "
             f"threads: {rate:.1f} candidates/s, {per_core:.1f} computed per core, "
             f"{run['core_s_per_transfer']:.2f} core-s per transfer{memory}." if rate else "Generated nothing.")
+        if run["shards"] > 1:
+            page.append(
+                f"{run['shards']} shards, {run['wall_s']:.1f} s in all, the longest "
+                f"{run['longest_shard_s']:.1f} s (one after another they take the sum; as a job "
+                f"array with a node per shard, about the longest).")
     if evaluation:
         page.append(
             f"Evaluation: {evaluation['warped_functional']}/{evaluation['transfers']} functional "

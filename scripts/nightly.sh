@@ -6,8 +6,9 @@
 #
 # Writes OUT/NIGHT/ (NIGHT is $NIGHTLY_NAME, default the UTC date and time, 20261223T0300Z):
 #   db/             the database (NIGHTLY_SHARDS=N: N shards, one after another here; with
-#                   NIGHTLY_SLURM=1 an sbatch array of scripts/slurm/generate.sbatch, waited for)
-#   generate.json   generate's JSON summary, one line per shard run here (none for Slurm)
+#                   NIGHTLY_SLURM=1 an sbatch array of scripts/slurm/generate.sbatch, waited for,
+#                   its tasks' logs in slurm-JOB_TASK.log)
+#   generate.json   generate's JSON summary, one line per shard
 #   eval/           `warpgrasp eval --db` (report.md, the CSV tables); without ground truth the
 #                   report says so
 #   diff.json, diff.txt   `warpgrasp diff PREVIOUS/db db` (the first night: db against itself)
@@ -49,7 +50,10 @@ fi
 status=0
 if [ "${NIGHTLY_SLURM:-0}" != 0 ]; then
     WARPGRASP="$warpgrasp" sbatch --wait --export=ALL --array="0-$((shards - 1))" \
-        "$repo/scripts/slurm/generate.sbatch" "$manifest" "$here/db" || status=$?
+        --output="$here/slurm-%A_%a.log" "$repo/scripts/slurm/generate.sbatch" "$manifest" \
+        "$here/db" -q --json || status=$?
+    # Each task's log holds its JSON summary (and errors, if any).
+    cat "$here"/slurm-*.log | grep '^{' >> "$here/generate.json" || true
 else
     for ((shard = 0; shard < shards; shard++)); do
         "$warpgrasp" -q --json generate "$manifest" --out "$here/db" --shard "$shard/$shards" \

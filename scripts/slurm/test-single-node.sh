@@ -88,7 +88,8 @@ ls "$work/sharded"/part-*-of-4.parquet | wc -l | grep -qx 4 || { echo "not 4 par
 
 # The same manifest in one process, and the comparison.
 "$binary" -q generate "$manifest" --out "$work/single" >/dev/null
-"$python" - "$work/sharded" "$work/single" <<'PY'
+same_rows() {
+"$python" - "$1" "$work/single" "$2" <<'PY'
 import sys
 import pandas as pd
 keys = ["category", "source_object", "source_grasp", "target_object", "method", "variant", "stage", "sample"]
@@ -107,5 +108,22 @@ for column in single.columns:
     else:
         same = a.equals(b)
     assert same, f"column {column} differs"
-print(f"slurm: 4 array tasks gave the same {len(single)} rows as one process")
+print(f"slurm: {sys.argv[3]} gave the same {len(single)} rows as one process")
 PY
+}
+same_rows "$work/sharded" "4 array tasks"
+
+# The nightly recipe's Slurm path: the array submitted by scripts/nightly.sh, waited for, then
+# its evaluation, diff and summary.
+(cd "$root" && WARPGRASP="$binary" WARPGRASP_PYTHON="$python" NIGHTLY_SLURM=1 NIGHTLY_SHARDS=4 \
+    NIGHTLY_NAME=n1 bash scripts/nightly.sh "$manifest" "$work/nights" >/dev/null)
+ls "$work/nights/n1/db"/part-*-of-4.parquet | wc -l | grep -qx 4 || { echo "nightly: not 4 parts" >&2; exit 1; }
+ls "$work/nights/n1"/slurm-*.log | wc -l | grep -qx 4 || { echo "nightly: not 4 task logs" >&2; exit 1; }
+grep -q "Previous night: none" "$work/nights/n1/summary.md" || { echo "nightly: no summary" >&2; exit 1; }
+# The tasks' summaries, one per shard, in the night's throughput line.
+"$python" - "$work/nights" <<'PY' || { echo "nightly: throughput of the array wrong" >&2; exit 1; }
+import json, sys
+night = json.loads(open(f"{sys.argv[1]}/throughput.jsonl").read().splitlines()[-1])
+assert night["shards"] == 4 and night["threads"] == 1, night
+PY
+same_rows "$work/nights/n1/db" "the nightly recipe's 4-task array"

@@ -96,6 +96,25 @@ fn two_nights_each_summarised_the_second_against_the_first() {
         assert!((per_core - computed / (2.0 * wall)).abs() < 1e-6 * per_core, "{night}");
         assert!(night["peak_rss_mib"].as_f64().unwrap() > 1.0, "{night}");
     }
+    // The longest shard: what a job array with one node per shard waits for.
+    for (night, shards) in nights.iter().zip([1, 2]) {
+        let runs = std::fs::read_to_string(
+            out.join(night["night"].as_str().unwrap()).join("generate.json"),
+        )
+        .unwrap();
+        let walls: Vec<f64> = runs
+            .lines()
+            .map(|l| serde_json::from_str::<Value>(l).unwrap()["wall_s"].as_f64().unwrap())
+            .collect();
+        assert_eq!(walls.len(), shards);
+        assert_eq!(night["shards"], shards, "{night}");
+        let longest = walls.iter().copied().fold(0.0, f64::max);
+        assert_eq!(night["longest_shard_s"].as_f64(), Some(longest), "{night}");
+    }
+    assert!(
+        summary.contains("2 shards, ") && summary.contains(" in all, the longest "),
+        "{summary}"
+    );
     let plot = std::fs::read(out.join("rates.png")).unwrap();
     assert_eq!(&plot[..8], b"\x89PNG\r\n\x1a\n");
 }

@@ -1,5 +1,6 @@
 //! A real single-node Slurm on localhost runs a 4-task array job over a small manifest; the union
-//! of its parts must equal a single-process run (`scripts/slurm/test-single-node.sh`, which
+//! of its parts must equal a single-process run, and so must the database of the nightly recipe
+//! run as an array (`scripts/slurm/test-single-node.sh`, which
 //! installs Slurm and munge where missing and stops every daemon it started). Needs a Python with
 //! pandas (`WARPGRASP_PYTHON`, set by scripts/setup.sh) and root: the script installs Slurm and
 //! munge with apt-get where they are missing, and slurmd must run as root to start each job step
@@ -51,4 +52,5 @@ fn a_four_task_slurm_array_gives_the_rows_of_one_process() {
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{text}\n{}", String::from_utf8_lossy(&output.stderr));
     assert!(text.contains("4 array tasks gave the same"), "{text}");
+    assert!(text.contains("the nightly recipe's 4-task array gave the same"), "{text}");
 }
