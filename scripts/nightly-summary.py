@@ -75,28 +75,32 @@ def side(pair, show=str):
 
 
 def plot(nights, path):
-    """Success and hold rates (NEW side of each night's diff) per category and method."""
+    """Success and hold rates (NEW side of each night's diff) per category and method: one
+    colour per category, solid with warps, dashed naive."""
     series = {}
     for name, diff in nights:
         for g in groups(diff):
-            key = f"{g['category']} ({g['method']})"
+            key = (g["category"], g["method"])
             series.setdefault(key, {"success": {}, "hold": {}})
             series[key]["success"][name] = g["success_rate"]["new"]
             series[key]["hold"][name] = g["hold_rate"]["new"]
     names = [name for name, _ in nights]
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    categories = sorted({category for category, _ in series})
+    colours = {c: plt.get_cmap("tab10")(i % 10) for i, c in enumerate(categories)}
+    figure, axes = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
     for axis, measure in zip(axes, ["success", "hold"]):
-        for key, values in sorted(series.items()):
+        for (category, method), values in sorted(series.items()):
             xs = [i for i, n in enumerate(names) if values[measure].get(n) is not None]
             ys = [100 * values[measure][names[i]] for i in xs]
             if xs:
-                style = "--" if key.endswith("(naive)") else "-"
-                axis.plot(xs, ys, style, marker="o", label=key)
+                style = "--" if method == "naive" else "-"
+                axis.plot(xs, ys, style, marker="o", color=colours[category],
+                          label=f"{category} ({method})")
         axis.set_title(f"{measure} rate of the selected grasps")
         axis.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=7)
         axis.set_ylim(-5, 105)
         axis.set_ylabel("% of transfers")
-    axes[1].legend(fontsize=7, loc="best")
+    axes[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)

@@ -20,10 +20,11 @@
 # NIGHTLY_FAIL_ON="functional-drop=2 slowdown=1.5" gives diff its --fail-on thresholds; the
 # script then exits 5 when one is exceeded, after writing the summary. Other environment:
 # WARPGRASP (the binary, default target/release/warpgrasp), WARPGRASP_PYTHON (a Python with
-# pandas and matplotlib, default target/pyenv/bin/python), NIGHTLY_THREADS (generate --threads).
+# pandas and matplotlib, default target/pyenv/bin/python), NIGHTLY_THREADS (generate --threads;
+# with Slurm, each task's CPUs).
 set -euo pipefail
 if [ $# -lt 2 ] || [ $# -gt 3 ]; then
-    sed -n '2,23p' "$0" >&2
+    sed -n '2,24p' "$0" >&2
     exit 2
 fi
 repo="$(cd "$(dirname "$0")/.." && pwd)"
@@ -50,7 +51,7 @@ fi
 status=0
 if [ "${NIGHTLY_SLURM:-0}" != 0 ]; then
     WARPGRASP="$warpgrasp" sbatch --wait --export=ALL --array="0-$((shards - 1))" \
-        --output="$here/slurm-%A_%a.log" "$repo/scripts/slurm/generate.sbatch" "$manifest" \
+        ${NIGHTLY_THREADS:+--cpus-per-task="$NIGHTLY_THREADS"} --output="$here/slurm-%A_%a.log" "$repo/scripts/slurm/generate.sbatch" "$manifest" \
         "$here/db" -q --json || status=$?
     # Each task's log holds its JSON summary (and errors, if any).
     cat "$here"/slurm-*.log | grep '^{' >> "$here/generate.json" || true

@@ -116,7 +116,7 @@ same_rows "$work/sharded" "4 array tasks"
 # The nightly recipe's Slurm path: the array submitted by scripts/nightly.sh, waited for, then
 # its evaluation, diff and summary.
 (cd "$root" && WARPGRASP="$binary" WARPGRASP_PYTHON="$python" NIGHTLY_SLURM=1 NIGHTLY_SHARDS=4 \
-    NIGHTLY_NAME=n1 bash scripts/nightly.sh "$manifest" "$work/nights" >/dev/null)
+    NIGHTLY_THREADS=1 NIGHTLY_NAME=n1 bash scripts/nightly.sh "$manifest" "$work/nights" >/dev/null)
 ls "$work/nights/n1/db"/part-*-of-4.parquet | wc -l | grep -qx 4 || { echo "nightly: not 4 parts" >&2; exit 1; }
 ls "$work/nights/n1"/slurm-*.log | wc -l | grep -qx 4 || { echo "nightly: not 4 task logs" >&2; exit 1; }
 grep -q "Previous night: none" "$work/nights/n1/summary.md" || { echo "nightly: no summary" >&2; exit 1; }

@@ -39,6 +39,10 @@ pub struct Args {
     /// Pose samples per variant (h_p).
     #[arg(long, default_value_t = 100)]
     pose_samples: usize,
+    /// The share of the pose samples closed, those nearest the warped contacts by f_c (the
+    /// rest are skipped rows); 1 closes every one.
+    #[arg(long, default_value_t = Parameters::default().sample_share, value_parser = share)]
+    sample_share: f64,
     /// Realignments per variant (h_r).
     #[arg(long, default_value_t = 9)]
     realignments: usize,
@@ -69,6 +73,14 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
+/// A share in (0, 1], as `--sample-share` takes it.
+fn share(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(share) if share > 0.0 && share <= 1.0 => Ok(share),
+        _ => Err(format!("{text:?} is not a share in (0, 1]")),
+    }
+}
+
 /// Runs the transfer and prints its report: exit status 0 with a valid grasp, 3 without one
 /// (2 is a bad command line).
 pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
@@ -84,6 +96,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         parameters: Parameters {
             variants: args.variants,
             pose_samples: args.pose_samples,
+            sample_share: args.sample_share,
             realignments: args.realignments,
             selection: args.selection,
             pregrasp: args.pregrasp,

@@ -319,3 +319,23 @@ fn transfer_names_a_grasp_file_that_names_no_hand() {
     let message = String::from_utf8_lossy(&output.stderr);
     assert!(message.contains("grasp.toml") && message.contains("--hand"), "{message}");
 }
+
+#[test]
+fn transfer_refuses_a_sample_share_outside_zero_to_one() {
+    for share in ["0", "1.5", "nan"] {
+        let output = warpgrasp(&[
+            "transfer",
+            "--source",
+            "datasets/demo/bottle.obj",
+            "--target",
+            "datasets/demo/bottle.obj",
+            "--grasp",
+            "datasets/demo/bottle_grasp.toml",
+            "--sample-share",
+            share,
+        ]);
+        assert_eq!(output.status.code(), Some(2), "{share}");
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert!(message.contains("--sample-share") && message.contains("(0, 1]"), "{message}");
+    }
+}

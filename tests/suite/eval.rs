@@ -552,12 +552,15 @@ fn the_development_manifest_has_the_evaluations_sources_and_parameters() {
 
 #[test]
 fn the_nightly_manifest_is_the_evaluation_onto_thirty_fresh_instances_per_category() {
-    // datasets/nightly.toml is datasets/eval.toml with other targets and the simplified
-    // simulation mesh; its targets are datasets/wide.toml's sets, 30 per category, from a seed
+    // datasets/nightly.toml is datasets/eval.toml with other targets, the simplified simulation
+    // mesh and only the nearest 75 % of the pose samples closed; its targets are datasets/wide.toml's sets, 30 per category, from a seed
     // neither the default set nor the development set uses.
     let skip = ["[[target]]", "[parameters.physics]"];
     let eval = manifest_body("datasets/eval.toml", &skip);
-    assert_eq!(eval, manifest_body("datasets/nightly.toml", &skip));
+    let mut nightly_body = manifest_body("datasets/nightly.toml", &skip);
+    let share = nightly_body.iter().position(|l| l == "sample_share = 0.75");
+    nightly_body.remove(share.expect("the nightly closes the 75 % nearest pose samples"));
+    assert_eq!(eval, nightly_body);
     let nightly = std::fs::read_to_string(repo("datasets/nightly.toml")).unwrap();
     assert!(nightly.contains("[parameters.physics]\nmesh_tolerance = 0.0005"), "{nightly}");
     let globs: Vec<&str> = nightly

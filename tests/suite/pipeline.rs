@@ -112,6 +112,7 @@ fn a_bad_manifest_reports_every_problem_with_its_key() {
 [parameters]
 friction = -1.0
 cone_edges = 2
+sample_share = 1.5
 [parameters.physics]
 density = nan
 squeeze = -0.5
@@ -139,6 +140,7 @@ glob = "nothing_*.ply"
         "no target of category \"mug\"",
         "friction",
         "cone_edges",
+        "parameters.sample_share = 1.5 must be in (0, 1]",
         "parameters.physics.density = NaN must be positive",
         "parameters.physics.squeeze = -0.5 must be positive",
         "parameters.physics.compliance = 0 must be positive",
