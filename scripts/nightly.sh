@@ -23,6 +23,9 @@
 # pandas and matplotlib, default target/pyenv/bin/python), NIGHTLY_THREADS (generate --threads;
 # with Slurm, each task's CPUs).
 set -euo pipefail
+# The whole script is one compound command, so bash reads all of it before running any: a night
+# runs the script as it was when the night began, even if the file is edited meanwhile.
+{
 if [ $# -lt 2 ] || [ $# -gt 3 ]; then
     sed -n '2,24p' "$0" >&2
     exit 2
@@ -86,3 +89,4 @@ fi
 "$python" "$repo/scripts/nightly-summary.py" "$out" "$night" "${previous:+$(basename "$previous")}"
 echo "nightly: wrote $here/summary.md"
 exit "$verdict"
+}

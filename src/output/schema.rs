@@ -223,7 +223,7 @@ pub const COLUMNS: [Column; 46] = [
     column(
         "status",
         false,
-        "`ok` (collision-free: no link deeper than 0.5 mm in the object or in another link of the hand; FC), `not_fc`, `self_collision` (closed with two links of the hand overlapping deeper than 0.5 mm; see `self_penetration`), `collision_unresolved`, `optimiser_failed`, `no_approach` (the approach candidate of a pose where the hand could not approach: a link touched at the start, or none within the approach distance; not closed, as the row without the approach is the same grasp), `skipped` (early stop) or `failed` (the unit could not run; see `message`)",
+        "`ok` (collision-free: no link deeper than 0.5 mm in the object or in another link of the hand; FC), `not_fc`, `self_collision` (closed with two links of the hand overlapping deeper than 0.5 mm; see `self_penetration`), `collision_unresolved`, `optimiser_failed`, `no_approach` (the approach candidate of a pose where the hand could not approach: a link touched at the start, or none within the approach distance; not closed, as the row without the approach is the same grasp), `skipped` (early stop, or a pose sample `sample_share` left out: its f_c and sampled pose are kept) or `failed` (the unit could not run; see `message`)",
         Dictionary(
             |r| r.candidate.status.name(),
             Some(|s, v| {

@@ -1,7 +1,8 @@
 //! `scripts/nightly.sh` end to end on a reduced manifest, twice (one bottle grasp onto one
 //! bottle, both methods; the second night with another seed and two shards): each night's
 //! database, evaluation, diff and summary, the second summary naming the first as the previous
-//! night, the throughput history and the rates plot over both.
+//! night, the throughput history and the rates plot over both; and a night that an edit of the
+//! running script does not disturb.
 
 use std::path::Path;
 use std::process::Command;
@@ -117,4 +118,35 @@ fn two_nights_each_summarised_the_second_against_the_first() {
     );
     let plot = std::fs::read(out.join("rates.png")).unwrap();
     assert_eq!(&plot[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+/// A night runs the script as it was when it began: a stand-in for `warpgrasp` rewrites the
+/// running copy of `nightly.sh` in place (as an editor saving it does) and fails; the script
+/// must still stop with its own message for a failed generation, not run the edited text.
+#[test]
+fn a_night_is_not_disturbed_by_an_edit_of_the_running_script() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("scripts/nightly.sh");
+    std::fs::create_dir_all(script.parent().unwrap()).unwrap();
+    std::fs::copy(repo("scripts/nightly.sh"), &script).unwrap();
+    let fake = dir.path().join("warpgrasp");
+    let edit = format!(
+        "#!/usr/bin/env bash\ntext=\"$(sed 's/^fi$/fi fi else/' {0:?})\"\n\
+         printf '%s\\n' \"$text\" > {0:?}\nexit 1\n",
+        script
+    );
+    std::fs::write(&fake, edit).unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let output = Command::new("bash")
+        .arg(&script)
+        .arg("manifest.toml")
+        .arg(dir.path().join("out"))
+        .env("WARPGRASP", &fake)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(std::fs::read_to_string(&script).unwrap().contains("fi fi else"), "not edited");
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("nightly: generate failed with status 1"), "{stderr}");
 }
