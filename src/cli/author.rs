@@ -12,6 +12,7 @@ use warpgrasp::eval::{AuthorConfig, author_grasp, load_recipe};
 use warpgrasp::hand::{HandShapes, load_hand_description};
 use warpgrasp::io::load_mesh;
 use warpgrasp::replan::ReplanConfig;
+use warpgrasp::validate::ValidateConfig;
 
 use super::Output;
 
@@ -40,6 +41,18 @@ pub struct Args {
     /// Seed of the starts and the replanner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// The physics test the grasp must pass loads it with the weight of this mass (kg; 0.1 is
+    /// DexGraspBench's fixed load) instead of the object's own weight.
+    #[arg(long, value_parser = positive_mass)]
+    load_mass: Option<f64>,
+}
+
+/// A positive mass (kg), as `--load-mass` takes it.
+fn positive_mass(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(mass) if mass.is_finite() && mass > 0.0 => Ok(mass),
+        _ => Err(format!("{text:?} is not a positive mass in kg")),
+    }
 }
 
 #[derive(Serialize)]
@@ -74,6 +87,10 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         starts: args.starts,
         replans: args.replans,
         replan: ReplanConfig { seed: args.seed, ..defaults.replan.clone() },
+        physics: match args.load_mass {
+            Some(mass) => defaults.physics.map(|p| ValidateConfig { load_mass: Some(mass), ..p }),
+            None => defaults.physics,
+        },
         ..defaults
     };
     let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config)?;
@@ -83,11 +100,12 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         value.as_ref().map(|v| format!(" --{name} {}", v.display())).unwrap_or_default()
     };
     let mut comment = format!(
-        "Authored by `warpgrasp author {}{}{}` (warpgrasp {}, seed {}) on {}.\n\
+        "Authored by `warpgrasp author {}{}{}{}` (warpgrasp {}, seed {}) on {}.\n\
          Force closure with epsilon {:.4}; the judge matches {:.0} % of the recipe's weight.",
         args.recipe.display(),
         option("hand", &args.hand),
         option("object", &args.object),
+        args.load_mass.map(|m| format!(" --load-mass {m}")).unwrap_or_default(),
         env!("CARGO_PKG_VERSION"),
         args.seed,
         object.file_name().unwrap_or_default().to_string_lossy(),

@@ -339,3 +339,22 @@ fn transfer_refuses_a_sample_share_outside_zero_to_one() {
         assert!(message.contains("--sample-share") && message.contains("(0, 1]"), "{message}");
     }
 }
+
+#[test]
+fn author_refuses_a_load_mass_that_is_not_a_positive_mass() {
+    for mass in ["0", "nan", "inf"] {
+        let output = warpgrasp(&[
+            "author",
+            "datasets/recipes/bottle_body.toml",
+            "--object",
+            "datasets/default/bottle_00.ply",
+            "--out",
+            "/nonexistent/grasp.toml",
+            "--load-mass",
+            mass,
+        ]);
+        assert_eq!(output.status.code(), Some(2), "{mass}");
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert!(message.contains("--load-mass") && message.contains("positive mass"), "{message}");
+    }
+}
