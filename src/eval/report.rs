@@ -97,6 +97,8 @@ pub struct Evaluation {
     pub transfers: Vec<Transfer>,
     /// Rows read.
     pub rows: usize,
+    /// Of them, `skipped` rows (early termination or `sample_share`: not computed).
+    pub skipped: usize,
 }
 
 impl Evaluation {
@@ -155,7 +157,8 @@ pub fn evaluate(rows: &[StoredRow], judge: &JudgeConfig) -> Evaluation {
             }
         })
         .collect();
-    Evaluation { judge: *judge, transfers, rows: rows.len() }
+    let skipped = rows.iter().filter(|r| r.status == Status::Skipped).count();
+    Evaluation { judge: *judge, transfers, rows: rows.len(), skipped }
 }
 
 /// The judge's verdict on a stored row at `judge`'s thresholds, from its stored errors; `None`
@@ -347,9 +350,12 @@ mod tests {
             // The naive method: the selected grasp is the only valid one, and functional.
             row(Method::Naive, Status::Ok, (true, 0.5), [near, near], true),
             row(Method::Naive, Status::CollisionUnresolved, (false, 0.1), [near, near], true),
+            // Skipped (never computed): counted as such, no candidate.
+            row(Method::Warped, Status::Skipped, (false, 0.0), [near, near], true),
         ];
         let judge = JudgeConfig::default();
         let evaluation = evaluate(&rows, &judge);
+        assert_eq!((evaluation.rows, evaluation.skipped), (7, 1));
         let [transfer] = &evaluation.transfers[..] else { panic!("one transfer") };
         let warped = transfer.warped.as_ref().unwrap();
         assert_eq!(

@@ -284,7 +284,7 @@ fn markdown(
     };
     let mut out = format!(
         "# warpgrasp evaluation\n\n\
-         Manifest `{}`, {} candidate rows, {} transfers; warpgrasp {}. {replanning}\n\n\
+         Manifest `{}`, {} candidate rows{}, {} transfers; warpgrasp {}. {replanning}\n\n\
          Judge: a transferred grasp is functional when its contacts on the same hand links lie \
          within {:.0} mm (canonical frame) of the source grasp's contacts for at least {:.0} % \
          of the source contact weight, and every key contact (e.g. index fingertip on the \
@@ -293,6 +293,10 @@ fn markdown(
          ## Summary\n\n",
         manifest.display(),
         evaluation.rows,
+        match evaluation.skipped {
+            0 => String::new(),
+            n => format!(" ({n} of them `skipped`, not computed)"),
+        },
         total,
         env!("CARGO_PKG_VERSION"),
         judge.radius * 1e3,
