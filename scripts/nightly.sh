@@ -54,8 +54,8 @@ fi
 status=0
 if [ "${NIGHTLY_SLURM:-0}" != 0 ]; then
     WARPGRASP="$warpgrasp" sbatch --wait --export=ALL --array="0-$((shards - 1))" \
-        ${NIGHTLY_THREADS:+--cpus-per-task="$NIGHTLY_THREADS"} --output="$here/slurm-%A_%a.log" "$repo/scripts/slurm/generate.sbatch" "$manifest" \
-        "$here/db" -q --json || status=$?
+        ${NIGHTLY_THREADS:+--cpus-per-task="$NIGHTLY_THREADS"} --output="$here/slurm-%A_%a.log" \
+        "$repo/scripts/slurm/generate.sbatch" "$manifest" "$here/db" -q --json || status=$?
     # Each task's log holds its JSON summary (and errors, if any).
     cat "$here"/slurm-*.log | grep '^{' >> "$here/generate.json" || true
 else

@@ -417,11 +417,15 @@ fn run_stages(
                 * optimised_pose
         })
         .collect();
-    let closed = match scoring {
-        Scoring::Functional(_) if !(done || skip_local) => {
-            nearest_samples(&poses, config.sample_share, |pose| f_c_at(pose, optimised_q))
+    // Per sample, its f_c where `sample_share` leaves it out (measured once, for the ranking
+    // and the skipped row); `None` where it is closed.
+    let left_out: Vec<Option<f64>> = match scoring {
+        Scoring::Functional(_) if config.sample_share < 1.0 && !(done || skip_local) => {
+            let costs: Vec<f64> = poses.iter().map(|pose| f_c_at(pose, optimised_q)).collect();
+            let closed = nearest_samples(&costs, config.sample_share);
+            costs.into_iter().zip(closed).map(|(f_c, closed)| (!closed).then_some(f_c)).collect()
         }
-        _ => vec![true; poses.len()],
+        _ => vec![None; poses.len()],
     };
     for (sample, pose) in poses.into_iter().enumerate() {
         if done || skip_local {
@@ -434,8 +438,7 @@ fn run_stages(
             ));
             continue;
         }
-        if !closed[sample] {
-            let f_c = f_c_at(&pose, optimised_q);
+        if let Some(f_c) = left_out[sample] {
             let rows = skipped_pose(config, Stage::Sampling, sample, &pose, optimised_q);
             candidates.extend(rows.into_iter().map(|row| Candidate { f_c, ..row }));
             continue;
@@ -478,22 +481,17 @@ fn run_stages(
     Replan { reach: None, candidates, best, times }
 }
 
-/// Which of `poses` are closed: the `ceil(share * n)` with the lowest `f_c` (ties by index, a
-/// non-finite f_c last), every one for a share of 1 or more.
-fn nearest_samples(
-    poses: &[Isometry3<f64>],
-    share: f64,
-    f_c: impl Fn(&Isometry3<f64>) -> f64,
-) -> Vec<bool> {
-    let keep = (share * poses.len() as f64).ceil() as usize;
-    if keep >= poses.len() {
-        return vec![true; poses.len()];
+/// Which of the samples whose f_c are `costs` are closed: the `ceil(share * n)` lowest (ties by
+/// index, a non-finite f_c last), every one for a share of 1 or more.
+fn nearest_samples(costs: &[f64], share: f64) -> Vec<bool> {
+    let keep = (share * costs.len() as f64).ceil() as usize;
+    if keep >= costs.len() {
+        return vec![true; costs.len()];
     }
-    let costs: Vec<f64> = poses.iter().map(f_c).collect();
-    let mut order: Vec<usize> = (0..poses.len()).collect();
     let key = |i: usize| if costs[i].is_finite() { costs[i] } else { f64::INFINITY };
+    let mut order: Vec<usize> = (0..costs.len()).collect();
     order.sort_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)));
-    let mut closed = vec![false; poses.len()];
+    let mut closed = vec![false; costs.len()];
     for &i in &order[..keep] {
         closed[i] = true;
     }
@@ -554,12 +552,8 @@ mod tests {
 
     #[test]
     fn the_nearest_samples_are_the_lowest_costs_ties_by_index_and_non_finite_last() {
-        // Poses stand for their costs: sample i sits at x = cost i.
         let costs = [3.0, f64::NAN, 1.0, 2.0, 1.0, f64::INFINITY];
-        let poses: Vec<Isometry3<f64>> =
-            (0..costs.len()).map(|i| Isometry3::translation(i as f64, 0.0, 0.0)).collect();
-        let f_c = |pose: &Isometry3<f64>| costs[pose.translation.x as usize];
-        let closed = |share| nearest_samples(&poses, share, f_c);
+        let closed = |share| nearest_samples(&costs, share);
         assert_eq!(closed(0.3), [false, false, true, false, true, false], "ceil(1.8) = 2");
         assert_eq!(closed(0.5), [false, false, true, true, true, false]);
         assert_eq!(closed(0.8), [true, true, true, true, true, false], "NaN before inf by index");
