@@ -258,21 +258,20 @@ fn hand_fails_when_the_open_configuration_self_collides() {
     assert!(text.contains("SELF-COLLIDES") && text.contains("palm and thumb_distal"), "{text}");
 }
 
+/// The demo bottle's grasp transferred onto the demo bottle itself.
+const DEMO_TRANSFER: [&str; 7] = [
+    "transfer",
+    "--source",
+    "datasets/demo/bottle.obj",
+    "--target",
+    "datasets/demo/bottle.obj",
+    "--grasp",
+    "datasets/demo/bottle_grasp.toml",
+];
+
 #[test]
 fn transfer_replans_a_grasp_onto_a_target_and_reports_per_stage_counts() {
-    let args = [
-        "transfer",
-        "--source",
-        "datasets/demo/bottle.obj",
-        "--target",
-        "datasets/demo/bottle.obj",
-        "--grasp",
-        "datasets/demo/bottle_grasp.toml",
-        "--variants",
-        "1",
-        "--pose-samples",
-        "10",
-    ];
+    let args = [&DEMO_TRANSFER[..], &["--variants", "1", "--pose-samples", "10"]].concat();
     let output = warpgrasp(&args);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let text = stdout(&output);
@@ -306,55 +305,38 @@ fn transfer_names_a_grasp_file_that_names_no_hand() {
     let dir = tempfile::tempdir().unwrap();
     let grasp = dir.path().join("grasp.toml");
     std::fs::write(&grasp, "[pose]\ntranslation = [0.0, 0.0, 0.0]\n").unwrap();
-    let output = warpgrasp(&[
-        "transfer",
-        "--source",
-        "datasets/demo/bottle.obj",
-        "--target",
-        "datasets/demo/bottle.obj",
-        "--grasp",
-        grasp.to_str().unwrap(),
-    ]);
+    // The demo transfer up to `--grasp`, with this grasp.
+    let output = warpgrasp(&[&DEMO_TRANSFER[..6], &[grasp.to_str().unwrap()]].concat());
     assert!(!output.status.success());
     let message = String::from_utf8_lossy(&output.stderr);
     assert!(message.contains("grasp.toml") && message.contains("--hand"), "{message}");
 }
 
-#[test]
-fn transfer_refuses_a_sample_share_outside_zero_to_one() {
-    for share in ["0", "1.5", "nan"] {
-        let output = warpgrasp(&[
-            "transfer",
-            "--source",
-            "datasets/demo/bottle.obj",
-            "--target",
-            "datasets/demo/bottle.obj",
-            "--grasp",
-            "datasets/demo/bottle_grasp.toml",
-            "--sample-share",
-            share,
-        ]);
-        assert_eq!(output.status.code(), Some(2), "{share}");
+/// `args` followed by `flag VALUE` is a command-line error (status 2) naming the flag and saying
+/// `why`, for each of `values`.
+fn refuses(args: &[&str], flag: &str, values: &[&str], why: &str) {
+    for value in values {
+        let output = warpgrasp(&[args, &[flag, value]].concat());
+        assert_eq!(output.status.code(), Some(2), "{flag} {value}");
         let message = String::from_utf8_lossy(&output.stderr);
-        assert!(message.contains("--sample-share") && message.contains("(0, 1]"), "{message}");
+        assert!(message.contains(flag) && message.contains(why), "{message}");
     }
 }
 
 #[test]
+fn transfer_refuses_a_sample_share_outside_zero_to_one() {
+    refuses(&DEMO_TRANSFER, "--sample-share", &["0", "1.5", "nan"], "(0, 1]");
+}
+
+#[test]
 fn author_refuses_a_load_mass_that_is_not_a_positive_mass() {
-    for mass in ["0", "nan", "inf"] {
-        let output = warpgrasp(&[
-            "author",
-            "datasets/recipes/bottle_body.toml",
-            "--object",
-            "datasets/default/bottle_00.ply",
-            "--out",
-            "/nonexistent/grasp.toml",
-            "--load-mass",
-            mass,
-        ]);
-        assert_eq!(output.status.code(), Some(2), "{mass}");
-        let message = String::from_utf8_lossy(&output.stderr);
-        assert!(message.contains("--load-mass") && message.contains("positive mass"), "{message}");
-    }
+    let author = [
+        "author",
+        "datasets/recipes/bottle_body.toml",
+        "--object",
+        "datasets/default/bottle_00.ply",
+        "--out",
+        "/nonexistent/grasp.toml",
+    ];
+    refuses(&author, "--load-mass", &["0", "nan", "inf"], "positive mass");
 }
