@@ -47,6 +47,19 @@ pub struct Args {
     load_mass: Option<f64>,
 }
 
+/// The search-size options of a command line that differ from the defaults (so that a grasp
+/// file's header says how to author it again).
+fn search(starts: usize, replans: usize, defaults: &AuthorConfig) -> String {
+    let mut options = String::new();
+    if starts != defaults.starts {
+        options += &format!(" --starts {starts}");
+    }
+    if replans != defaults.replans {
+        options += &format!(" --replans {replans}");
+    }
+    options
+}
+
 /// A positive mass (kg), as `--load-mass` takes it.
 fn positive_mass(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -100,11 +113,12 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         value.as_ref().map(|v| format!(" --{name} {}", v.display())).unwrap_or_default()
     };
     let mut comment = format!(
-        "Authored by `warpgrasp author {}{}{}{}` (warpgrasp {}, seed {}) on {}.\n\
+        "Authored by `warpgrasp author {}{}{}{}{}` (warpgrasp {}, seed {}) on {}.\n\
          Force closure with epsilon {:.4}; the judge matches {:.0} % of the recipe's weight.",
         args.recipe.display(),
         option("hand", &args.hand),
         option("object", &args.object),
+        search(args.starts, args.replans, &AuthorConfig::default()),
         args.load_mass.map(|m| format!(" --load-mass {m}")).unwrap_or_default(),
         env!("CARGO_PKG_VERSION"),
         args.seed,

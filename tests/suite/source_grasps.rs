@@ -3,7 +3,8 @@
 //! scripts/author-grasps.sh from the same recipes): each must,
 //! re-evaluated from its file alone, close to a force-closure grasp on its source object and
 //! pass the functional judge against the recipe it was authored from, with the recipe's roles
-//! resolved on its own hand.
+//! resolved on its own hand; and those authored since `author` requires the hold hold on their
+//! source object in the physics test.
 
 use std::path::PathBuf;
 
@@ -188,4 +189,54 @@ fn author_writes_only_grasps_that_hold_on_their_source_object() {
         }
         other => panic!("a grasp held 50 times its object's weight: {:?}", other.is_ok()),
     }
+}
+
+/// The DLR/HIT source grasps that `author` wrote since it requires the hold (see the README's
+/// Results): each holds on its own source object under its own weight, closed again from its
+/// file. The other 13 (the hammer's two, the joysticks' buttons, the mug's handle, the shovel's
+/// four grips, the spray bottle's support, drill_01's trigger and handle and drill_02's handle)
+/// were authored before that requirement, and `scripts/author-grasps.sh` finds no grasp for
+/// them that holds, so they stay as they were: they do not hold, as the README says. Both
+/// halves are checked, so that the README's list stays true.
+const DLR_HOLDING: [&str; 7] = [
+    "bottle_00_body",
+    "bottle_00_neck",
+    "drill_00_handle",
+    "drill_00_trigger",
+    "drill_02_trigger",
+    "mug_00_body",
+    "spray_bottle_00_trigger",
+];
+
+#[test]
+fn the_dlr_source_grasps_authored_to_hold_hold_on_their_source_object_and_the_rest_do_not() {
+    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let physics = ValidateConfig::default();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(repo("datasets/grasps"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 20);
+    let mut wrong = Vec::new();
+    for file in &files {
+        let stem = file.file_stem().unwrap().to_string_lossy().to_string();
+        let object = stem.rsplit_once('_').unwrap().0;
+        let mesh = load_mesh(repo(&format!("datasets/default/{object}.ply")), &Default::default())
+            .unwrap();
+        let collider = ObjectCollider::new(&mesh).unwrap();
+        let body = SimObject::new(&mesh, &physics).unwrap();
+        let grasp = load_source_grasp(file).unwrap();
+        let (q, _) = grasp.contacts(&hand, &shapes, &collider, &ClosingConfig::default()).unwrap();
+        let v = validate_grasp(&hand, &shapes, &body, &collider, &grasp.pose, &q, &physics);
+        if v.pass != DLR_HOLDING.contains(&stem.as_str()) {
+            wrong.push(format!(
+                "{stem}: holds {} (moved {:.3} m, turned {:.2} rad)",
+                v.pass, v.max_displacement, v.max_rotation
+            ));
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
 }
