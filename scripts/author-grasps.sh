@@ -57,7 +57,14 @@ author bottle_body bottle_00
 # stay force closure when closed again from their files (as these seeds' first tries did).
 # With the LEAP hand, seeds 0 and 1 gave such a grasp (epsilon 0.0003) or none; seed 2 gives
 # epsilon 0.0155.
-if [[ $hand == leap ]]; then author bottle_neck bottle_00:2; else author bottle_neck bottle_00; fi
+# The DLR/HIT neck grasp stays the committed fingertip pinch of the neck: the grasp that `author`
+# now finds for the recipe holds, but by wrapping the whole bottle with the palm and the proximal
+# links, and its transfers are judged (and fail) as that other grasp (README, Results).
+case $hand in
+    leap) author bottle_neck bottle_00:2 ;;
+    dlr_hit2) ;;
+    *) author bottle_neck bottle_00 ;;
+esac
 # With the Allegro and LEAP hands, seed 0 gave such a grasp (epsilon 0.0001 and 0.0025); seed 1
 # gives epsilon 0.0022 and 0.0019.
 if [[ $hand == dlr_hit2 ]]; then author hammer_handle hammer_00; else author hammer_handle hammer_00:1; fi

@@ -193,14 +193,15 @@ fn author_writes_only_grasps_that_hold_on_their_source_object() {
 
 /// The DLR/HIT source grasps that `author` wrote since it requires the hold (see the README's
 /// Results): each holds on its own source object under its own weight, closed again from its
-/// file. The other 13 (the hammer's two, the joysticks' buttons, the mug's handle, the shovel's
-/// four grips, the spray bottle's support, drill_01's trigger and handle and drill_02's handle)
-/// were authored before that requirement, and `scripts/author-grasps.sh` finds no grasp for
-/// them that holds, so they stay as they were: they do not hold, as the README says. Both
-/// halves are checked, so that the README's list stays true.
-const DLR_HOLDING: [&str; 7] = [
+/// file. The other 14 were authored before that requirement and do not hold, as the README
+/// says: for 13 of them (the hammer's two, the joysticks' buttons, the mug's handle, the
+/// shovel's four grips, the spray bottle's support, drill_01's trigger and handle, drill_02's
+/// handle) `scripts/author-grasps.sh` finds no grasp that holds; the bottle's neck grasp, a
+/// fingertip pinch of the neck by nature, stays the pinch, since the holding grasp authored for
+/// its recipe wraps the whole bottle and transfers as another grasp. Both halves are checked,
+/// so that the README's list stays true.
+const DLR_HOLDING: [&str; 6] = [
     "bottle_00_body",
-    "bottle_00_neck",
     "drill_00_handle",
     "drill_00_trigger",
     "drill_02_trigger",
