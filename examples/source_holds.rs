@@ -3,7 +3,8 @@
 //! `datasets/default/OBJECT.ply` and validated under the default protocol (the object's own
 //! weight) and under DexGraspBench's fixed 0.98 N.
 //!
-//! `cargo run --release --example source_holds -- HAND.toml FOLDER`
+//! `cargo run --release --example source_holds -- HAND.toml FOLDER`, from the repository root
+//! (the objects are read from `datasets/default/` there).
 
 use std::path::PathBuf;
 
