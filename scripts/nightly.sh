@@ -16,7 +16,8 @@
 #                   and method, the flips, what only one night holds, the thresholds
 # and, over every night kept in OUT, OUT/throughput.jsonl (one line per night: candidates,
 # wall time, threads, candidates/s) and OUT/rates.png (success and hold rates per category).
-# PREVIOUS is a night folder; default the latest other night in OUT (by name).
+# PREVIOUS is a night folder (or a night's name in OUT); default the latest other night in OUT
+# (by name).
 # NIGHTLY_FAIL_ON="functional-drop=2 slowdown=1.5" gives diff its --fail-on thresholds; the
 # script then exits 5 when one is exceeded, after writing the summary. Other environment:
 # WARPGRASP (the binary, default target/release/warpgrasp), WARPGRASP_PYTHON (a Python with
@@ -27,7 +28,7 @@ set -euo pipefail
 # runs the script as it was when the night began, even if the file is edited meanwhile.
 {
 if [ $# -lt 2 ] || [ $# -gt 3 ]; then
-    sed -n '2,24p' "$0" >&2
+    sed -n '2,25p' "$0" >&2
     exit 2
 fi
 repo="$(cd "$(dirname "$0")/.." && pwd)"
@@ -41,6 +42,17 @@ shards="${NIGHTLY_SHARDS:-1}"
 threads=()
 [ -n "${NIGHTLY_THREADS:-}" ] && threads=(--threads "$NIGHTLY_THREADS")
 here="$out/$night"
+# A PREVIOUS that is not a night folder would fail only at the diff, after the whole night: a
+# night's name in OUT is taken as that folder, anything else is refused before the work starts.
+if [ -n "$previous" ] && [ ! -d "$previous/db" ]; then
+    if [ -d "$out/$previous/db" ]; then
+        previous="$out/$previous"
+    else
+        echo "nightly: PREVIOUS $previous is not a night folder (no $previous/db, nor" \
+            "$out/$previous/db); give the folder of an earlier night" >&2
+        exit 2
+    fi
+fi
 mkdir -p "$here"
 if [ -z "$previous" ]; then
     for candidate in "$out"/*/; do

@@ -2,7 +2,7 @@
 //! bottle, both methods; the second night with another seed and two shards): each night's
 //! database, evaluation, diff and summary, the second summary naming the first as the previous
 //! night, the throughput history and the rates plot over both; and a night that an edit of the
-//! running script does not disturb.
+//! running script does not disturb, and one whose previous night does not exist, refused first.
 
 use std::path::Path;
 use std::process::Command;
@@ -149,4 +149,42 @@ fn a_night_is_not_disturbed_by_an_edit_of_the_running_script() {
     assert!(std::fs::read_to_string(&script).unwrap().contains("fi fi else"), "not edited");
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("nightly: generate failed with status 1"), "{stderr}");
+}
+
+/// A PREVIOUS that names no night is refused before the night's work, naming it, while a night's
+/// bare name in OUT is accepted: a stand-in for `warpgrasp` that records its calls shows that the
+/// refused run called nothing and the other went on to the generation.
+#[test]
+fn a_previous_night_that_does_not_exist_is_refused_before_the_work_and_a_bare_name_is_found() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(out.join("night1/db")).unwrap();
+    let calls = dir.path().join("calls");
+    let fake = dir.path().join("warpgrasp");
+    std::fs::write(&fake, format!("#!/usr/bin/env bash\necho \"$*\" >> {calls:?}\nexit 1\n"))
+        .unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let run = |previous: &str| {
+        Command::new("bash")
+            .arg(repo("scripts/nightly.sh"))
+            .arg("manifest.toml")
+            .arg(&out)
+            .arg(previous)
+            .env("WARPGRASP", &fake)
+            .env("NIGHTLY_NAME", "night2")
+            .output()
+            .unwrap()
+    };
+    let refused = run("night0");
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("PREVIOUS night0 is not a night folder"), "{stderr}");
+    assert!(!calls.exists(), "warpgrasp was called: {:?}", std::fs::read_to_string(&calls));
+    assert!(!out.join("night2").exists(), "the refused night left a folder");
+
+    let found = run("night1");
+    let stderr = String::from_utf8_lossy(&found.stderr);
+    assert!(stderr.contains("nightly: generate failed with status 1"), "{stderr}");
+    assert!(std::fs::read_to_string(&calls).unwrap().contains("generate"));
 }
