@@ -28,7 +28,7 @@ set -euo pipefail
 # runs the script as it was when the night began, even if the file is edited meanwhile.
 {
 if [ $# -lt 2 ] || [ $# -gt 3 ]; then
-    sed -n '2,25p' "$0" >&2
+    sed -n '2,/^[^#]/{/^#/p}' "$0" >&2
     exit 2
 fi
 repo="$(cd "$(dirname "$0")/.." && pwd)"

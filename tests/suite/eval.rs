@@ -553,8 +553,9 @@ fn the_development_manifest_has_the_evaluations_sources_and_parameters() {
 #[test]
 fn the_nightly_manifest_is_the_evaluation_onto_thirty_fresh_instances_per_category() {
     // datasets/nightly.toml is datasets/eval.toml with other targets, the simplified simulation
-    // mesh and only the nearest 75 % of the pose samples closed; its targets are datasets/wide.toml's sets, 30 per category, from a seed
-    // neither the default set nor the development set uses.
+    // mesh and only the nearest 75 % of the pose samples closed; its targets are
+    // datasets/wide.toml's sets, 30 per category, from a seed neither the default set nor the
+    // development set uses.
     let skip = ["[[target]]", "[parameters.physics]"];
     let eval = manifest_body("datasets/eval.toml", &skip);
     let mut nightly_body = manifest_body("datasets/nightly.toml", &skip);

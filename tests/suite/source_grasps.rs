@@ -63,15 +63,21 @@ fn contact_link(hand: &Hand, link: &ContactLink) -> Option<String> {
     }
 }
 
-fn check_source_grasps(hand: &str, folder: &str, count: usize) {
-    let hand = load_hand_description(repo(hand)).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
+/// The grasp files (`OBJECT_GRASP.toml`) of a folder of the repository, sorted.
+fn grasp_files(folder: &str) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(repo(folder))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
+    files
+}
+
+fn check_source_grasps(hand: &str, folder: &str, count: usize) {
+    let hand = load_hand_description(repo(hand)).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let files = grasp_files(folder);
     assert_eq!(files.len(), count, "{files:?}");
     // Every grasp is checked and every failure reported, not only the first.
     let mut failures = Vec::new();
@@ -214,12 +220,7 @@ fn the_dlr_source_grasps_authored_to_hold_hold_on_their_source_object_and_the_re
     let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
     let shapes = HandShapes::new(&hand).unwrap();
     let physics = ValidateConfig::default();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(repo("datasets/grasps"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
+    let files = grasp_files("datasets/grasps");
     assert_eq!(files.len(), 20);
     let mut wrong = Vec::new();
     for file in &files {
