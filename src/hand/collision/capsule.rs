@@ -1,11 +1,13 @@
 //! Closed-form queries between pairs of capsules (and balls), so that self-collision checks
 //! need parry's GJK/EPA only for other shapes: a capsule is a segment grown by its radius, so
-//! two capsules overlap by the radii minus the distance of their axes, along the line joining
-//! the axes' closest points.
+//! two capsules overlap by the radii minus the distance of their axes (parry's segment closest
+//! points), along the line joining the axes' closest points.
 
 use nalgebra::{Isometry3, Point3, UnitVector3};
+use parry3d_f64::query::closest_points::closest_points_segment_segment_with_locations_nD;
+use parry3d_f64::shape::SegmentPointLocation;
 
-use super::convert::to_point;
+use super::convert::{to_point, to_vector};
 use super::shapes::LinkShape;
 
 /// Axes closer than this (m) are treated as crossing: the way out is then not the line between
@@ -99,44 +101,22 @@ fn segment_distance(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2: &P
     (c1 - c2).norm()
 }
 
-/// The closest points of the segments `p1 q1` and `p2 q2` (Ericson, Real-Time Collision
-/// Detection, 5.1.9: the closest parameters, clamped to the segments).
+/// The closest points of the segments `p1 q1` and `p2 q2`: where parry's closed form (Ericson,
+/// Real-Time Collision Detection, 5.1.9: the closest parameters, clamped to the segments) puts
+/// them on each, as `p + s (q - p)`.
 fn closest_points(
     p1: &Point3<f64>,
     q1: &Point3<f64>,
     p2: &Point3<f64>,
     q2: &Point3<f64>,
 ) -> (Point3<f64>, Point3<f64>) {
-    const TINY: f64 = 1e-18;
-    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
-    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
-    let (s, t) = if a <= TINY && e <= TINY {
-        (0.0, 0.0)
-    } else if a <= TINY {
-        (0.0, (f / e).clamp(0.0, 1.0))
-    } else {
-        let c = d1.dot(&r);
-        if e <= TINY {
-            ((-c / a).clamp(0.0, 1.0), 0.0)
-        } else {
-            let b = d1.dot(&d2);
-            let denominator = a * e - b * b;
-            let s = if denominator > 0.0 {
-                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let t = (b * s + f) / e;
-            if t < 0.0 {
-                ((-c / a).clamp(0.0, 1.0), 0.0)
-            } else if t > 1.0 {
-                (((b - c) / a).clamp(0.0, 1.0), 1.0)
-            } else {
-                (s, t)
-            }
-        }
+    let [a1, b1, a2, b2] = [p1, q1, p2, q2].map(to_vector);
+    let (s, t) = closest_points_segment_segment_with_locations_nD((&a1, &b1), (&a2, &b2));
+    let along = |location: SegmentPointLocation| match location {
+        SegmentPointLocation::OnVertex(i) => f64::from(i),
+        SegmentPointLocation::OnEdge([_, s]) => s,
     };
-    (p1 + d1 * s, p2 + d2 * t)
+    (p1 + (q1 - p1) * along(s), p2 + (q2 - p2) * along(t))
 }
 
 #[cfg(test)]
