@@ -66,6 +66,9 @@ pub enum Operation {
     PointProjection,
     /// A nearest-point query proved empty by the exact grid (no BVH walk).
     PointProjectionSkipped,
+    /// A signed distance interpolated on the object's fine grid instead of a nearest-point
+    /// query (collision removal's iterations; counted, not timed).
+    Interpolation,
     /// A shape-against-mesh contact query (parry's GJK/EPA on the triangles near it).
     ContactQuery,
     /// A forward-kinematics update of the whole hand.
@@ -78,7 +81,7 @@ pub enum Operation {
 
 impl Operation {
     /// Every operation, in report order.
-    pub const ALL: [Self; 21] = [
+    pub const ALL: [Self; 22] = [
         Self::Alignment,
         Self::Warp,
         Self::Reach,
@@ -96,6 +99,7 @@ impl Operation {
         Self::Collides,
         Self::PointProjection,
         Self::PointProjectionSkipped,
+        Self::Interpolation,
         Self::ContactQuery,
         Self::Kinematics,
         Self::Validation,
@@ -122,6 +126,7 @@ impl Operation {
             Self::Collides => "collides",
             Self::PointProjection => "point_projection",
             Self::PointProjectionSkipped => "point_projection_skipped",
+            Self::Interpolation => "interpolation",
             Self::ContactQuery => "contact_query",
             Self::Kinematics => "kinematics",
             Self::Validation => "validation",

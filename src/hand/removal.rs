@@ -2,7 +2,11 @@
 //! penetrates the object or itself, a nearby one where it does not. Like the paper's physics
 //! push-out, each iteration moves the hand pose and the joints along the penetration normals,
 //! here by a damped least-squares Jacobian-transpose step on parry's contacts; or, given a
-//! preferred motion, it moves along that motion only, as far as needed.
+//! preferred motion, it moves along that motion only, as far as needed. [`RemovalConfig::fast`]
+//! trades exact rows for speed: its steps measure the fingers' penetrations by the object's
+//! interpolated signed distance ([`Exactness::Interpolated`]; the end is still confirmed by
+//! exact queries, so `resolved` stays exact). With `stall_iterations` set, a free push that
+//! stalls gives up early and slides.
 
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
@@ -30,6 +34,18 @@ pub struct RemovalConfig {
     /// The most iterations of the free push before it slides out along the summed penetration
     /// normals instead. Default 30.
     pub max_iterations: usize,
+    /// The free push also stops (and slides) after this many iterations in a row that brought
+    /// the deepest penetration no lower than `1 - stall_gain` times the lowest it had reached:
+    /// a push that has stalled rarely gets out later (on `datasets/generate.toml`, 24 % of the
+    /// pushes ran all 30 iterations, 61 % of all iterations, their depths flat at millimetres).
+    /// Default 0: never stops early (6 was measured; README, Development).
+    pub stall_iterations: usize,
+    /// See `stall_iterations`. Default 0.05.
+    pub stall_gain: f64,
+    /// How the steps of a push measure the penetrations before the exact measure confirms
+    /// their end: [`Exactness::Sampled`] (default) or [`Exactness::Interpolated`]
+    /// ([`fast`](Self::fast)).
+    pub steps: Exactness,
     /// The farthest weighted motion along a preferred direction before giving up (m).
     /// Default 0.15.
     pub max_travel: f64,
@@ -46,9 +62,22 @@ impl Default for RemovalConfig {
             joint_scale: 0.05,
             max_step: 0.01,
             max_iterations: 30,
+            stall_iterations: 0,
+            stall_gain: 0.05,
+            steps: Exactness::Sampled,
             max_travel: 0.15,
             self_collision: true,
         }
+    }
+}
+
+impl RemovalConfig {
+    /// The fast removal (`removal = "fast"` in a manifest): the default with interpolated
+    /// steps. Its rows are not the default's; see the README (Development) for what it gains and
+    /// costs. (The stall rule is not part of it: measured alone and with the interpolation, it
+    /// cost holding grasps on the development set.)
+    pub fn fast() -> Self {
+        Self { steps: Exactness::Interpolated, ..Self::default() }
     }
 }
 
@@ -83,6 +112,8 @@ pub struct Removal {
     pub joints: f64,
     /// Least-squares iterations plus configurations tried along a direction.
     pub iterations: usize,
+    /// The least-squares iterations alone (each measures every penetration, the dear part).
+    pub steps: usize,
 }
 
 /// Pushes the hand at `pose` with joints `q` out of the object and out of itself. A
@@ -114,8 +145,9 @@ pub fn remove_collisions(
         penetrations: Vec::new(),
         depth: 0.0,
         iterations: 0,
+        steps: 0,
     };
-    remover.measure(Exactness::Sampled);
+    remover.measure(config.steps);
     let directions = match push {
         Push::Free => remover.push_free(),
         Push::Along(direction) => vec![direction.clone()],
@@ -144,6 +176,30 @@ pub fn remove_collisions(
     remover.removal(&start)
 }
 
+/// Whether a free push has stalled: how many iterations since it last brought the deepest
+/// penetration clearly below the lowest reached.
+struct Stall {
+    lowest: f64,
+    since: usize,
+}
+
+impl Stall {
+    fn new(depth: f64) -> Self {
+        Self { lowest: depth, since: 0 }
+    }
+
+    /// Takes the depth an iteration reached; true once `config.stall_iterations` in a row did
+    /// not bring it below `1 - stall_gain` times the lowest (never with `stall_iterations == 0`).
+    fn stalled(&mut self, depth: f64, config: &RemovalConfig) -> bool {
+        if depth < self.lowest * (1.0 - config.stall_gain) {
+            *self = Self::new(depth);
+            return false;
+        }
+        self.since += 1;
+        config.stall_iterations > 0 && self.since >= config.stall_iterations
+    }
+}
+
 /// A hand pose and its joints.
 type State = (Isometry3<f64>, Vec<f64>);
 
@@ -164,6 +220,8 @@ struct Remover<'a> {
     depth: f64,
     /// Least-squares iterations plus configurations tried along a direction.
     iterations: usize,
+    /// The least-squares iterations alone.
+    steps: usize,
 }
 
 impl Remover<'_> {
@@ -181,11 +239,12 @@ impl Remover<'_> {
     }
 
     /// The free push: least-squares steps until the state is free by the exact measure (the
-    /// fast one first, then confirmed) or the iterations run out. Returns the directions to
-    /// slide along should it be stuck.
+    /// fast one first, then confirmed), the iterations run out or the push stalls. Returns the
+    /// directions to slide along should it be stuck.
     fn push_free(&mut self) -> Vec<Vec<f64>> {
         let config = self.config;
-        let mut exactness = Exactness::Sampled;
+        let mut exactness = config.steps;
+        let mut stall = Stall::new(self.depth);
         while self.iterations < config.max_iterations {
             if self.depth <= config.tolerance {
                 // Free by the fast measure: confirm with the exact one, else go on with it.
@@ -194,9 +253,11 @@ impl Remover<'_> {
                 }
                 exactness = Exactness::Exact;
                 self.measure(exactness);
+                stall = Stall::new(self.depth);
                 continue;
             }
             self.iterations += 1;
+            self.steps += 1;
             let step = free_step(
                 self.hand,
                 &self.palm,
@@ -207,8 +268,11 @@ impl Remover<'_> {
             );
             self.state = apply(self.hand, &self.palm, &self.state, &step);
             self.measure(exactness);
+            if self.depth > config.tolerance && stall.stalled(self.depth, config) {
+                break;
+            }
         }
-        if exactness == Exactness::Sampled {
+        if exactness != Exactness::Exact {
             self.measure(Exactness::Exact);
         }
         // Stuck (pushes from opposite sides cancel, or the nearest surface flips from side to
@@ -250,14 +314,14 @@ impl Remover<'_> {
         let unit = if norm > 0.0 { 0.002 / norm } else { 0.0 };
         let mut inside = 0.0;
         let mut s = 0.0;
-        let mut exactness = Exactness::Sampled;
+        let mut exactness = self.config.steps;
         while unit > 0.0 && s * norm < travel {
             s += unit;
             if self.collides_at(from, direction, s, exactness, &mut hint) {
                 inside = s;
                 continue;
             }
-            if exactness == Exactness::Sampled {
+            if exactness != Exactness::Exact {
                 for _ in 0..8 {
                     let mid = 0.5 * (inside + s);
                     if self.collides_at(from, direction, mid, exactness, &mut hint) {
@@ -316,6 +380,7 @@ impl Remover<'_> {
             pose,
             q,
             iterations: self.iterations,
+            steps: self.steps,
         }
     }
 }
@@ -424,4 +489,41 @@ fn free_step(
         scaled_step *= config.max_step / norm;
     }
     (0..n).map(|k| scaled_step[k] / w[k]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(stall_iterations: usize) -> RemovalConfig {
+        RemovalConfig { stall_iterations, stall_gain: 0.05, ..RemovalConfig::default() }
+    }
+
+    /// How many iterations (reaching `depths`, from a start of 10 mm) the stall rule takes
+    /// before it says the push has stalled; `None` when it never does.
+    fn stalls_after(depths: &[f64], config: &RemovalConfig) -> Option<usize> {
+        let mut stall = Stall::new(0.01);
+        depths.iter().position(|&d| stall.stalled(d, config)).map(|i| i + 1)
+    }
+
+    #[test]
+    fn a_push_stalls_after_the_set_number_of_iterations_without_a_clear_gain() {
+        let six = config(6);
+        // Flat at 10 mm: the sixth iteration without a gain is the last.
+        assert_eq!(stalls_after(&[0.01; 20], &six), Some(6));
+        // 0.5 % lower each time adds up to no clear gain within six iterations; 1 % adds up to
+        // one (5.9 %) at every sixth, and 6 % is one every time.
+        let slow: Vec<f64> = (1..=20).map(|i| 0.01 * 0.995f64.powi(i)).collect();
+        let steady: Vec<f64> = (1..=40).map(|i| 0.01 * 0.99f64.powi(i)).collect();
+        let fast: Vec<f64> = (1..=20).map(|i| 0.01 * 0.94f64.powi(i)).collect();
+        assert_eq!(stalls_after(&steady, &six), None);
+        assert_eq!(stalls_after(&slow, &six), Some(6));
+        assert_eq!(stalls_after(&fast, &six), None);
+        // A gain resets the count; a deeper detour does not.
+        let mut mixed = vec![0.02, 0.015, 0.01, 0.0099, 0.009];
+        mixed.extend([0.009; 10]);
+        assert_eq!(stalls_after(&mixed, &six), Some(5 + 6));
+        // 0 never stalls.
+        assert_eq!(stalls_after(&[0.01; 100], &config(0)), None);
+    }
 }

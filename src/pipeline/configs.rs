@@ -3,14 +3,14 @@
 //! from the parameters at a call site.
 
 use crate::align::{AlignConfig, AlignSeeds};
-use crate::hand::{ApproachConfig, ClosingConfig};
+use crate::hand::{ApproachConfig, ClosingConfig, RemovalConfig};
 use crate::io::LoadOptions;
 use crate::quality::{QualityConfig, QualityMeasures};
 use crate::replan::ReplanConfig;
 use crate::validate::ValidateConfig;
 use crate::warp::WarpConfig;
 
-use super::manifest::{ApproachMode, EarlyStop, Parameters, ValidateMode};
+use super::manifest::{ApproachMode, EarlyStop, Parameters, RemovalMode, ValidateMode};
 
 /// The settings of every stage of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +83,10 @@ impl StageConfigs {
                     ..ApproachConfig::default()
                 }),
             },
+            removal: match p.removal {
+                RemovalMode::Exact => RemovalConfig::default(),
+                RemovalMode::Fast => RemovalConfig::fast(),
+            },
             stop_below_f_g: None,
             skip_above_f_c: None,
             seed: 0,
@@ -125,7 +129,32 @@ impl StageConfigs {
             seed,
             stop_below_f_g: early.map(|e| e.f_g),
             skip_above_f_c: early.and_then(|e| e.f_c),
+            sample_patience: early.and_then(|e| e.patience),
             ..self.replan.clone()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parameters(toml_text: &str) -> Result<Parameters, toml::de::Error> {
+        toml::from_str(toml_text)
+    }
+
+    #[test]
+    fn the_removal_parameter_picks_the_exact_or_the_fast_removal() {
+        let configs = |p: &Parameters| StageConfigs::new(p, 0).replan.removal;
+        assert_eq!(configs(&parameters("").unwrap()), RemovalConfig::default());
+        assert_eq!(configs(&parameters("removal = \"exact\"").unwrap()), RemovalConfig::default());
+        let fast = configs(&parameters("removal = \"fast\"").unwrap());
+        assert_eq!(fast, RemovalConfig::fast());
+        assert_ne!(fast, RemovalConfig::default());
+        let wrong = parameters("removal = \"quick\"").unwrap_err().to_string();
+        assert!(
+            wrong.contains("quick") && wrong.contains("exact") && wrong.contains("fast"),
+            "{wrong}"
+        );
     }
 }

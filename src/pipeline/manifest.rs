@@ -116,6 +116,11 @@ pub struct Parameters {
     /// The farthest the approach moves the hand (m). Default 0.03, GraspIt!'s strict
     /// auto-grasp energy's 30 mm.
     pub approach_distance: f64,
+    /// How collision removal measures its steps: `"exact"` (default) or `"fast"` (the fingers'
+    /// penetrations interpolated on a grid of signed distances; `hand::RemovalConfig::fast`):
+    /// more candidates per second, other rows (README, Development, for both on the
+    /// development set). Every verdict stays exact.
+    pub removal: RemovalMode,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
     /// Default `"selected"`: the valid candidates of each (grasp, target, method) best first by
     /// the selection score until one holds (at most `validate_limit`), and the selected grasp is
@@ -185,6 +190,30 @@ impl std::str::FromStr for ApproachMode {
     type Err = crate::named::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         crate::named::parse_named(s, &Self::ALL, Self::name)
+    }
+}
+
+/// How collision removal measures its steps (`parameters.removal`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum RemovalMode {
+    /// Exact queries (boxes from the object's surface samples), every push to the end.
+    #[default]
+    Exact,
+    /// Interpolated signed distances for the steps (`hand::RemovalConfig::fast`).
+    Fast,
+}
+
+impl RemovalMode {
+    /// Every mode.
+    pub const ALL: [Self; 2] = [Self::Exact, Self::Fast];
+
+    /// The name the manifest uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Fast => "fast",
+        }
     }
 }
 
@@ -305,11 +334,16 @@ pub struct EarlyStop {
     /// Stop a (grasp, target) after this many variants reached a candidate within `f_g`; the
     /// remaining variants become one `skipped` row each. Default 1.
     pub after: usize,
+    /// Stop a variant's pose sampling after this many closed samples in a row that brought no
+    /// valid candidate scored below its best so far; the remaining samples become `skipped`
+    /// rows, realignment still runs. Default: none (README, Development, for what 20 did on
+    /// the development set).
+    pub patience: Option<usize>,
 }
 
 impl Default for EarlyStop {
     fn default() -> Self {
-        Self { f_g: 0.06, f_c: None, after: 1 }
+        Self { f_g: 0.06, f_c: None, after: 1, patience: None }
     }
 }
 
@@ -328,6 +362,7 @@ impl Default for Parameters {
             pregrasp: Pregrasp::Preshaped,
             approach: ApproachMode::None,
             approach_distance: ApproachConfig::default().max_distance,
+            removal: RemovalMode::Exact,
             validate: ValidateMode::Selected,
             validate_limit: 12,
             validate_min_epsilon: 0.0,
@@ -641,6 +676,9 @@ fn parameter_problems(p: &Parameters, problems: &mut Vec<String>) {
         }
         if e.after == 0 {
             problems.push("parameters.early_stop.after must be at least 1".into());
+        }
+        if e.patience == Some(0) {
+            problems.push("parameters.early_stop.patience must be at least 1".into());
         }
     }
 }

@@ -19,8 +19,8 @@ mod truth;
 pub use configs::{StageConfigs, ValidationPlan};
 pub use hash::stable_hash;
 pub use manifest::{
-    ApproachMode, EarlyStop, GenerateManifest, Parameters, Physics, SourceObject, TargetObject,
-    ValidateMode, load_manifest,
+    ApproachMode, EarlyStop, GenerateManifest, Parameters, Physics, RemovalMode, SourceObject,
+    TargetObject, ValidateMode, load_manifest,
 };
 pub use metadata::{
     Catalogue, FRICTION, JOINT_NAMES, PHYSICS, RunMetadata, VALIDATE, VALIDATE_LIMIT, joint_names,

@@ -340,6 +340,11 @@ impl Evaluator<'_> {
     }
 }
 
+/// The lowest score (f_g) of the valid candidates among `found`; infinite where none is valid.
+fn best_valid_score(found: &[Candidate]) -> f64 {
+    found.iter().filter(|c| c.status == Status::Ok).map(|c| c.f_g).fold(f64::INFINITY, f64::min)
+}
+
 /// The skipped candidates of one pose (two with the approach on).
 fn skipped_pose(
     config: &ReplanConfig,
@@ -427,7 +432,14 @@ fn run_stages(
         }
         _ => vec![None; poses.len()],
     };
+    // The patience: closed samples since the best valid score last fell.
+    let mut best = best_valid_score(&candidates);
+    let mut since_better = 0;
     for (sample, pose) in poses.into_iter().enumerate() {
+        if config.sample_patience.is_some_and(|patience| since_better >= patience) {
+            candidates.extend(skipped_pose(config, Stage::Sampling, sample, &pose, optimised_q));
+            continue;
+        }
         if done || skip_local {
             candidates.extend(skipped_pose(
                 config,
@@ -445,6 +457,12 @@ fn run_stages(
         }
         let found = evaluator.candidates(Stage::Sampling, sample, pose, Push::Free);
         done |= stop(&found);
+        let score = best_valid_score(&found);
+        if score < best {
+            (best, since_better) = (score, 0);
+        } else {
+            since_better += 1;
+        }
         candidates.extend(found);
     }
     times.sampling_us = clock.elapsed().as_micros() as u64;

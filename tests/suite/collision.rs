@@ -414,6 +414,7 @@ fn collision_removal_frees_100_random_penetrating_poses_around_a_ycb_bottle() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let centre = mesh.bounds().centre();
     let mut moves = Vec::new();
+    let mut steps = (0, 0);
     while moves.len() < 100 {
         let axis = Vector3::from_fn(|_, _| rng.random::<f64>() - 0.5).normalize();
         let rotation = UnitQuaternion::from_scaled_axis(axis * rng.random::<f64>() * 3.0);
@@ -427,16 +428,19 @@ fn collision_removal_frees_100_random_penetrating_poses_around_a_ycb_bottle() {
         if exact.depth(&hand, &kinematics) <= config.tolerance {
             continue;
         }
-        let removal = remove_collisions(
-            &hand,
-            &shapes,
-            &object,
-            &pose,
-            &hand.open,
-            &Push::Free,
-            &config,
-            &mut kinematics,
-        );
+        let remove = |config: &RemovalConfig, kinematics: &mut Kinematics| {
+            remove_collisions(
+                &hand,
+                &shapes,
+                &object,
+                &pose,
+                &hand.open,
+                &Push::Free,
+                config,
+                kinematics,
+            )
+        };
+        let removal = remove(&config, &mut kinematics);
         if !removal.resolved {
             kinematics.update(&hand.model, &removal.pose, &removal.q);
             let mut left = Vec::new();
@@ -454,7 +458,27 @@ fn collision_removal_frees_100_random_penetrating_poses_around_a_ycb_bottle() {
         self_penetrations(&shapes, &kinematics, config.tolerance, &mut self_left);
         assert!(self_left.is_empty());
         moves.push(removal.translation);
+        // The fast removal frees it too, as exactly, with the stall rule too; without the rule
+        // the push runs on where it stalled: never fewer steps.
+        let patient = RemovalConfig::fast();
+        let fast = RemovalConfig { stall_iterations: 6, ..patient };
+        let (quick, without) = (remove(&fast, &mut kinematics), remove(&patient, &mut kinematics));
+        assert!(quick.resolved && without.resolved, "{quick:?} {without:?}");
+        assert!(quick.steps <= without.steps, "{quick:?} {without:?}");
+        steps.0 += quick.steps;
+        steps.1 += without.steps;
+        kinematics.update(&hand.model, &quick.pose, &quick.q);
+        let left = exact.depth(&hand, &kinematics);
+        assert!(left <= config.tolerance + 2e-4, "fast: parry still finds {left} m");
+        self_left.clear();
+        self_penetrations(&shapes, &kinematics, config.tolerance, &mut self_left);
+        assert!(self_left.is_empty());
     }
+    eprintln!(
+        "least-squares steps of the fast removal: {} with a stall rule of 6, {} without",
+        steps.0, steps.1
+    );
+    assert!(steps.0 < steps.1, "{steps:?}");
     moves.sort_by(f64::total_cmp);
     let (median, max) = (moves[50], moves[99]);
     eprintln!("palm moved: median {median:.4} m, max {max:.4} m");

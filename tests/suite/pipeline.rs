@@ -119,6 +119,8 @@ squeeze = -0.5
 compliance = 0.0
 load_factor = -1.0
 load_mass = 0.0
+[parameters.early_stop]
+patience = 0
 [[source]]
 name = "a"
 category = "mug"
@@ -146,6 +148,7 @@ glob = "nothing_*.ply"
         "parameters.physics.compliance = 0 must be positive",
         "parameters.physics.load_factor = -1 must be at least 0",
         "parameters.physics.load_mass = 0 must be positive",
+        "parameters.early_stop.patience must be at least 1",
     ] {
         assert!(message.contains(expected), "{expected:?} missing from: {message}");
     }
@@ -166,7 +169,8 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
     let (full, fast) = (dir.path().join("full"), dir.path().join("fast"));
     generate(&manifest, &options(&full, 2, Shard::ALL), &|_| {}).unwrap();
     let bound = 0.5;
-    manifest.parameters.early_stop = Some(EarlyStop { f_g: bound, f_c: None, after: 1 });
+    manifest.parameters.early_stop =
+        Some(EarlyStop { f_g: bound, f_c: None, after: 1, patience: None });
     generate(&manifest, &options(&fast, 2, Shard::ALL), &|_| {}).unwrap();
     let (full, fast) = (read_rows(&full).unwrap(), read_rows(&fast).unwrap());
     let of = |rows: &[warpgrasp::output::StoredRow], target: &str, method: Method, variant: u32| {
@@ -216,6 +220,92 @@ fn early_termination_stops_where_the_exhaustive_run_first_meets_the_bound() {
         }
     }
     assert!(stopped_somewhere, "the bound stopped no unit early; raise it");
+}
+
+/// The sampling patience, checked against the exhaustive run of the same manifest: in each
+/// warped variant the pose samples are the exhaustive run's own up to the first one that ends
+/// `patience` closed samples in a row with no valid candidate scored below the variant's best
+/// so far (feasibility included), the rest are `skipped`; feasibility, realignment and the
+/// naive baseline are untouched.
+#[test]
+fn a_sampling_patience_stops_where_the_exhaustive_run_stopped_improving() {
+    use warpgrasp::output::{StoredRow, read_rows};
+    use warpgrasp::pipeline::EarlyStop;
+    use warpgrasp::replan::{Method, Stage, Status};
+    let dir = tempfile::tempdir().unwrap();
+    let mut manifest = load_manifest(manifest(dir.path(), false)).unwrap();
+    manifest.parameters.variants = 2;
+    manifest.parameters.pose_samples = 30;
+    let (full, early) = (dir.path().join("full"), dir.path().join("early"));
+    generate(&manifest, &options(&full, 2, Shard::ALL), &|_| {}).unwrap();
+    let patience = 4;
+    // Only the patience: no score stops a variant, no variant stops the others.
+    let only = EarlyStop { f_g: 0.0, f_c: None, after: 2, patience: Some(patience) };
+    manifest.parameters.early_stop = Some(only);
+    generate(&manifest, &options(&early, 2, Shard::ALL), &|_| {}).unwrap();
+    let (full, early) = (read_rows(&full).unwrap(), read_rows(&early).unwrap());
+    fn of<'a>(
+        rows: &'a [StoredRow],
+        target: &str,
+        method: Method,
+        variant: u32,
+    ) -> Vec<&'a StoredRow> {
+        let mut found: Vec<&StoredRow> = rows
+            .iter()
+            .filter(|r| {
+                r.key.pair.target_object == target && r.key.method == method && r.variant == variant
+            })
+            .collect();
+        found.sort_by_key(|r| (r.stage as u8, r.sample));
+        found
+    }
+    let view = |r: &&StoredRow| (r.stage, r.sample, r.status, r.epsilon.map(f64::to_bits));
+    let mut cut = 0;
+    for target in ["bottle_00", "bottle_01"] {
+        let naive = |rows| of(rows, target, Method::Naive, 0).iter().map(view).collect::<Vec<_>>();
+        assert_eq!(naive(&full), naive(&early));
+        for variant in 0..2 {
+            let (exhaustive, stopped) = (
+                of(&full, target, Method::Warped, variant),
+                of(&early, target, Method::Warped, variant),
+            );
+            assert_eq!(exhaustive.len(), stopped.len(), "{target} variant {variant}");
+            let valid = |r: &StoredRow| {
+                if r.status == Status::Ok { r.f_g.unwrap_or(f64::INFINITY) } else { f64::INFINITY }
+            };
+            // Where the exhaustive run's scores stop falling for `patience` samples.
+            let mut best = f64::INFINITY;
+            let mut since = 0;
+            let mut stop = None;
+            for r in &exhaustive {
+                match r.stage {
+                    Stage::Feasibility => best = best.min(valid(r)),
+                    Stage::Sampling if stop.is_none() => {
+                        if since >= patience {
+                            stop = Some(r.sample);
+                            continue;
+                        }
+                        if valid(r) < best {
+                            (best, since) = (valid(r), 0);
+                        } else {
+                            since += 1;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            for (a, b) in exhaustive.iter().zip(&stopped) {
+                let skipped = a.stage == Stage::Sampling && stop.is_some_and(|s| a.sample >= s);
+                if skipped {
+                    assert_eq!((b.stage, b.sample, b.status), (a.stage, a.sample, Status::Skipped));
+                    cut += 1;
+                } else {
+                    assert_eq!(view(a), view(b), "{target} variant {variant}");
+                }
+            }
+        }
+    }
+    assert!(cut > 0, "the patience cut no sample; lower it");
 }
 
 /// Closing only the pose samples nearest the warped contacts (`sample_share`), checked against

@@ -58,6 +58,28 @@ impl GridLayout {
         Some(index)
     }
 
+    /// The lowest corner of the cell holding `point` and where in the cell the point lies
+    /// (each coordinate in `0..=1`); `None` outside the grid.
+    pub(crate) fn cell_position(&self, point: &Point3<f64>) -> Option<([usize; 3], Vector3<f64>)> {
+        let local = (point - self.origin) / self.cell;
+        let mut low = [0; 3];
+        let mut within = Vector3::zeros();
+        for k in 0..3 {
+            let n = local[k].floor();
+            if !(n >= 0.0 && n + 1.0 < self.dims[k] as f64) {
+                return None;
+            }
+            low[k] = n as usize;
+            within[k] = local[k] - n;
+        }
+        Some((low, within))
+    }
+
+    /// The distance between neighbouring nodes (m).
+    pub(crate) fn cell(&self) -> f64 {
+        self.cell
+    }
+
     /// The lowest corner of the cell holding `point` and, bit k set where the point lies in the
     /// upper half of the cell along axis k, which corner is nearest; `None` outside the grid.
     pub(crate) fn cell_of(&self, point: &Point3<f64>) -> Option<([usize; 3], usize)> {

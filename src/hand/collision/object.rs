@@ -49,6 +49,9 @@ pub struct ObjectCollider {
     /// A fine grid of exact distances near the surface, computed node by node as queries need
     /// them, to skip point queries it proves empty; made once `grid` is.
     exact_grid: OnceLock<LazyGrid>,
+    /// The same nodes' signed distances (negative inside), computed as interpolation needs
+    /// them, for the approximate penetrations of collision removal's iterations.
+    signed_grid: OnceLock<LazyGrid>,
     /// Whether the mesh is closed and consistently oriented (see [`is_closed`](Self::is_closed)).
     closed: bool,
 }
@@ -146,6 +149,7 @@ impl ObjectCollider {
             radius,
             grid: OnceLock::new(),
             exact_grid: OnceLock::new(),
+            signed_grid: OnceLock::new(),
             closed,
         })
     }
@@ -254,12 +258,56 @@ impl ObjectCollider {
 
     /// The fine grid of exact distances, made (with no node computed) on first use.
     fn exact_grid(&self) -> &LazyGrid {
-        self.exact_grid.get_or_init(|| {
-            let aabb = self.mesh.local_aabb();
-            LazyGrid::new(to_point(aabb.mins), to_point(aabb.maxs), GRID_MARGIN, |size| {
-                (size.product() / EXACT_GRID_NODES).cbrt().max(EXACT_GRID_CELL)
-            })
+        self.exact_grid.get_or_init(|| self.fine_grid())
+    }
+
+    /// A grid of the exact grid's layout, no node computed.
+    fn fine_grid(&self) -> LazyGrid {
+        let aabb = self.mesh.local_aabb();
+        LazyGrid::new(to_point(aabb.mins), to_point(aabb.maxs), GRID_MARGIN, |size| {
+            (size.product() / EXACT_GRID_NODES).cbrt().max(EXACT_GRID_CELL)
         })
+    }
+
+    /// The signed distance (m, negative inside) from `point` to the surface and its gradient,
+    /// interpolated trilinearly between exact signed distances at the nodes of the exact grid
+    /// (4 mm apart, each computed by one point query on first use): off by about the cell
+    /// squared times the surface's curvature over 8 (0.1 mm at 5 mm from a 5 cm ball), up to
+    /// about a millimetre near edges and corners, where the distance bends (median 0.04 mm
+    /// within 1.5 cm of a cylinder's or a bottle's surface). `None` outside the grid, where a node of
+    /// the point's cell is farther than 2 cm from the surface, or on a mesh that is not closed
+    /// (no sign). Collision removal iterates on it and confirms its end with exact queries.
+    pub(crate) fn interpolated_signed_distance(
+        &self,
+        point: &Point3<f64>,
+    ) -> Option<(f64, Vector3<f64>)> {
+        if !self.closed {
+            return None;
+        }
+        let grid = self.signed_grid.get_or_init(|| self.fine_grid());
+        let found = grid.interpolate(point, |node| self.signed_node_distance(node));
+        if found.is_some() {
+            count(Operation::Interpolation);
+        }
+        found
+    }
+
+    /// The signed distance (m) from a node to the surface where that is below [`EXACT_NODES`],
+    /// else NaN (unknown).
+    fn signed_node_distance(&self, point: &Point3<f64>) -> f64 {
+        if let Some((coarse, _)) = self.grid.get().and_then(|g| g.nearest_node_bound(point))
+            && coarse >= EXACT_NODES
+        {
+            return f64::NAN;
+        }
+        let p = to_vector(point);
+        measure(Operation::PointProjection, || project(&self.mesh, p, EXACT_NODES)).map_or(
+            f64::NAN,
+            |(projection, ..)| {
+                let d = (projection.point - p).length();
+                if projection.is_inside { -d } else { d }
+            },
+        )
     }
 
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
@@ -406,6 +454,67 @@ mod tests {
             let inside = grid.values().iter().filter(|v| v.1).count();
             let outside = grid.values().iter().filter(|v| v.0 > 0.0 && !v.1).count();
             assert!(inside > 100 && outside > 1000, "{inside} inside, {outside} outside");
+        }
+    }
+
+    /// Against parry's exact signed distance to the mesh, at points up to 1.5 cm off the
+    /// surface of a cylinder (64 sides, so rims and edges bend the distance) and a default
+    /// bottle: the interpolation is known nearly everywhere, errs by hundredths of a millimetre
+    /// typically and by a millimetre at worst near edges, never by more than the distance to a
+    /// node (1-Lipschitz), and its gradient points the exact way out but near the creases of
+    /// the distance inside; an open scan gets none.
+    #[test]
+    fn interpolated_signed_distances_follow_the_exact_ones() {
+        use rand::{RngExt, SeedableRng};
+
+        use crate::geometry::{SampleSize, SamplingConfig, sample_surface};
+
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let bottle = root.join("datasets/default/bottle_00.ply");
+        let meshes = [
+            primitives::cylinder(0.03, 0.1, 64),
+            crate::io::load_mesh(&bottle, &Default::default()).unwrap(),
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for mesh in &meshes {
+            let object = ObjectCollider::new(mesh).unwrap();
+            let cell = object.exact_grid().layout().cell();
+            let (mut errors, mut turned, mut unknown) = (Vec::new(), 0, 0);
+            let config = SamplingConfig { size: SampleSize::Count(3000), seed: 4 };
+            for surflet in sample_surface(mesh, &config).unwrap().surflets {
+                // A surface point pushed off along a random direction.
+                let v = surflet.point;
+                let offset = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let p = v + offset.normalize() * rng.random_range(0.0..0.015);
+                let found = object.mesh.project_local_point(to_vector(&p), false);
+                let exact_offset = p - to_point(found.point);
+                let exact = exact_offset.norm() * if found.is_inside { -1.0 } else { 1.0 };
+                let Some((value, gradient)) = object.interpolated_signed_distance(&p) else {
+                    unknown += 1;
+                    continue;
+                };
+                let error = (value - exact).abs();
+                assert!(error <= cell * 3f64.sqrt(), "{value} against {exact} at {p}");
+                errors.push(error);
+                if exact.abs() > 0.002 {
+                    let out = exact_offset.normalize() * exact.signum();
+                    if gradient.normalize().dot(&out) < 10f64.to_radians().cos() {
+                        turned += 1;
+                    }
+                }
+            }
+            errors.sort_by(f64::total_cmp);
+            let (median, p99) = (errors[errors.len() / 2], errors[errors.len() * 99 / 100]);
+            assert!(unknown < 30, "{unknown} of 3000 unknown");
+            // Measured: medians 0.04 mm, 99th percentiles 0.8 mm (cylinder) and 0.4 mm (bottle),
+            // 103 and 37 gradients off (inside, near the creases of the distance).
+            assert!(median < 1e-4 && p99 < 1.5e-3, "median {median}, 99 % {p99}");
+            assert!(turned < 300, "{turned} gradients more than 10 degrees off");
+        }
+        let scan = root.join("../shared/objects/ycb/006_mustard_bottle/nontextured.ply");
+        if let Ok(mesh) = crate::io::load_mesh(&scan, &Default::default()) {
+            let object = ObjectCollider::new(&mesh).unwrap();
+            assert!(object.interpolated_signed_distance(&mesh.vertices()[0]).is_none());
         }
     }
 }

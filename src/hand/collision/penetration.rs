@@ -44,6 +44,12 @@ pub enum Exactness {
     /// parry's GJK/EPA contact with every triangle the shape overlaps: exact, slow for big
     /// shapes on dense meshes.
     Exact,
+    /// Boxes as `Sampled`; capsules and spheres too at their probes, but each probe from the
+    /// object's signed distance interpolated on its fine grid instead of a point query, where
+    /// the grid knows it: off by hundredths of a millimetre on smooth surfaces and up to about one
+    /// near edges, and much faster (eight node reads against a BVH search). For iterations
+    /// whose end is confirmed by an exact measure.
+    Interpolated,
 }
 
 /// Appends the penetrations deeper than `tolerance` (m) of every link shape into the object, as
@@ -127,10 +133,15 @@ pub(crate) fn shape_penetration(
     if clearance > shape.radius && !inside {
         return None;
     }
-    if shape.probes_exact
-        && let Some(p) = probe_penetration(shape, kinematics, object, enough)
-    {
-        return Some(p);
+    if shape.probes_exact {
+        let found = if exactness == Exactness::Interpolated {
+            interpolated_probe_penetration(shape, kinematics, object, enough)
+        } else {
+            probe_penetration(shape, kinematics, object, enough)
+        };
+        if found.is_some() {
+            return found;
+        }
     }
     // The inside test first: often the grid knows the side, and the nearest point is then
     // needed only for a centre inside.
@@ -152,7 +163,9 @@ pub(crate) fn shape_penetration(
     if shape.probes_exact {
         return None;
     }
-    if let (Some(half_extents), Exactness::Sampled) = (shape.half_extents, exactness) {
+    if let (Some(half_extents), Exactness::Sampled | Exactness::Interpolated) =
+        (shape.half_extents, exactness)
+    {
         return box_penetration(
             shape,
             &frame,
@@ -238,6 +251,39 @@ fn probe_penetration(
     } else {
         deepest_pruned(probes, measure)
     }
+}
+
+/// [`probe_penetration`] with each probe measured by the object's interpolated signed
+/// distance where it is known (by the exact query elsewhere), every probe in order.
+fn interpolated_probe_penetration(
+    shape: &LinkShape,
+    kinematics: &Kinematics,
+    object: &ObjectCollider,
+    enough: f64,
+) -> Option<Penetration> {
+    let link_pose = kinematics.link_pose(shape.link);
+    let exact = probe_measure(shape, link_pose, object);
+    let measure = |probe: &super::Probe| {
+        let c = link_pose * probe.centre;
+        let Some((signed, gradient)) = object.interpolated_signed_distance(&c) else {
+            return exact(probe);
+        };
+        if signed >= probe.inner {
+            return None;
+        }
+        let Some(direction) = UnitVector3::try_new(gradient, 1e-9) else {
+            return exact(probe);
+        };
+        let point = c - direction.into_inner() * probe.inner;
+        Some(Penetration {
+            link: shape.link,
+            point,
+            other: None,
+            direction,
+            depth: probe.inner - signed,
+        })
+    };
+    deepest_in_order(&shape.probes, enough, measure)
 }
 
 /// The penetration of one probe of `shape` (its link at `link_pose`, link frame to object
