@@ -35,12 +35,14 @@ pub struct RemovalConfig {
     /// normals instead. Default 30.
     pub max_iterations: usize,
     /// The free push also stops (and slides) after this many iterations in a row that brought
-    /// the deepest penetration no lower than `1 - stall_gain` times the lowest it had reached:
+    /// the deepest penetration no lower than `1 - stall_gain` times its depth at the last such
+    /// gain (at the start, the first):
     /// a push that has stalled rarely gets out later (on `datasets/generate.toml`, 24 % of the
     /// pushes ran all 30 iterations, 61 % of all iterations, their depths flat at millimetres).
     /// Default 0: never stops early (6 was measured; README, Development).
     pub stall_iterations: usize,
-    /// See `stall_iterations`. Default 0.05.
+    /// The share (in 0..1) by which a step must lower the depth to count as a gain; see
+    /// `stall_iterations`. Default 0.05.
     pub stall_gain: f64,
     /// How the steps of a push measure the penetrations before the exact measure confirms
     /// their end: [`Exactness::Sampled`] (default) or [`Exactness::Interpolated`]
@@ -177,8 +179,9 @@ pub fn remove_collisions(
 }
 
 /// Whether a free push has stalled: how many iterations since it last brought the deepest
-/// penetration clearly below the lowest reached.
+/// penetration clearly below its depth at the gain before.
 struct Stall {
+    /// The depth at the last clear gain (m).
     lowest: f64,
     since: usize,
 }
@@ -189,7 +192,8 @@ impl Stall {
     }
 
     /// Takes the depth an iteration reached; true once `config.stall_iterations` in a row did
-    /// not bring it below `1 - stall_gain` times the lowest (never with `stall_iterations == 0`).
+    /// not bring it below `1 - stall_gain` times the depth at the last gain (never with
+    /// `stall_iterations == 0`).
     fn stalled(&mut self, depth: f64, config: &RemovalConfig) -> bool {
         if depth < self.lowest * (1.0 - config.stall_gain) {
             *self = Self::new(depth);

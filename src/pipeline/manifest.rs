@@ -119,7 +119,9 @@ pub struct Parameters {
     /// How collision removal measures its steps: `"exact"` (default) or `"fast"` (the fingers'
     /// penetrations interpolated on a grid of signed distances; `hand::RemovalConfig::fast`):
     /// more candidates per second, other rows (README, Development, for both on the
-    /// development set). Every verdict stays exact.
+    /// development set). Every verdict stays exact. (Left out of the stored parameters when
+    /// exact, so that databases of earlier versions still resume.)
+    #[serde(skip_serializing_if = "RemovalMode::is_exact")]
     pub removal: RemovalMode,
     /// Which candidates the physics simulation validates (`"selected"`, `"fc"` or `"none"`).
     /// Default `"selected"`: the valid candidates of each (grasp, target, method) best first by
@@ -205,15 +207,9 @@ pub enum RemovalMode {
 }
 
 impl RemovalMode {
-    /// Every mode.
-    pub const ALL: [Self; 2] = [Self::Exact, Self::Fast];
-
-    /// The name the manifest uses.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Exact => "exact",
-            Self::Fast => "fast",
-        }
+    /// Whether this is the exact removal, the default.
+    pub fn is_exact(&self) -> bool {
+        *self == Self::Exact
     }
 }
 
@@ -334,10 +330,12 @@ pub struct EarlyStop {
     /// Stop a (grasp, target) after this many variants reached a candidate within `f_g`; the
     /// remaining variants become one `skipped` row each. Default 1.
     pub after: usize,
-    /// Stop a variant's pose sampling after this many closed samples in a row that brought no
-    /// valid candidate scored below its best so far; the remaining samples become `skipped`
-    /// rows, realignment still runs. Default: none (README, Development, for what 20 did on
-    /// the development set).
+    /// Stop a variant's pose sampling after this many evaluated samples in a row (collision
+    /// removal failures included) that brought no valid candidate scored below its best so
+    /// far; the remaining samples become `skipped` rows, realignment still runs. Default: none
+    /// (README, Development, for what 20 did on the development set; left out of the stored
+    /// parameters when none).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub patience: Option<usize>,
 }
 

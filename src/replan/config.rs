@@ -64,7 +64,7 @@ pub struct ReplanConfig {
     /// Early termination: skip sampling and realignment when the optimised f_c exceeds this.
     /// Default `None` (off).
     pub skip_above_f_c: Option<f64>,
-    /// Early termination: stop pose sampling after this many closed samples in a row that
+    /// Early termination: stop pose sampling after this many evaluated samples in a row that
     /// brought no valid candidate scored (f_g) below the best so far (the rest are `skipped`
     /// rows; realignment still runs). Default `None` (off).
     pub sample_patience: Option<usize>,

@@ -432,14 +432,10 @@ fn run_stages(
         }
         _ => vec![None; poses.len()],
     };
-    // The patience: closed samples since the best valid score last fell.
+    // The patience: evaluated samples since the best valid score last fell.
     let mut best = best_valid_score(&candidates);
     let mut since_better = 0;
     for (sample, pose) in poses.into_iter().enumerate() {
-        if config.sample_patience.is_some_and(|patience| since_better >= patience) {
-            candidates.extend(skipped_pose(config, Stage::Sampling, sample, &pose, optimised_q));
-            continue;
-        }
         if done || skip_local {
             candidates.extend(skipped_pose(
                 config,
@@ -453,6 +449,10 @@ fn run_stages(
         if let Some(f_c) = left_out[sample] {
             let rows = skipped_pose(config, Stage::Sampling, sample, &pose, optimised_q);
             candidates.extend(rows.into_iter().map(|row| Candidate { f_c, ..row }));
+            continue;
+        }
+        if config.sample_patience.is_some_and(|patience| since_better >= patience) {
+            candidates.extend(skipped_pose(config, Stage::Sampling, sample, &pose, optimised_q));
             continue;
         }
         let found = evaluator.candidates(Stage::Sampling, sample, pose, Push::Free);

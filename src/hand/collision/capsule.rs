@@ -103,7 +103,8 @@ fn segment_distance(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2: &P
 
 /// The closest points of the segments `p1 q1` and `p2 q2`: where parry's closed form (Ericson,
 /// Real-Time Collision Detection, 5.1.9: the closest parameters, clamped to the segments) puts
-/// them on each, as `p + s (q - p)`.
+/// them on each, as `p + s (q - p)`. Axes parallel to within rounding (about 1e-5 rad for
+/// fingers) take parry's `s = 0`, one closest pair of many at the same distance.
 fn closest_points(
     p1: &Point3<f64>,
     q1: &Point3<f64>,

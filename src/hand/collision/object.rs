@@ -25,7 +25,8 @@ const EXACT_NODES: f64 = 0.02;
 /// slower.
 const EXACT_GRID_CELL: f64 = 0.004;
 
-/// The most nodes the exact grid has (8 bytes each).
+/// The most nodes the exact grid has (8 bytes each; the signed grid of the fast removal, on
+/// the same nodes, as many again).
 const EXACT_GRID_NODES: f64 = (1 << 22) as f64;
 
 /// The grids cover the bounding box grown by this (m).
@@ -271,7 +272,8 @@ impl ObjectCollider {
 
     /// The signed distance (m, negative inside) from `point` to the surface and its gradient,
     /// interpolated trilinearly between exact signed distances at the nodes of the exact grid
-    /// (4 mm apart, each computed by one point query on first use): off by about the cell
+    /// (4 mm apart, more for objects over about 60 cm across; each computed by one point query
+    /// on first use): off by about the cell
     /// squared times the surface's curvature over 8 (0.1 mm at 5 mm from a 5 cm ball), up to
     /// about a millimetre near edges and corners, where the distance bends (median 0.04 mm
     /// within 1.5 cm of a cylinder's or a bottle's surface). `None` outside the grid, where a node of

@@ -35,7 +35,8 @@ fn placed(kinematics: &Kinematics, shape: &LinkShape) -> (Isometry3<f64>, Point3
     (link * shape.origin, link * shape.centre)
 }
 
-/// How exactly [`object_penetrations`] measures boxes and meshes.
+/// How exactly [`object_penetrations`] measures boxes and meshes, and (`Interpolated`)
+/// capsules and spheres.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exactness {
     /// From the object's surface samples (vertices and triangle centroids) inside a box: fast,
@@ -55,8 +56,9 @@ pub enum Exactness {
 /// Appends the penetrations deeper than `tolerance` (m) of every link shape into the object, as
 /// of the last `kinematics.update`. A shape whose centre is inside gets the push along the
 /// outward normal of the surface point nearest its centre that clears the shape's far side;
-/// capsules and spheres are measured at their probes; boxes as `exactness` says; meshes by
-/// parry's contact query. At most one per shape.
+/// capsules and spheres are measured at their probes (interpolated with
+/// `Exactness::Interpolated`); boxes as `exactness` says; meshes by parry's contact query. At
+/// most one per shape.
 pub fn object_penetrations(
     shapes: &HandShapes,
     kinematics: &Kinematics,
@@ -254,7 +256,10 @@ fn probe_penetration(
 }
 
 /// [`probe_penetration`] with each probe measured by the object's interpolated signed
-/// distance where it is known (by the exact query elsewhere), every probe in order.
+/// distance where it is known (by the exact query elsewhere, and where the gradient vanishes),
+/// every probe in order. Unlike the exact measure, whose bounded query finds no surface for a
+/// probe more than its radius inside, it also counts such probes (within the grid's 2 cm of
+/// the surface), deeper than the radius.
 fn interpolated_probe_penetration(
     shape: &LinkShape,
     kinematics: &Kinematics,
