@@ -340,9 +340,10 @@ impl Evaluator<'_> {
     }
 }
 
-/// The lowest score (f_g) of the valid candidates among `found`; infinite where none is valid.
+/// The score (f_g) of the selection's best valid candidate among `found`; infinite where none
+/// is valid.
 fn best_valid_score(found: &[Candidate]) -> f64 {
-    found.iter().filter(|c| c.status == Status::Ok).map(|c| c.f_g).fold(f64::INFINITY, f64::min)
+    best_candidate(found).map_or(f64::INFINITY, |i| found[i].f_g)
 }
 
 /// The skipped candidates of one pose (two with the approach on).

@@ -83,19 +83,8 @@ impl GridLayout {
     /// The lowest corner of the cell holding `point` and, bit k set where the point lies in the
     /// upper half of the cell along axis k, which corner is nearest; `None` outside the grid.
     pub(crate) fn cell_of(&self, point: &Point3<f64>) -> Option<([usize; 3], usize)> {
-        let local = (point - self.origin) / self.cell;
-        let mut low = [0; 3];
-        let mut near = 0;
-        for k in 0..3 {
-            let n = local[k].floor();
-            if !(n >= 0.0 && n + 1.0 < self.dims[k] as f64) {
-                return None;
-            }
-            low[k] = n as usize;
-            if local[k] - n > 0.5 {
-                near |= 1 << k;
-            }
-        }
+        let (low, within) = self.cell_position(point)?;
+        let near = (0..3).filter(|&k| within[k] > 0.5).fold(0, |bits, k| bits | 1 << k);
         Some((low, near))
     }
 }

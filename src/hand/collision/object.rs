@@ -297,19 +297,16 @@ impl ObjectCollider {
     /// The signed distance (m) from a node to the surface where that is below [`EXACT_NODES`],
     /// else NaN (unknown).
     fn signed_node_distance(&self, point: &Point3<f64>) -> f64 {
-        if let Some((coarse, _)) = self.grid.get().and_then(|g| g.nearest_node_bound(point))
-            && coarse >= EXACT_NODES
-        {
-            return f64::NAN;
+        match self.near_node(point) {
+            Ok((d, inside)) => {
+                if inside {
+                    -d
+                } else {
+                    d
+                }
+            }
+            Err(_) => f64::NAN,
         }
-        let p = to_vector(point);
-        measure(Operation::PointProjection, || project(&self.mesh, p, EXACT_NODES)).map_or(
-            f64::NAN,
-            |(projection, ..)| {
-                let d = (projection.point - p).length();
-                if projection.is_inside { -d } else { d }
-            },
-        )
     }
 
     /// A lower bound of the distance (m) from `point` to the surface, in constant time from a
@@ -346,14 +343,23 @@ impl ObjectCollider {
     /// [`EXACT_NODES`], else a lower bound of it: the coarse grid's where that reaches
     /// `EXACT_NODES` (no query), else `EXACT_NODES` itself when parry finds no surface within it.
     fn node_distance(&self, point: &Point3<f64>) -> f64 {
+        self.near_node(point).map_or_else(|bound| bound, |(d, _)| d)
+    }
+
+    /// The distance (m) from a node of the fine grids to the surface and whether the node is
+    /// inside, where the surface is nearer than [`EXACT_NODES`]; else a lower bound of the
+    /// distance: the coarse grid's where that reaches `EXACT_NODES` (no query), else
+    /// `EXACT_NODES` itself when parry finds no surface within it.
+    fn near_node(&self, point: &Point3<f64>) -> Result<(f64, bool), f64> {
         if let Some((coarse, _)) = self.grid.get().and_then(|g| g.nearest_node_bound(point))
             && coarse >= EXACT_NODES
         {
-            return coarse;
+            return Err(coarse);
         }
         let p = to_vector(point);
         measure(Operation::PointProjection, || project(&self.mesh, p, EXACT_NODES))
-            .map_or(EXACT_NODES, |(projection, ..)| (projection.point - p).length())
+            .map(|(projection, ..)| ((projection.point - p).length(), projection.is_inside))
+            .ok_or(EXACT_NODES)
     }
 
     /// The distance (m) from `point` to the nearest surface sample (one k-d tree query), an
