@@ -295,7 +295,16 @@ pub fn author_grasp(
         if simulated > config.max_simulated {
             return false;
         }
-        validate_grasp(hand, shapes, body, &collider, &grasp.pose, &q, physics).pass
+        let validation = validate_grasp(hand, shapes, body, &collider, &grasp.pose, &q, physics);
+        tracing::debug!(
+            pass = validation.pass,
+            squeeze_m = validation.squeeze_displacement,
+            squeeze_rad = validation.squeeze_rotation,
+            directions = ?validation.directions,
+            contacts = ?contacts.iter().map(|c| c.link.as_deref().unwrap_or("?")).collect::<Vec<_>>(),
+            "simulated"
+        );
+        validation.pass
     };
     let found = accepted.into_iter().find_map(|(candidate, judgement)| {
         let grasp = grasp_of(&candidate);

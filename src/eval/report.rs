@@ -67,6 +67,14 @@ pub struct Candidates {
     /// (f_g; naive: the joint distance), ties in row order as the selection breaks them: 1
     /// when the selected grasp is functional. `None` when none is functional.
     pub functional_rank: Option<usize>,
+    /// Of the valid candidates, the ones simulated in the physics test: every one under
+    /// `validate = "fc"`, else at most `validate_limit`, best first, until one held.
+    pub simulated: usize,
+    /// Of those, the ones that held.
+    pub holding: usize,
+    /// Of those, the ones the judge also finds functional: with every valid candidate
+    /// simulated, the most a selection rule could reach in functional grasps that hold.
+    pub functional_holding: usize,
 }
 
 /// One source grasp onto one target, by both methods.
@@ -192,6 +200,12 @@ fn outcome(rows: &[&StoredRow], judge: &JudgeConfig) -> Outcome {
         functional: valid.iter().filter(|r| is_functional(r)).count(),
         keys_on_parts: valid.iter().filter(|r| keys_only(r) == Some(true)).count(),
         functional_rank: ranked.iter().position(|(_, r)| is_functional(r)).map(|k| k + 1),
+        simulated: valid.iter().filter(|r| r.sim_pass.is_some()).count(),
+        holding: valid.iter().filter(|r| r.sim_pass == Some(true)).count(),
+        functional_holding: valid
+            .iter()
+            .filter(|r| r.sim_pass == Some(true) && is_functional(r))
+            .count(),
     };
     let Some(selected) = rows.iter().find(|r| r.selected && r.status == Status::Ok) else {
         let failure = match rows.iter().find(|r| r.status == Status::Failed) {
@@ -353,6 +367,13 @@ mod tests {
             // Skipped (never computed): counted as such, no candidate.
             row(Method::Warped, Status::Skipped, (false, 0.0), [near, near], true),
         ];
+        // Simulated: the three valid warped ones (the functional one and the one with a key off
+        // its part held, the selected one did not), the invalid one that would be functional
+        // (held, but no candidate), the naive selected one (did not hold).
+        let mut rows = rows;
+        for (i, held) in [(0, false), (1, true), (2, true), (3, true), (4, false)] {
+            rows[i].sim_pass = Some(held);
+        }
         let judge = JudgeConfig::default();
         let evaluation = evaluate(&rows, &judge);
         assert_eq!((evaluation.rows, evaluation.skipped), (7, 1));
@@ -360,7 +381,15 @@ mod tests {
         let warped = transfer.warped.as_ref().unwrap();
         assert_eq!(
             warped.candidates,
-            Candidates { valid: 3, functional: 1, functional_rank: Some(3), keys_on_parts: 0 }
+            Candidates {
+                valid: 3,
+                functional: 1,
+                functional_rank: Some(3),
+                keys_on_parts: 0,
+                simulated: 3,
+                holding: 2,
+                functional_holding: 1,
+            }
         );
         assert!(!warped.functional);
         let failure = warped.failure.as_deref().unwrap();
@@ -372,7 +401,15 @@ mod tests {
         let naive = transfer.naive.as_ref().unwrap();
         assert_eq!(
             naive.candidates,
-            Candidates { valid: 1, functional: 1, functional_rank: Some(1), keys_on_parts: 0 }
+            Candidates {
+                valid: 1,
+                functional: 1,
+                functional_rank: Some(1),
+                keys_on_parts: 0,
+                simulated: 1,
+                holding: 0,
+                functional_holding: 0,
+            }
         );
         assert!(naive.functional && naive.failure.is_none());
 
@@ -381,7 +418,15 @@ mod tests {
         let warped = strict.transfers[0].warped.as_ref().unwrap();
         assert_eq!(
             warped.candidates,
-            Candidates { valid: 3, functional: 0, functional_rank: None, keys_on_parts: 0 }
+            Candidates {
+                valid: 3,
+                functional: 0,
+                functional_rank: None,
+                keys_on_parts: 0,
+                simulated: 3,
+                holding: 2,
+                functional_holding: 0,
+            }
         );
         assert!(
             warped
@@ -395,6 +440,7 @@ mod tests {
         let table = selection(&evaluation);
         assert_eq!(table.header, ["method", "drill", "total"]);
         let cells: Vec<&str> = table.rows.iter().map(|r| r[2].as_str()).collect();
-        assert_eq!(cells, ["1/1", "0/1", "1/1", "1/1"]);
+        // Then the simulated candidates: warped one functional and holding, naive none.
+        assert_eq!(cells, ["1/1", "0/1", "1/1", "1/1", "1/1", "0/1"]);
     }
 }

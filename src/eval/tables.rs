@@ -173,11 +173,15 @@ pub fn selection(evaluation: &Evaluation) -> Table {
     let row = |label, method, test| count_row(evaluation, label, method, test);
     let generated: Test = |o| o.candidates.functional > 0;
     let selected: Test = |o| o.functional;
+    let holding: Test = |o| o.candidates.functional_holding > 0;
     Table {
         name: "selection",
         title: "Functional grasps generated and selected: transfers with at least one valid \
                 (collision-free FC) candidate that the judge finds functional, the most any \
-                selection rule could reach, and those whose selected grasp is functional"
+                selection rule could reach, and those whose selected grasp is functional; then \
+                those with a simulated candidate that is functional and holds (the most any \
+                selection rule could reach in such grasps where every valid candidate was \
+                simulated, `validate = \"fc\"`)"
             .into(),
         header: header("method", evaluation),
         rows: vec![
@@ -185,6 +189,8 @@ pub fn selection(evaluation: &Evaluation) -> Table {
             row("with warps, selected functional", warped, selected),
             row("naive, a functional candidate generated", naive, generated),
             row("naive, selected functional", naive, selected),
+            row("with warps, a simulated candidate functional and holding", warped, holding),
+            row("naive, a simulated candidate functional and holding", naive, holding),
         ],
     }
 }

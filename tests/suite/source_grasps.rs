@@ -3,8 +3,9 @@
 //! scripts/author-grasps.sh from the same recipes): each must,
 //! re-evaluated from its file alone, close to a force-closure grasp on its source object and
 //! pass the functional judge against the recipe it was authored from, with the recipe's roles
-//! resolved on its own hand; and those authored since `author` requires the hold hold on their
-//! source object in the physics test.
+//! resolved on its own hand; and, for each hand, the grasps that hold on their source object in
+//! the physics test are exactly those the README names (all DLR/HIT grasps authored since
+//! `author` requires the hold, and a few older ones).
 
 use std::path::PathBuf;
 
@@ -215,13 +216,48 @@ const DLR_HOLDING: [&str; 6] = [
     "spray_bottle_00_trigger",
 ];
 
+/// The Allegro source grasps, all authored before `author` required the hold, that hold all
+/// the same (the README's Results); the other 18 do not.
+const ALLEGRO_HOLDING: [&str; 2] = ["drill_01_trigger", "shovel_handle_00_upper"];
+
+/// The LEAP source grasps, all authored before `author` required the hold, that hold all the
+/// same; the other 14 do not.
+const LEAP_HOLDING: [&str; 4] =
+    ["drill_02_trigger", "mug_00_body", "shovel_handle_00_lower", "shovel_handle_00_upper"];
+
 #[test]
 fn the_dlr_source_grasps_authored_to_hold_hold_on_their_source_object_and_the_rest_do_not() {
-    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    check_holding("datasets/hands/dlr_hit2/dlr_hit2.toml", "datasets/grasps", 20, &DLR_HOLDING);
+}
+
+#[test]
+fn the_allegro_source_grasps_that_hold_on_their_source_object_are_those_the_readme_names() {
+    check_holding(
+        "datasets/hands/allegro/allegro_hand_right.toml",
+        "datasets/grasps/allegro",
+        ALLEGRO_GRASPS,
+        &ALLEGRO_HOLDING,
+    );
+}
+
+#[test]
+fn the_leap_source_grasps_that_hold_on_their_source_object_are_those_the_readme_names() {
+    check_holding(
+        "datasets/hands/leap/leap_hand_right.toml",
+        "datasets/grasps/leap",
+        LEAP_GRASPS,
+        &LEAP_HOLDING,
+    );
+}
+
+/// Each grasp file of `folder` (`count` of them), closed again from its file on its source
+/// object, holds under the object's own weight exactly when its stem is in `holding`.
+fn check_holding(hand: &str, folder: &str, count: usize, holding: &[&str]) {
+    let hand = load_hand_description(repo(hand)).unwrap();
     let shapes = HandShapes::new(&hand).unwrap();
     let physics = ValidateConfig::default();
-    let files = grasp_files("datasets/grasps");
-    assert_eq!(files.len(), 20);
+    let files = grasp_files(folder);
+    assert_eq!(files.len(), count);
     let mut wrong = Vec::new();
     for file in &files {
         let stem = file.file_stem().unwrap().to_string_lossy().to_string();
@@ -233,7 +269,7 @@ fn the_dlr_source_grasps_authored_to_hold_hold_on_their_source_object_and_the_re
         let grasp = load_source_grasp(file).unwrap();
         let (q, _) = grasp.contacts(&hand, &shapes, &collider, &ClosingConfig::default()).unwrap();
         let v = validate_grasp(&hand, &shapes, &body, &collider, &grasp.pose, &q, &physics);
-        if v.pass != DLR_HOLDING.contains(&stem.as_str()) {
+        if v.pass != holding.contains(&stem.as_str()) {
             wrong.push(format!(
                 "{stem}: holds {} (moved {:.3} m, turned {:.2} rad)",
                 v.pass, v.max_displacement, v.max_rotation
