@@ -444,7 +444,8 @@ fn functional_column_is_the_brute_force_judge_s(rows: &[warpgrasp::output::Store
 
 /// The report's tables against counts of the database's rows: per transfer (grasp, target,
 /// method) its selected row, valid when `ok`, a success when also functional; a functional
-/// candidate generated when any `ok` row is functional.
+/// candidate generated when any `ok` row is functional, and a functional one that holds when
+/// any `ok` row is functional and held in the simulation.
 fn tables_count_the_database_s_rows(
     rows: &[warpgrasp::output::StoredRow],
     table1: &[Vec<String>],
@@ -473,7 +474,10 @@ fn tables_count_the_database_s_rows(
             let success = chosen.is_some_and(|r| r.functional == Some(true));
             let valid_rows = of.iter().filter(|r| r.status == Status::Ok);
             let valid = valid_rows.clone().count();
-            let functional = valid_rows.filter(|r| r.functional == Some(true)).count();
+            let functional = valid_rows.clone().filter(|r| r.functional == Some(true)).count();
+            let holding = valid_rows
+                .filter(|r| r.functional == Some(true) && r.sim_pass == Some(true))
+                .count();
             *counted.entry(m).or_default() += usize::from(success);
             *counted
                 .entry(if method == Method::Warped { "warped stable" } else { "naive stable" })
@@ -485,6 +489,9 @@ fn tables_count_the_database_s_rows(
                     "naive generated"
                 })
                 .or_default() += usize::from(functional > 0);
+            *counted
+                .entry(if method == Method::Warped { "warped holding" } else { "naive holding" })
+                .or_default() += usize::from(holding > 0);
             if success && method == Method::Warped {
                 *stages.entry(chosen.unwrap().stage.name()).or_default() += 1;
             }
@@ -513,6 +520,14 @@ fn tables_count_the_database_s_rows(
     );
     assert_eq!(cell(selection, "with warps, selected functional"), (count("warped"), n));
     assert_eq!(cell(selection, "naive, selected functional"), (count("naive"), n));
+    assert_eq!(
+        cell(selection, "with warps, a simulated candidate functional and holding"),
+        (count("warped holding"), n)
+    );
+    assert_eq!(
+        cell(selection, "naive, a simulated candidate functional and holding"),
+        (count("naive holding"), n)
+    );
     for stage in ["feasibility", "sampling", "realignment"] {
         let k = stages.get(stage).copied().unwrap_or(0);
         assert_eq!(cell(table1, stage), (k, count("warped")), "{stage}");
