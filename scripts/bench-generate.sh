@@ -56,7 +56,7 @@ line = {
     "threads": summary["threads"],
     "units": summary["units"],
     "candidates": summary["candidates"],
-    "computed": summary["candidates"] - summary["skipped"],
+    "computed": summary["computed"],
     "wall_s": round(summary["wall_s"], 3),
     "computed_per_core_s": round(summary["computed_per_core_s"], 1),
     "core_s_per_transfer": round(summary["core_s_per_transfer"], 3),

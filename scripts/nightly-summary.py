@@ -30,11 +30,13 @@ def throughput(night):
     if not runs:
         return None
     candidates = sum(r["candidates"] for r in runs)
-    # Rows the early stop skipped are not computed candidates (older summaries have no count).
-    computed = candidates - sum(r.get("skipped", 0) for r in runs)
+    # Rows the early stop skipped are not computed candidates, nor are the rows of units a
+    # resumed run took from checkpoints (older summaries count neither: derived from the rows).
+    computed = sum(r.get("computed", r["candidates"] - r.get("skipped", 0)) for r in runs)
     wall = sum(r["wall_s"] for r in runs)
     core_s = sum(r["wall_s"] * r["threads"] for r in runs)
-    units = sum(r["units"] for r in runs)
+    # The units the runs computed (a resumed run's checkpointed ones were computed before).
+    units = sum(r["units"] - r.get("resumed", 0) for r in runs)
     memory = [r["peak_rss_mib"] for r in runs if r.get("peak_rss_mib") is not None]
     return {
         "night": night.name,

@@ -25,8 +25,14 @@ use crate::output::{
 };
 use crate::replan::{Method, Status};
 
-/// What the writer counts: units done, and of them resumed from checkpoints.
-type Tally = (usize, usize);
+/// What the writer counts: units done, of them resumed from checkpoints, and the candidates
+/// this run computed (the rows of the units it ran, less their skipped rows).
+#[derive(Debug, Clone, Copy, Default)]
+struct Tally {
+    done: usize,
+    resumed: usize,
+    computed: usize,
+}
 
 /// Settings of [`generate`].
 #[derive(Debug, Clone, PartialEq)]
@@ -97,6 +103,9 @@ pub struct Summary {
     pub skipped: usize,
     /// Of them, valid (status ok: collision-free and FC).
     pub valid: usize,
+    /// The candidates this run computed: the rows of the units it ran, less their skipped
+    /// ones; the rows of units resumed from checkpoints were computed by an earlier run.
+    pub computed: usize,
     /// Selected grasps that are valid, per method.
     pub selected: PerMethod,
     /// Of them, judged functional (where the objects carry ground truth), per method.
@@ -105,11 +114,11 @@ pub struct Summary {
     pub wall_s: f64,
     /// Worker threads.
     pub threads: usize,
-    /// Computed candidates (every row but the skipped ones) per second and worker thread: the
-    /// throughput figure, comparable across thread counts. Like `core_s_per_transfer`, it
-    /// counts the rows of resumed units too: compare the figures of complete runs only.
+    /// `computed` per second and worker thread: the throughput figure, comparable across
+    /// thread counts (a resumed run counts only the units it ran).
     pub computed_per_core_s: f64,
-    /// Thread-seconds per unit (a transfer): wall time times threads over the units.
+    /// Thread-seconds per unit (a transfer) this run computed: wall time times threads over
+    /// the units not resumed.
     pub core_s_per_transfer: f64,
     /// The process's peak resident memory (MiB), where the system says (Linux: `VmHWM`).
     pub peak_rss_mib: Option<f64>,
@@ -233,7 +242,7 @@ impl<'a> Generation<'a> {
             });
             writer.join().expect("the writer thread does not panic")
         })?;
-        let (_, resumed) = tally;
+        let Tally { resumed, computed, .. } = tally;
         let inputs: Vec<PathBuf> = units.iter().map(checkpoint).collect();
         let part = options.out.join(format!("part-{}-of-{}.parquet", shard.index, shard.count));
         let candidates = merge_candidate_files(&inputs, &part, &metadata)?;
@@ -249,12 +258,13 @@ impl<'a> Generation<'a> {
             candidates,
             skipped,
             valid,
+            computed,
             selected,
             functional,
             wall_s,
             threads,
-            computed_per_core_s: (candidates - skipped) as f64 / core_s,
-            core_s_per_transfer: core_s / total.max(1) as f64,
+            computed_per_core_s: computed as f64 / core_s,
+            core_s_per_transfer: core_s / (total - resumed).max(1) as f64,
             peak_rss_mib: peak_rss_mib(),
         })
     }
@@ -270,32 +280,33 @@ fn write_checkpoints(
     progress: &(dyn Fn(&UnitReport) + Sync),
 ) -> Result<Tally> {
     let total = units.len();
-    let (mut done, mut resumed) = (0, 0);
+    let mut tally = Tally::default();
     for (index, rows) in receiver {
         let unit = &units[index];
-        done += 1;
+        tally.done += 1;
         let from_checkpoint = rows.is_none();
         let (rows, valid, failed) = match rows {
             Some(rows) => {
                 write_candidates(checkpoint(unit), &rows, metadata)?;
                 let count = |status| rows.iter().filter(|r| r.candidate.status == status).count();
+                tally.computed += rows.len() - count(Status::Skipped);
                 (rows.len(), count(Status::Ok), count(Status::Failed) > 0)
             }
             None => (0, 0, false),
         };
-        resumed += usize::from(from_checkpoint);
+        tally.resumed += usize::from(from_checkpoint);
         let report = UnitReport {
             key: unit.key.clone(),
             rows,
             valid,
             failed,
             resumed: from_checkpoint,
-            done,
+            done: tally.done,
             total,
         };
         progress(&report);
     }
-    Ok((done, resumed))
+    Ok(tally)
 }
 
 /// What the summary counts of the finished units.

@@ -71,7 +71,8 @@ fn a_killed_run_resumes_from_its_finished_units() {
     let dir = tempfile::tempdir().unwrap();
     let manifest = load_manifest(manifest(dir.path(), false)).unwrap();
     let out = dir.path().join("db");
-    generate(&manifest, &options(&out, 2, Shard::ALL), &|_| {}).unwrap();
+    let first = generate(&manifest, &options(&out, 2, Shard::ALL), &|_| {}).unwrap();
+    assert_eq!((first.resumed, first.computed), (0, first.candidates - first.skipped));
     let complete = dir.path().join("complete.parquet");
     std::fs::copy(out.join("part-0-of-1.parquet"), &complete).unwrap();
     // A kill before the end: no part file, and only some units checkpointed.
@@ -80,11 +81,20 @@ fn a_killed_run_resumes_from_its_finished_units() {
     let mut files: Vec<_> =
         std::fs::read_dir(&checkpoints).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
+    // The unit run again: its rows are what the resumed run computes (none skipped here).
+    let rerun = table(&files[0]);
+    assert!(!rerun.column("status").contains(&"\"skipped\""));
     std::fs::remove_file(&files[0]).unwrap();
     let resumed = GenerateOptions { resume: true, ..options(&out, 2, Shard::ALL) };
     let summary = generate(&manifest, &resumed, &|_| {}).unwrap();
     assert_eq!(summary.resumed, 3);
     assert!(assert_same_rows(&out, &complete) > 0);
+    // Its throughput counts the unit it ran, not the three it took from checkpoints.
+    assert_eq!(summary.candidates, first.candidates);
+    assert_eq!(summary.computed, rerun.rows.len());
+    let core_s = summary.wall_s * summary.threads as f64;
+    assert!((summary.core_s_per_transfer - core_s).abs() < 1e-9 * core_s);
+    assert!((summary.computed_per_core_s - rerun.rows.len() as f64 / core_s).abs() < 1e-9);
 }
 
 #[test]
