@@ -349,7 +349,7 @@ mod tests {
     #[test]
     fn the_functional_candidates_a_selection_could_have_chosen_are_counted_among_valid_ones() {
         let (near, far) = (0.005, 0.030);
-        let rows = vec![
+        let mut rows = vec![
             // Selected (the lowest f_g), valid, the heavy contact 30 mm off: share 1/4, not
             // functional.
             row(Method::Warped, Status::Ok, (true, 0.1), [far, near], true),
@@ -370,7 +370,6 @@ mod tests {
         // Simulated: the three valid warped ones (the functional one and the one with a key off
         // its part held, the selected one did not), the invalid one that would be functional
         // (held, but no candidate), the naive selected one (did not hold).
-        let mut rows = rows;
         for (i, held) in [(0, false), (1, true), (2, true), (3, true), (4, false)] {
             rows[i].sim_pass = Some(held);
         }

@@ -459,7 +459,8 @@ fn tables_count_the_database_s_rows(
         let row = table.iter().find(|r| r[0] == label).unwrap_or_else(|| panic!("no {label:?}"));
         fraction(&row[total])
     };
-    let mut counted = std::collections::BTreeMap::<&str, usize>::new();
+    // Per method name: the transfers counted under each heading.
+    let mut counted = std::collections::BTreeMap::<(&str, &str), usize>::new();
     let mut stages = std::collections::BTreeMap::<&str, usize>::new();
     for method in [Method::Warped, Method::Naive] {
         let m = method.name();
@@ -478,20 +479,14 @@ fn tables_count_the_database_s_rows(
             let holding = valid_rows
                 .filter(|r| r.functional == Some(true) && r.sim_pass == Some(true))
                 .count();
-            *counted.entry(m).or_default() += usize::from(success);
-            *counted
-                .entry(if method == Method::Warped { "warped stable" } else { "naive stable" })
-                .or_default() += usize::from(chosen.is_some());
-            *counted
-                .entry(if method == Method::Warped {
-                    "warped generated"
-                } else {
-                    "naive generated"
-                })
-                .or_default() += usize::from(functional > 0);
-            *counted
-                .entry(if method == Method::Warped { "warped holding" } else { "naive holding" })
-                .or_default() += usize::from(holding > 0);
+            for (what, yes) in [
+                ("success", success),
+                ("stable", chosen.is_some()),
+                ("generated", functional > 0),
+                ("holding", holding > 0),
+            ] {
+                *counted.entry((m, what)).or_default() += usize::from(yes);
+            }
             if success && method == Method::Warped {
                 *stages.entry(chosen.unwrap().stage.name()).or_default() += 1;
             }
@@ -505,32 +500,21 @@ fn tables_count_the_database_s_rows(
         }
     }
     let n = EVAL_TRANSFERS.len();
-    let count = |key: &str| counted.get(key).copied().unwrap_or(0);
-    assert_eq!(cell(table3, "with warps"), (count("warped"), n));
-    assert_eq!(cell(table3, "naive"), (count("naive"), n));
-    assert_eq!(cell(table3, "with warps, stable"), (count("warped stable"), n));
-    assert_eq!(cell(table3, "naive, stable"), (count("naive stable"), n));
-    assert_eq!(
-        cell(selection, "with warps, a functional candidate generated"),
-        (count("warped generated"), n)
-    );
-    assert_eq!(
-        cell(selection, "naive, a functional candidate generated"),
-        (count("naive generated"), n)
-    );
-    assert_eq!(cell(selection, "with warps, selected functional"), (count("warped"), n));
-    assert_eq!(cell(selection, "naive, selected functional"), (count("naive"), n));
-    assert_eq!(
-        cell(selection, "with warps, a simulated candidate functional and holding"),
-        (count("warped holding"), n)
-    );
-    assert_eq!(
-        cell(selection, "naive, a simulated candidate functional and holding"),
-        (count("naive holding"), n)
-    );
+    let count = |m: &str, what: &str| counted.get(&(m, what)).copied().unwrap_or(0);
+    for (m, label) in [("warped", "with warps"), ("naive", "naive")] {
+        assert_eq!(cell(table3, label), (count(m, "success"), n));
+        assert_eq!(cell(table3, &format!("{label}, stable")), (count(m, "stable"), n));
+        for (row, what) in [
+            ("a functional candidate generated", "generated"),
+            ("selected functional", "success"),
+            ("a simulated candidate functional and holding", "holding"),
+        ] {
+            assert_eq!(cell(selection, &format!("{label}, {row}")), (count(m, what), n), "{row}");
+        }
+    }
     for stage in ["feasibility", "sampling", "realignment"] {
         let k = stages.get(stage).copied().unwrap_or(0);
-        assert_eq!(cell(table1, stage), (k, count("warped")), "{stage}");
+        assert_eq!(cell(table1, stage), (k, count("warped", "success")), "{stage}");
     }
 }
 
