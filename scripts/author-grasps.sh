@@ -20,6 +20,17 @@ esac
 out=${2:-${out:-datasets/grasps/$hand}}
 mkdir -p "$out"
 cargo build --release --locked --quiet
+# The Allegro grasps that stay as committed (authored before `author` required the hold): the
+# holding grasps it finds for these recipes lost functional transfers on the development set,
+# where the six others it finds did not (README, Results: "Allegro source grasps that hold").
+declare -A keep=()
+if [[ $hand == allegro ]]; then
+    for kept in bottle_body:bottle_00 drill_handle:drill_00 drill_handle:drill_02 \
+        hammer_choked:hammer_00 shovel_handle_lower:shovel_handle_00 \
+        spray_bottle_trigger:spray_bottle_00 spray_bottle_support:spray_bottle_00; do
+        keep[$kept]=1
+    done
+fi
 # author RECIPE OBJECT[:SEED]...: the recipe on each object, with the replanner's seed (default
 # 0; a few objects need another start to find a grasp the judge accepts); where none is found,
 # the next five seeds are tried.
@@ -29,6 +40,10 @@ author() {
     for spec in "$@"; do
         local object=${spec%%:*} seed=0
         [[ $spec == *:* ]] && seed=${spec##*:}
+        if [[ -n ${keep[$recipe:$object]:-} ]]; then
+            echo "kept as committed: $recipe on $object" >&2
+            continue
+        fi
         local try done=false
         for try in $(seq "$seed" $((seed + 5))); do
             if ./target/release/warpgrasp author "datasets/recipes/$recipe.toml" "${hand_option[@]}" \

@@ -216,9 +216,21 @@ const DLR_HOLDING: [&str; 6] = [
     "spray_bottle_00_trigger",
 ];
 
-/// The Allegro source grasps, all authored before `author` required the hold, that hold all
-/// the same (the README's Results); the other 18 do not.
-const ALLEGRO_HOLDING: [&str; 2] = ["drill_01_trigger", "shovel_handle_00_upper"];
+/// The Allegro source grasps that hold on their own source object (the README's Results): the
+/// six that `author` wrote since it requires the hold and that passed the acceptance rule. Of
+/// the other 14, all authored before that requirement, none holds: for 7 (the joysticks'
+/// buttons, the shovel's crossbar and side grips, drill_01's handle, drill_02's trigger, the
+/// bottle's neck) `scripts/author-grasps.sh allegro` finds no grasp that holds, and the holding
+/// grasps it finds for the other 7 cost functional transfers on the development set, so the
+/// files that do not hold stay. Both halves are checked, so that the README's list stays true.
+const ALLEGRO_HOLDING: [&str; 6] = [
+    "drill_00_trigger",
+    "drill_01_trigger",
+    "hammer_00_handle",
+    "mug_00_body",
+    "mug_00_handle",
+    "shovel_handle_00_upper",
+];
 
 /// The LEAP source grasps, all authored before `author` required the hold, that hold all the
 /// same; the other 14 do not.
