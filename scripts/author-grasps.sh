@@ -20,17 +20,22 @@ esac
 out=${2:-${out:-datasets/grasps/$hand}}
 mkdir -p "$out"
 cargo build --release --locked --quiet
-# The Allegro grasps that stay as committed (authored before `author` required the hold): the
-# holding grasps it finds for these recipes lost functional transfers on the development set,
-# where the six others it finds did not (README, Results: "Allegro source grasps that hold").
+# RECIPE:OBJECT grasps that stay as committed, whatever `author` finds (README, Results).
+# DLR/HIT: the neck grasp stays the fingertip pinch of the neck; the grasp that `author` now finds
+# for the recipe holds, but by wrapping the whole bottle with the palm and the proximal links,
+# and its transfers are judged (and fail) as that other grasp. Allegro: the files authored before
+# `author` required the hold; the holding grasps it finds for these recipes lost functional
+# transfers on the development set, where the six others it finds did not ("Allegro source
+# grasps that hold").
 declare -A keep=()
-if [[ $hand == allegro ]]; then
-    for kept in bottle_body:bottle_00 drill_handle:drill_00 drill_handle:drill_02 \
-        hammer_choked:hammer_00 shovel_handle_lower:shovel_handle_00 \
-        spray_bottle_trigger:spray_bottle_00 spray_bottle_support:spray_bottle_00; do
-        keep[$kept]=1
-    done
-fi
+case $hand in
+    dlr_hit2) kept=(bottle_neck:bottle_00) ;;
+    allegro) kept=(bottle_body:bottle_00 drill_handle:drill_00 drill_handle:drill_02
+        hammer_choked:hammer_00 shovel_handle_lower:shovel_handle_00
+        spray_bottle_trigger:spray_bottle_00 spray_bottle_support:spray_bottle_00) ;;
+    *) kept=() ;;
+esac
+for spec in "${kept[@]}"; do keep[$spec]=1; done
 # author RECIPE OBJECT[:SEED]...: the recipe on each object, with the replanner's seed (default
 # 0; a few objects need another start to find a grasp the judge accepts); where none is found,
 # the next five seeds are tried.
@@ -72,14 +77,7 @@ author bottle_body bottle_00
 # stay force closure when closed again from their files (as these seeds' first tries did).
 # With the LEAP hand, seeds 0 and 1 gave such a grasp (epsilon 0.0003) or none; seed 2 gives
 # epsilon 0.0155.
-# The DLR/HIT neck grasp stays the committed fingertip pinch of the neck: the grasp that `author`
-# now finds for the recipe holds, but by wrapping the whole bottle with the palm and the proximal
-# links, and its transfers are judged (and fail) as that other grasp (README, Results).
-case $hand in
-    leap) author bottle_neck bottle_00:2 ;;
-    dlr_hit2) ;;
-    *) author bottle_neck bottle_00 ;;
-esac
+if [[ $hand == leap ]]; then author bottle_neck bottle_00:2; else author bottle_neck bottle_00; fi
 # With the Allegro and LEAP hands, seed 0 gave such a grasp (epsilon 0.0001 and 0.0025); seed 1
 # gives epsilon 0.0022 and 0.0019.
 if [[ $hand == dlr_hit2 ]]; then author hammer_handle hammer_00; else author hammer_handle hammer_00:1; fi
