@@ -26,14 +26,19 @@ cargo build --release --locked --quiet
 # and its transfers are judged (and fail) as that other grasp. Allegro: the files authored before
 # `author` required the hold; the holding grasps it finds for these recipes lost functional
 # transfers on the development set, where the six others it finds did not ("Allegro source
-# grasps that hold").
+# grasps that hold"). LEAP: likewise ("LEAP source grasps that hold"), and three grasps authored
+# before the requirement that hold all the same (drill_02's trigger, the mug's body, the shovel's
+# upper grip), for which `author` now finds other holding grasps not measured against them.
 declare -A keep=()
 case $hand in
     dlr_hit2) kept=(bottle_neck:bottle_00) ;;
     allegro) kept=(bottle_body:bottle_00 drill_handle:drill_00 drill_handle:drill_02
         hammer_choked:hammer_00 shovel_handle_lower:shovel_handle_00
         spray_bottle_trigger:spray_bottle_00 spray_bottle_support:spray_bottle_00) ;;
-    *) kept=() ;;
+    leap) kept=(bottle_body:bottle_00 drill_trigger:drill_00 drill_handle:drill_01
+        drill_handle:drill_02 mug_handle:mug_00 shovel_handle_side:shovel_handle_00
+        spray_bottle_support:spray_bottle_00 drill_trigger:drill_02 mug_body:mug_00
+        shovel_handle_upper:shovel_handle_00) ;;
 esac
 for spec in "${kept[@]}"; do keep[$spec]=1; done
 # author RECIPE OBJECT[:SEED]...: the recipe on each object, with the replanner's seed (default

@@ -232,10 +232,23 @@ const ALLEGRO_HOLDING: [&str; 6] = [
     "shovel_handle_00_upper",
 ];
 
-/// The LEAP source grasps, all authored before `author` required the hold, that hold all the
-/// same; the other 14 do not.
-const LEAP_HOLDING: [&str; 4] =
-    ["drill_02_trigger", "mug_00_body", "shovel_handle_00_lower", "shovel_handle_00_upper"];
+/// The LEAP source grasps that hold on their own source object (the README's Results): four
+/// authored before `author` required the hold that hold all the same (drill_02's trigger, the
+/// mug's body, the shovel's lower and upper grips), and the four that `author` wrote since and
+/// that passed the acceptance rule. Of the other 10, none holds: for 3 (the bottle's neck, the
+/// hammer's handle grasp, joystick_01's button) `scripts/author-grasps.sh leap` finds no grasp
+/// that holds, and the holding grasps it finds for the other 7 cost functional transfers on the
+/// development set. Both halves are checked, so that the README's list stays true.
+const LEAP_HOLDING: [&str; 8] = [
+    "drill_00_handle",
+    "drill_01_trigger",
+    "drill_02_trigger",
+    "hammer_00_choked",
+    "mug_00_body",
+    "shovel_handle_00_lower",
+    "shovel_handle_00_upper",
+    "spray_bottle_00_trigger",
+];
 
 #[test]
 fn the_dlr_source_grasps_authored_to_hold_hold_on_their_source_object_and_the_rest_do_not() {
