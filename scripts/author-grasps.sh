@@ -26,9 +26,11 @@ cargo build --release --locked --quiet
 # and its transfers are judged (and fail) as that other grasp. Allegro: the files authored before
 # `author` required the hold; the holding grasps it finds for these recipes lost functional
 # transfers on the development set, where the six others it finds did not ("Allegro source
-# grasps that hold"). LEAP: likewise ("LEAP source grasps that hold"), and three grasps authored
-# before the requirement that hold all the same (drill_02's trigger, the mug's body, the shovel's
-# upper grip), for which `author` now finds other holding grasps not measured against them.
+# grasps that hold"). LEAP: the seven whose holding replacements lost functional transfers on the
+# development set, where the four others did not ("LEAP source grasps that hold"), and three
+# grasps authored before the requirement that hold all the same (drill_02's trigger, the mug's
+# body, the shovel's upper grip), for which `author` now finds other holding grasps, not
+# measured against them.
 declare -A keep=()
 case $hand in
     dlr_hit2) kept=(bottle_neck:bottle_00) ;;

@@ -232,10 +232,10 @@ const ALLEGRO_HOLDING: [&str; 6] = [
     "shovel_handle_00_upper",
 ];
 
-/// The LEAP source grasps that hold on their own source object (the README's Results): four
-/// authored before `author` required the hold that hold all the same (drill_02's trigger, the
-/// mug's body, the shovel's lower and upper grips), and the four that `author` wrote since and
-/// that passed the acceptance rule. Of the other 10, none holds: for 3 (the bottle's neck, the
+/// The LEAP source grasps that hold on their own source object (the README's Results): four that
+/// were authored before `author` required the hold and hold all the same (drill_02's trigger,
+/// the mug's body, the shovel's lower and upper grips), and the four that `author` wrote since
+/// and that passed the acceptance rule. Of the other 10, none holds: for 3 (the bottle's neck, the
 /// hammer's handle grasp, joystick_01's button) `scripts/author-grasps.sh leap` finds no grasp
 /// that holds, and the holding grasps it finds for the other 7 cost functional transfers on the
 /// development set. Both halves are checked, so that the README's list stays true.
