@@ -23,7 +23,11 @@ cargo build --release --locked --quiet
 # RECIPE:OBJECT grasps that stay as committed, whatever `author` finds (README, Results).
 # DLR/HIT: the neck grasp stays the fingertip pinch of the neck; the grasp that `author` now finds
 # for the recipe holds, but by wrapping the whole bottle with the palm and the proximal links,
-# and its transfers are judged (and fail) as that other grasp. Allegro: the files authored before
+# and its transfers are judged (and fail) as that other grasp. drill_00's handle grasp holds as
+# authored from the shared recipe; the holding grasps of the power recipes for drill_01's handle,
+# the mug's handle and the spray bottle's support lost functional transfers on the development
+# set, where those of drill_02's handle, the hammer's choked grasp and the shovel's upper grip
+# did not ("Power recipes"). Allegro: the files authored before
 # `author` required the hold; the holding grasps it finds for these recipes lost functional
 # transfers on the development set, where the six others it finds did not ("Allegro source
 # grasps that hold"). LEAP: the seven whose holding replacements lost functional transfers on the
@@ -33,7 +37,8 @@ cargo build --release --locked --quiet
 # measured against them.
 declare -A keep=()
 case $hand in
-    dlr_hit2) kept=(bottle_neck:bottle_00) ;;
+    dlr_hit2) kept=(bottle_neck:bottle_00 drill_handle:drill_00 drill_handle:drill_01
+        mug_handle:mug_00 spray_bottle_support:spray_bottle_00) ;;
     allegro) kept=(bottle_body:bottle_00 drill_handle:drill_00 drill_handle:drill_02
         hammer_choked:hammer_00 shovel_handle_lower:shovel_handle_00
         spray_bottle_trigger:spray_bottle_00 spray_bottle_support:spray_bottle_00) ;;
@@ -43,12 +48,19 @@ case $hand in
         shovel_handle_upper:shovel_handle_00) ;;
 esac
 for spec in "${kept[@]}"; do keep[$spec]=1; done
+# A hand's own recipes (datasets/recipes/HAND/) replace the shared ones of the same name: the
+# DLR/HIT hand's power grasps, which name the palm and the proximal links (README, "Power
+# recipes"). Two of them find their grasp only with a four times larger search.
+declare -A wide=([dlr_hit2:shovel_handle_upper]=1 [dlr_hit2:hammer_choked]=1)
 # author RECIPE OBJECT[:SEED]...: the recipe on each object, with the replanner's seed (default
 # 0; a few objects need another start to find a grasp the judge accepts); where none is found,
 # the next five seeds are tried.
 author() {
     local recipe=$1
     shift
+    local file=datasets/recipes/$recipe.toml search=()
+    [[ -f datasets/recipes/$hand/$recipe.toml ]] && file=datasets/recipes/$hand/$recipe.toml
+    [[ -n ${wide[$hand:$recipe]:-} ]] && search=(--starts 1024 --replans 24)
     for spec in "$@"; do
         local object=${spec%%:*} seed=0
         [[ $spec == *:* ]] && seed=${spec##*:}
@@ -58,7 +70,7 @@ author() {
         fi
         local try done=false
         for try in $(seq "$seed" $((seed + 5))); do
-            if ./target/release/warpgrasp author "datasets/recipes/$recipe.toml" "${hand_option[@]}" \
+            if ./target/release/warpgrasp author "$file" "${hand_option[@]}" "${search[@]}" \
                 --object "datasets/default/$object.ply" --seed "$try" \
                 --out "$out/${object}_${recipe##*_}.toml"; then
                 done=true

@@ -8,8 +8,10 @@ use std::time::Instant;
 use anyhow::Context as _;
 use serde::Serialize;
 use warpgrasp::datasets::InstanceInfo;
-use warpgrasp::eval::{AuthorConfig, author_grasp, load_recipe};
-use warpgrasp::hand::{HandShapes, load_hand_description};
+use warpgrasp::eval::{
+    AuthorConfig, Survey, author_grasp, load_recipe, recipe_toml, survey_recipe,
+};
+use warpgrasp::hand::{Hand, HandShapes, load_hand_description};
 use warpgrasp::io::load_mesh;
 use warpgrasp::replan::ReplanConfig;
 use warpgrasp::validate::ValidateConfig;
@@ -29,7 +31,7 @@ pub struct Args {
     /// contacts name roles (finger and segment) authors a grasp for any hand.
     #[arg(long)]
     hand: Option<PathBuf>,
-    /// Where to write the grasp (GRASP.toml).
+    /// Where to write the grasp (GRASP.toml), or with `--survey` the recipe (RECIPE.toml).
     #[arg(long)]
     out: PathBuf,
     /// Hand orientations tried as starts of the reach optimisation.
@@ -45,6 +47,13 @@ pub struct Args {
     /// DexGraspBench's fixed load) instead of the object's own weight.
     #[arg(long, value_parser = positive_mass)]
     load_mass: Option<f64>,
+    /// Survey instead of authoring: simulate the first N candidates that put the recipe's key
+    /// contacts on their parts (lowest f_g first, whatever their share of the recipe), list them,
+    /// and write to `--out` a recipe of the contacts of the one that holds and makes the best
+    /// power grasp (the palm touching, a wrap of proximal links, then the recipe's share). For
+    /// reading a power grasp's recipe off grasps that hold: give the palm a contact in RECIPE.
+    #[arg(long, value_name = "N")]
+    survey: Option<usize>,
 }
 
 /// The search-size options of a command line that differ from the defaults (so that a grasp
@@ -106,23 +115,41 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         },
         ..defaults
     };
-    let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config)?;
     let folder = args.out.parent().unwrap_or(Path::new("."));
     let relative_hand = relative_path(&hand_path, folder)?;
     let option = |name: &str, value: &Option<PathBuf>| {
         value.as_ref().map(|v| format!(" --{name} {}", v.display())).unwrap_or_default()
     };
-    let mut comment = format!(
-        "Authored by `warpgrasp author {}{}{}{}{}` (warpgrasp {}, seed {}) on {}.\n\
-         Force closure with epsilon {:.4}; the judge matches {:.0} % of the recipe's weight.",
+    let command = format!(
+        "warpgrasp author {}{}{}{}{}{}",
         args.recipe.display(),
         option("hand", &args.hand),
         option("object", &args.object),
         search(args.starts, args.replans, &AuthorConfig::default()),
         args.load_mass.map(|m| format!(" --load-mass {m}")).unwrap_or_default(),
+        args.survey.map(|n| format!(" --survey {n}")).unwrap_or_default(),
+    );
+    let object_name = object.file_name().unwrap_or_default().to_string_lossy().to_string();
+    if let Some(count) = args.survey {
+        let survey = survey_recipe(&hand, &shapes, &mesh, &recipe, &info, &config, count)?;
+        return write_survey(
+            &args,
+            &hand,
+            &info,
+            &survey,
+            &command,
+            &object_name,
+            &relative_hand,
+            clock,
+            output,
+        );
+    }
+    let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config)?;
+    let mut comment = format!(
+        "Authored by `{command}` (warpgrasp {}, seed {}) on {object_name}.\n\
+         Force closure with epsilon {:.4}; the judge matches {:.0} % of the recipe's weight.",
         env!("CARGO_PKG_VERSION"),
         args.seed,
-        object.file_name().unwrap_or_default().to_string_lossy(),
         authored.candidate.epsilon.unwrap_or(f64::NAN),
         100.0 * authored.judgement.share,
     );
@@ -167,6 +194,89 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What `author --survey` prints.
+#[derive(Serialize)]
+struct SurveyReport<'a> {
+    out: Option<&'a Path>,
+    survey: &'a Survey,
+    best: Option<usize>,
+    seconds: f64,
+}
+
+/// Writes the survey's best holding candidate as a recipe (if one holds) and reports the survey.
+#[allow(clippy::too_many_arguments)]
+fn write_survey(
+    args: &Args,
+    hand: &Hand,
+    info: &InstanceInfo,
+    survey: &Survey,
+    command: &str,
+    object: &str,
+    relative_hand: &str,
+    clock: Instant,
+    output: Output,
+) -> anyhow::Result<ExitCode> {
+    let best = survey.best(hand);
+    let index = best.and_then(|b| survey.candidates.iter().position(|c| std::ptr::eq(c, b)));
+    if let Some(best) = best {
+        let holding = survey.candidates.iter().filter(|c| c.holds).count();
+        let comment = format!(
+            "Surveyed by `{command}` (warpgrasp {}, seed {}) on {object}:\n\
+             of {} candidates simulated, {holding} hold; these are the contacts of the one that\n\
+             makes the best power grasp (f_g {:.4}, {:.0} % of the surveyed recipe's weight),\n\
+             rounded to the millimetre.",
+            env!("CARGO_PKG_VERSION"),
+            args.seed,
+            survey.candidates.len(),
+            best.f_g,
+            100.0 * best.share,
+        );
+        let text = recipe_toml(
+            hand,
+            info,
+            &best.contacts,
+            &survey.weights,
+            &survey.keys,
+            relative_hand,
+            &comment,
+        );
+        warpgrasp::io::write_atomically(&args.out, text.as_bytes())?;
+    }
+    let report = SurveyReport {
+        out: best.map(|_| args.out.as_path()),
+        survey,
+        best: index,
+        seconds: clock.elapsed().as_secs_f64(),
+    };
+    if output.json {
+        outln!("{}", serde_json::to_string_pretty(&report)?);
+    } else if !output.quiet {
+        outln!(
+            "{} valid candidates, {} with the key contacts on their parts; {} simulated:",
+            survey.valid,
+            survey.accepted,
+            survey.candidates.len()
+        );
+        for (i, c) in survey.candidates.iter().enumerate() {
+            let links: Vec<&str> = c.contacts.iter().map(|c| c.link.as_str()).collect();
+            outln!(
+                "  {}{:>3} {} f_g {:.4}, share {:.2}: {}",
+                if Some(i) == index { '*' } else { ' ' },
+                i,
+                if c.holds { "holds  " } else { "drops  " },
+                c.f_g,
+                c.share,
+                links.join(", ")
+            );
+        }
+        match best {
+            Some(_) => outln!("wrote {} (*); {:.1} s", args.out.display(), report.seconds),
+            None => outln!("none holds: nothing written; {:.1} s", report.seconds),
+        }
+    }
+    Ok(if best.is_some() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
 /// `path` relative to the folder `from`, with `/` separators (both made absolute first).

@@ -105,6 +105,18 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
                     r.weight
                 );
             }
+            let p = &hand.palm_point;
+            outln!(
+                "  palm point (for recipes' palm contacts): ({:.4}, {:.4}, {:.4}) normal ({:.2}, \
+                 {:.2}, {:.2}) on {}",
+                p.point.x,
+                p.point.y,
+                p.point.z,
+                p.normal.x,
+                p.normal.y,
+                p.normal.z,
+                model.links[p.link]
+            );
         }
         None => outln!(
             "  no hand description (.toml) next to the URDF: palm, fingers and reference points unknown"

@@ -10,9 +10,8 @@
 //! grasp as read back from the file still closes to force closure and holds on the object in
 //! the physics test (else the next one). Every pose is closed twice, as it is and after the open
 //! hand approached to contact along its palm normal, so that a grasp may wrap the object with
-//! the palm and the proximal links.
-
-use std::collections::BTreeMap;
+//! the palm and the proximal links. A recipe's palm contact pulls the palm's reference point
+//! ([`Hand::palm_point`]) to its target as the fingers' contacts pull theirs.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 use rand::SeedableRng;
@@ -23,7 +22,9 @@ use super::recipe::{ContactLink, Recipe};
 use crate::datasets::{GroundTruth, InstanceInfo};
 use crate::error::{Error, Result};
 use crate::geometry::Mesh;
-use crate::hand::{ApproachConfig, Hand, HandShapes, Kinematics, ObjectCollider, RoleLink};
+use crate::hand::{
+    ApproachConfig, ClosingConfig, Hand, HandShapes, Kinematics, ObjectCollider, RoleLink,
+};
 use crate::judge::{
     CanonicalContact, JudgeConfig, Judgement, KeyContact, canonical_contacts, judge,
 };
@@ -33,6 +34,7 @@ use crate::replan::{
     optimise_reach, replan, sample_rotation_within,
 };
 use crate::validate::{SimObject, ValidateConfig, validate_grasp};
+use crate::warp::SourceContact;
 
 /// Settings of [`author_grasp`].
 #[derive(Debug, Clone, PartialEq)]
@@ -130,6 +132,7 @@ pub fn recipe_targets(
     let hand_name = &hand.model.name;
     for (i, c) in recipe.contacts.iter().enumerate() {
         let link = match &c.link {
+            ContactLink::Palm => hand.palm,
             ContactLink::Link(name) => hand.model.link(name).ok_or_else(|| {
                 bad(format!(
                     "contact {} names link {name:?}, which hand {hand_name} does not have",
@@ -167,9 +170,14 @@ pub fn recipe_targets(
             hand.reference_points.iter().position(|r| r.link == link).ok_or_else(|| {
                 bad(format!(
                     "contact {} ({}): link {link_name:?} has no reference point, so nothing \
-                     can reach for it",
+                     can reach for it{}",
                     i + 1,
-                    c.link
+                    c.link,
+                    if link == hand.palm {
+                        "; author on `Hand::with_palm_reference`, which gives the palm one"
+                    } else {
+                        ""
+                    }
                 ))
             })?;
         let part = info.parts.iter().position(|p| p == &c.part).ok_or_else(|| {
@@ -214,125 +222,222 @@ pub fn author_grasp(
     info: &InstanceInfo,
     config: &AuthorConfig,
 ) -> Result<Authored> {
-    let truth = GroundTruth::new(mesh)?;
-    let collider = ObjectCollider::new(mesh)?;
-    let mapped = recipe_targets(hand, mesh, &truth, info, recipe)?;
-    let scene =
-        Scene { hand, shapes, object: &collider, frame: WrenchFrame::of(&mesh.mass_properties()) };
-    let mut starts = reach_starts(hand, &mapped.targets, config);
-    starts.truncate(config.replans);
-    let mut accepted: Vec<(Candidate, Judgement)> = Vec::new();
-    let (mut valid, mut best_share) = (0, 0.0f64);
-    for (k, start) in starts.iter().enumerate() {
-        let replan_config = ReplanConfig {
-            seed: config.replan.seed.wrapping_add(k as u64),
-            ..config.replan.clone()
-        };
-        for candidate in replan(&scene, &mapped.targets, start, &replan_config).candidates {
-            if candidate.status != Status::Ok {
-                continue;
-            }
-            valid += 1;
-            let contacts = canonical_contacts(hand, &truth, &candidate.contacts);
-            let verdict = judge(&mapped.reference, &mapped.keys, &contacts, &config.judge);
-            tracing::debug!(
-                start = k,
-                stage = candidate.stage.name(),
-                f_g = candidate.f_g,
-                share = verdict.share,
-                errors = ?verdict.errors,
-                moved = candidate.removal_translation,
-                links = ?contacts.iter().map(|c| (c.link.as_str(), c.part)).collect::<Vec<_>>(),
-                "valid candidate"
-            );
-            best_share = best_share.max(verdict.share);
-            if !verdict.functional {
-                continue;
-            }
-            accepted.push((candidate, verdict));
-        }
-    }
-    let functional = accepted.len();
-    let weights: BTreeMap<String, f64> =
-        mapped.reference.iter().map(|r| (r.link.clone(), r.weight)).collect();
-    let key: BTreeMap<String, String> =
-        mapped.keys.iter().map(|k| (k.link.clone(), info.parts[k.part].clone())).collect();
-    let grasp_of = |candidate: &Candidate| SourceGrasp {
-        hand: None,
-        pose: candidate.pose,
-        joints: hand
-            .model
-            .dofs
-            .iter()
-            .zip(&candidate.q)
-            .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
-            .collect(),
-        weights: weights.clone(),
-        key: key.clone(),
-    };
+    let search = Search::new(hand, shapes, mesh, recipe, info)?;
+    let found = search.run(config);
+    let functional = found.accepted.len();
+    let mut tester = search.tester(config)?;
     // Lowest f_g first (the earliest of equals); the grasp must stay force closure when its
     // file's hand is closed again, as every user of the file does: a candidate on the edge of
-    // force closure may lose a contact there.
-    accepted.sort_by(|a, b| a.0.f_g.total_cmp(&b.0.f_g));
-    let mut evaluator = QualityEvaluator::new(scene.frame, config.replan.quality);
-    let body = config.physics.as_ref().map(|p| SimObject::new(mesh, p)).transpose()?;
+    // force closure may lose a contact there; and, where the config asks, hold on the object (at
+    // most `max_simulated` simulated).
     let mut simulated = 0;
-    // The grasp as every user of its file sees it: closed again from the file once, then force
-    // closure there and, where the config asks, holding on the object (at most
-    // `max_simulated` simulated).
-    let mut passes = |grasp: &SourceGrasp| {
-        let Ok((q, contacts)) = grasp.contacts(hand, shapes, &collider, &config.replan.closing)
-        else {
-            return false;
-        };
-        let points: Vec<Contact> =
-            contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
-        if !evaluator.evaluate(&points).fc {
-            return false;
-        }
-        let (Some(physics), Some(body)) = (&config.physics, &body) else { return true };
-        simulated += 1;
-        if simulated > config.max_simulated {
-            return false;
-        }
-        let validation = validate_grasp(hand, shapes, body, &collider, &grasp.pose, &q, physics);
-        tracing::debug!(
-            pass = validation.pass,
-            squeeze_m = validation.squeeze_displacement,
-            squeeze_rad = validation.squeeze_rotation,
-            directions = ?validation.directions,
-            contacts = ?contacts.iter().map(|c| c.link.as_deref().unwrap_or("?")).collect::<Vec<_>>(),
-            "simulated"
-        );
-        validation.pass
-    };
-    let found = accepted.into_iter().find_map(|(candidate, judgement)| {
-        let grasp = grasp_of(&candidate);
-        passes(&grasp.as_read_back()).then_some((grasp, candidate, judgement))
+    let chosen = found.accepted.into_iter().find_map(|(candidate, judgement)| {
+        let grasp = search.grasp_of(&candidate);
+        let test = tester.test(&grasp.as_read_back(), simulated < config.max_simulated)?;
+        simulated += usize::from(test.holds.is_some());
+        test.holds.unwrap_or(config.physics.is_none()).then_some((grasp, candidate, judgement))
     });
-    let Some((grasp, candidate, judgement)) = found else {
+    let Some((grasp, candidate, judgement)) = chosen else {
         return Err(Error::InvalidParameter {
             name: "recipe",
             detail: format!(
-                "{}: no grasp found: {valid} valid candidates, {functional} functional, none \
+                "{}: no grasp found: {} valid candidates, {functional} functional, none \
                  of those still force closure when the hand is closed again from the written \
                  grasp{} (best share of the recipe's weight matched: {:.2}, needed {:.2} with \
                  every key contact on its part); move the contacts to where the hand can reach \
                  them together",
                 recipe.path.display(),
+                found.valid,
                 match config.physics {
-                    Some(_) => format!(
-                        " and holding on the object in the physics test ({} simulated)",
-                        simulated.min(config.max_simulated)
-                    ),
+                    Some(_) => {
+                        format!(
+                            " and holding on the object in the physics test ({simulated} simulated)"
+                        )
+                    }
                     None => String::new(),
                 },
-                best_share,
+                found.best_share,
                 config.judge.min_share
             ),
         });
     };
-    Ok(Authored { grasp, candidate, judgement, valid, functional, dropped: mapped.dropped })
+    Ok(Authored {
+        grasp,
+        candidate,
+        judgement,
+        valid: found.valid,
+        functional,
+        dropped: search.mapped.dropped,
+    })
+}
+
+/// The authoring search on one object: the hand (with the palm's reference point), the object's
+/// ground truth and collider, and the recipe's targets on it.
+pub(super) struct Search<'a> {
+    pub(super) hand: Hand,
+    pub(super) shapes: &'a HandShapes,
+    pub(super) mesh: &'a Mesh,
+    pub(super) info: &'a InstanceInfo,
+    pub(super) truth: GroundTruth,
+    pub(super) collider: ObjectCollider,
+    pub(super) mapped: RecipeTargets,
+}
+
+/// What a search found: the valid candidates the judge accepts, lowest f_g first (the earliest
+/// of equals), with the number of valid candidates and the best share of the recipe's weight.
+pub(super) struct Found {
+    pub(super) accepted: Vec<(Candidate, Judgement)>,
+    pub(super) valid: usize,
+    pub(super) best_share: f64,
+}
+
+/// A grasp as every user of its file sees it: closed again from the file once, its contacts
+/// there, whether those are force closure and, if it was simulated, whether it holds.
+pub(super) struct ReadBack {
+    pub(super) contacts: Vec<SourceContact>,
+    pub(super) holds: Option<bool>,
+}
+
+impl<'a> Search<'a> {
+    pub(super) fn new(
+        hand: &Hand,
+        shapes: &'a HandShapes,
+        mesh: &'a Mesh,
+        recipe: &Recipe,
+        info: &'a InstanceInfo,
+    ) -> Result<Self> {
+        // The palm among the reference points, so that a power grasp's palm contact is a target.
+        let hand = hand.with_palm_reference();
+        let truth = GroundTruth::new(mesh)?;
+        let collider = ObjectCollider::new(mesh)?;
+        let mapped = recipe_targets(&hand, mesh, &truth, info, recipe)?;
+        Ok(Self { hand, shapes, mesh, info, truth, collider, mapped })
+    }
+
+    fn scene(&self) -> Scene<'_> {
+        Scene {
+            hand: &self.hand,
+            shapes: self.shapes,
+            object: &self.collider,
+            frame: WrenchFrame::of(&self.mesh.mass_properties()),
+        }
+    }
+
+    /// Replans from the best reach starts and judges every valid candidate with `config.judge`.
+    pub(super) fn run(&self, config: &AuthorConfig) -> Found {
+        let (hand, scene) = (&self.hand, self.scene());
+        let mut starts = reach_starts(hand, &self.mapped.targets, config);
+        starts.truncate(config.replans);
+        let mut found = Found { accepted: Vec::new(), valid: 0, best_share: 0.0 };
+        for (k, start) in starts.iter().enumerate() {
+            let replan_config = ReplanConfig {
+                seed: config.replan.seed.wrapping_add(k as u64),
+                ..config.replan.clone()
+            };
+            for candidate in replan(&scene, &self.mapped.targets, start, &replan_config).candidates
+            {
+                if candidate.status != Status::Ok {
+                    continue;
+                }
+                found.valid += 1;
+                let contacts = canonical_contacts(hand, &self.truth, &candidate.contacts);
+                let verdict =
+                    judge(&self.mapped.reference, &self.mapped.keys, &contacts, &config.judge);
+                tracing::debug!(
+                    start = k,
+                    stage = candidate.stage.name(),
+                    f_g = candidate.f_g,
+                    share = verdict.share,
+                    errors = ?verdict.errors,
+                    moved = candidate.removal_translation,
+                    links = ?contacts.iter().map(|c| (c.link.as_str(), c.part)).collect::<Vec<_>>(),
+                    "valid candidate"
+                );
+                found.best_share = found.best_share.max(verdict.share);
+                if verdict.functional {
+                    found.accepted.push((candidate, verdict));
+                }
+            }
+        }
+        found.accepted.sort_by(|a, b| a.0.f_g.total_cmp(&b.0.f_g));
+        found
+    }
+
+    /// The grasp file's content for `candidate`: its pose and joints, the recipe's weights and
+    /// key contacts.
+    pub(super) fn grasp_of(&self, candidate: &Candidate) -> SourceGrasp {
+        let hand = &self.hand;
+        SourceGrasp {
+            hand: None,
+            pose: candidate.pose,
+            joints: hand
+                .model
+                .dofs
+                .iter()
+                .zip(&candidate.q)
+                .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
+                .collect(),
+            weights: self.mapped.reference.iter().map(|r| (r.link.clone(), r.weight)).collect(),
+            key: self
+                .mapped
+                .keys
+                .iter()
+                .map(|k| (k.link.clone(), self.info.parts[k.part].clone()))
+                .collect(),
+        }
+    }
+
+    /// What tests read-back grasps: force closure, and the physics test where `config` sets one.
+    pub(super) fn tester(&self, config: &AuthorConfig) -> Result<Tester<'_>> {
+        Ok(Tester {
+            search: self,
+            evaluator: QualityEvaluator::new(self.scene().frame, config.replan.quality),
+            body: config.physics.as_ref().map(|p| SimObject::new(self.mesh, p)).transpose()?,
+            physics: config.physics,
+            closing: config.replan.closing,
+        })
+    }
+}
+
+/// Tests read-back grasps on a search's object (see [`Search::tester`]).
+pub(super) struct Tester<'s> {
+    search: &'s Search<'s>,
+    evaluator: QualityEvaluator,
+    body: Option<SimObject>,
+    physics: Option<ValidateConfig>,
+    closing: ClosingConfig,
+}
+
+impl Tester<'_> {
+    /// `grasp` closed again as its file's users close it: `None` when it does not close or is
+    /// not force closure there; else its contacts and, where the physics test is set and
+    /// `simulate` allows, whether it holds on the object.
+    pub(super) fn test(&mut self, grasp: &SourceGrasp, simulate: bool) -> Option<ReadBack> {
+        let s = self.search;
+        let (q, contacts) = grasp.contacts(&s.hand, s.shapes, &s.collider, &self.closing).ok()?;
+        let points: Vec<Contact> =
+            contacts.iter().map(|c| Contact::new(c.point, c.normal)).collect();
+        if !self.evaluator.evaluate(&points).fc {
+            return None;
+        }
+        let holds = match (&self.physics, &self.body) {
+            (Some(physics), Some(body)) if simulate => {
+                let v =
+                    validate_grasp(&s.hand, s.shapes, body, &s.collider, &grasp.pose, &q, physics);
+                tracing::debug!(
+                    pass = v.pass,
+                    squeeze_m = v.squeeze_displacement,
+                    squeeze_rad = v.squeeze_rotation,
+                    directions = ?v.directions,
+                    contacts = ?contacts.iter().map(|c| c.link.as_deref().unwrap_or("?")).collect::<Vec<_>>(),
+                    "simulated"
+                );
+                Some(v.pass)
+            }
+            _ => None,
+        };
+        Some(ReadBack { contacts, holds })
+    }
 }
 
 /// Reach-optimised starting poses, lowest f_c first: one per sampled orientation, each placed

@@ -10,6 +10,7 @@ mod recipe;
 mod report;
 mod request;
 mod sheet;
+mod survey;
 mod tables;
 mod write;
 
@@ -18,6 +19,7 @@ pub use recipe::{ContactLink, Recipe, RecipeContact, load_recipe};
 pub use report::{Candidates, Evaluation, Outcome, Transfer, evaluate};
 pub use request::{EvalReport, EvalRequest};
 pub use sheet::{grasp_sheet, load_object, write_sheets};
+pub use survey::{Survey, Surveyed, recipe_toml, survey_recipe};
 pub use tables::{
     Table, selection, sensitivity, stages, table_one, table_three, table_two, transfers,
 };

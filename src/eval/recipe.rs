@@ -8,7 +8,8 @@
 //!
 //! [[contact]]
 //! finger = "index"          # the role that should touch: a finger of the hand description
-//! segment = "distal"        # and its proximal, medial or distal segment (or `link = "..."`)
+//! segment = "distal"        # and its proximal, medial or distal segment (or `link = "..."`,
+//!                           # or `palm = true` for the palm)
 //! part = "trigger"          # the category part it should touch
 //! at = [0.012, 0.0, 0.152]  # canonical frame (m): the part's surface point nearest to this
 //! weight = 3.0              # kappa; default 1
@@ -16,7 +17,9 @@
 //! ```
 //!
 //! A contact names a role (finger and segment), which every hand maps to its own link, so one
-//! recipe authors a source grasp for any hand; or a link by name, for one hand only. A role
+//! recipe authors a source grasp for any hand; or the palm (`palm = true`), which every hand
+//! has; or a link by name, for one hand only. A power grasp's recipe names the palm and the
+//! proximal and medial segments where the object meets them, besides the fingertips. A role
 //! whose finger the hand lacks (the little finger of a four-finger hand) is left out of that
 //! hand's grasp, with its weight: the other contacts keep theirs, so the reach and the judge
 //! weigh what remains as the recipe does; a key contact cannot be left out (authoring fails).
@@ -49,6 +52,8 @@ struct ContactFile {
     finger: Option<String>,
     #[serde(default)]
     segment: Option<String>,
+    #[serde(default)]
+    palm: bool,
     part: String,
     at: [f64; 3],
     #[serde(default = "one")]
@@ -66,6 +71,8 @@ fn one() -> f64 {
 pub enum ContactLink {
     /// A role, which each hand maps to its own link.
     Role(Role),
+    /// The palm, whichever link each hand's description names.
+    Palm,
     /// A link of one hand, by its URDF name.
     Link(String),
 }
@@ -74,6 +81,7 @@ impl std::fmt::Display for ContactLink {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Role(role) => role.fmt(f),
+            Self::Palm => f.write_str("palm"),
             Self::Link(name) => name.fmt(f),
         }
     }
@@ -124,6 +132,14 @@ fn load_recipe_at(path: &Path) -> Result<Recipe> {
     let mut contacts: Vec<RecipeContact> = Vec::new();
     for (i, c) in file.contact.into_iter().enumerate() {
         let link = match (c.link, c.finger, c.segment) {
+            (None, None, None) if c.palm => ContactLink::Palm,
+            _ if c.palm => {
+                return Err(bad(format!(
+                    "contact {}: `palm = true` names the palm; give no `finger`, `segment` or \
+                     `link` with it",
+                    i + 1
+                )));
+            }
             (Some(link), None, None) => ContactLink::Link(link),
             (None, Some(finger), Some(segment)) => {
                 let segment: Segment =
@@ -134,7 +150,8 @@ fn load_recipe_at(path: &Path) -> Result<Recipe> {
             }
             _ => {
                 return Err(bad(format!(
-                    "contact {}: give either `finger` and `segment` (a role) or `link`",
+                    "contact {}: give either `finger` and `segment` (a role), `palm = true` \
+                     or `link`",
                     i + 1
                 )));
             }

@@ -56,4 +56,22 @@ pub struct Hand {
     /// normal, out of the palm towards where the fingers close. The description's `approach`
     /// key, or derived from the proximal links' reference points (see the description loader).
     pub approach: UnitVector3<f64>,
+    /// The palm's reference point: the middle of the palm's face that looks along `approach`,
+    /// derived from the palm's collision shapes. Not among `reference_points`, which eqs. 7 and
+    /// 9 read: as in the paper, the palm has no reference point there, so a warped palm contact
+    /// is no reach target. Authoring reaches for it where a recipe names the palm, through
+    /// [`Hand::with_palm_reference`].
+    pub palm_point: ReferencePoint,
+}
+
+impl Hand {
+    /// This hand with its palm's reference point ([`Hand::palm_point`]) among its reference
+    /// points, so that a reach target can name the palm (a power grasp's recipe does).
+    pub fn with_palm_reference(&self) -> Hand {
+        let mut hand = self.clone();
+        if !hand.reference_points.iter().any(|r| r.link == hand.palm) {
+            hand.reference_points.push(hand.palm_point);
+        }
+        hand
+    }
 }

@@ -189,7 +189,17 @@ fn load_hand_description_at(path: &Path) -> Result<Hand> {
             })?
         }
     };
-    Ok(Hand { model, palm, fingers, open, reference_points, self_collision_ignore, approach })
+    let palm_point = palm_point(&model, palm, &open, &approach);
+    Ok(Hand {
+        model,
+        palm,
+        fingers,
+        open,
+        reference_points,
+        self_collision_ignore,
+        approach,
+        palm_point,
+    })
 }
 
 /// The approach direction of a description without `approach`: the mean, in the hand frame at
@@ -244,6 +254,57 @@ fn derived_approach(
             / shapes.len() as f64
     };
     UnitVector3::try_new(centroid - palm_middle, 1e-6)
+}
+
+/// The palm's reference point ([`Hand::palm_point`]): the middle of the palm's face that looks
+/// along `approach` (hand frame), with `approach` as its normal. Each of the palm's collision
+/// shapes offers the middle of its side that faces that way (for a box the centre of that face,
+/// for a capsule, cylinder or sphere the point on its radius, for a mesh the centroid of its
+/// vertices within 2 mm of the farthest); the point is the mean of those of the shapes that reach
+/// within 2 mm of the farthest (a palm built of several boxes, as the Allegro and LEAP hands'
+/// are, has several front faces), moved onto the farthest one's plane. A palm without collision
+/// shapes gives its origin.
+fn palm_point(
+    model: &HandModel,
+    palm: usize,
+    open: &[f64],
+    approach: &UnitVector3<f64>,
+) -> ReferencePoint {
+    const NEAR: f64 = 0.002;
+    let mut kinematics = Kinematics::new(model);
+    kinematics.update(model, &Isometry3::identity(), open);
+    let along = kinematics.link_pose(palm).rotation.inverse() * approach.into_inner();
+    let fronts: Vec<Point3<f64>> = model.collisions[palm]
+        .iter()
+        .filter_map(|shape| {
+            let local = shape.origin.rotation.inverse() * along;
+            let point = match &shape.geometry {
+                CollisionGeometry::Mesh { path, scale, .. } => {
+                    let mesh = load_mesh(path, &LoadOptions::default()).ok()?;
+                    let d = local.try_normalize(1e-12)?;
+                    let vertices: Vec<Vector3<f64>> =
+                        mesh.vertices().iter().map(|v| v.coords.component_mul(scale)).collect();
+                    let far = vertices.iter().map(|v| v.dot(&d)).fold(f64::MIN, f64::max);
+                    let face: Vec<&Vector3<f64>> =
+                        vertices.iter().filter(|v| v.dot(&d) >= far - NEAR).collect();
+                    let mean = face.iter().copied().sum::<Vector3<f64>>() / face.len() as f64;
+                    Point3::from(mean + d * (far - mean.dot(&d)))
+                }
+                geometry => support(geometry, &local)?.0,
+            };
+            Some(shape.origin * point)
+        })
+        .collect();
+    let reach = |p: &Point3<f64>| p.coords.dot(&along);
+    let far = fronts.iter().map(reach).fold(f64::MIN, f64::max);
+    let front: Vec<&Point3<f64>> = fronts.iter().filter(|p| reach(p) >= far - NEAR).collect();
+    let point = if front.is_empty() {
+        Point3::origin()
+    } else {
+        let mean = front.iter().map(|p| p.coords).sum::<Vector3<f64>>() / front.len() as f64;
+        Point3::from(mean + along * (far - mean.dot(&along)))
+    };
+    ReferencePoint { link: palm, point, normal: UnitVector3::new_normalize(along), weight: 1.0 }
 }
 
 /// Reference points from the collision geometry, for a description that lists none: for every

@@ -340,3 +340,33 @@ fn author_refuses_a_load_mass_that_is_not_a_positive_mass() {
     ];
     refuses(&author, "--load-mass", &["0", "nan", "inf"], "positive mass");
 }
+
+#[test]
+fn author_survey_writes_a_recipe_of_the_holding_grasp_it_marks_and_says_what_it_simulated() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("surveyed.toml");
+    let args = [
+        "author",
+        "datasets/recipes/dlr_hit2/spray_bottle_support.toml",
+        "--object",
+        "datasets/default/spray_bottle_00.ply",
+        "--survey",
+        "4",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let run = warpgrasp(&args);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let candidates = report["survey"]["candidates"].as_array().unwrap();
+    assert_eq!(candidates.len(), 4);
+    let best = report["best"].as_u64().unwrap() as usize;
+    assert_eq!(candidates[best]["holds"], true);
+    // The recipe names the candidate's contacts, the palm among them, and loads as a recipe.
+    let recipe = warpgrasp::eval::load_recipe(&out).unwrap();
+    assert_eq!(recipe.contacts.len(), candidates[best]["contacts"].as_array().unwrap().len());
+    assert!(recipe.contacts.iter().any(|c| c.link == warpgrasp::eval::ContactLink::Palm));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("# Surveyed by `warpgrasp author "), "{text}");
+}

@@ -4,10 +4,13 @@
 
 use std::path::Path;
 
+use nalgebra::{Isometry3, Point3, Vector3};
 use warpgrasp::Error;
 use warpgrasp::datasets::{GroundTruth, InstanceInfo};
 use warpgrasp::eval::{ContactLink, load_recipe, recipe_targets};
-use warpgrasp::hand::{Hand, Role, RoleLink, Segment, load_hand_description};
+use warpgrasp::hand::{
+    CollisionGeometry, Hand, Kinematics, Role, RoleLink, Segment, load_hand_description,
+};
 use warpgrasp::io::load_mesh;
 
 use crate::common::repo;
@@ -86,13 +89,30 @@ at = [0.0, 0.0, 0.1]
 link = "thumb_distal"
 part = "grip"
 at = [0.0, 0.0, 0.0]
+
+[[contact]]
+palm = true
+part = "grip"
+at = [0.0, 0.0, 0.0]
 "#,
     ))
     .unwrap();
     assert_eq!(recipe.hand, None);
     assert_eq!(recipe.contacts[0].link, ContactLink::Role(role("index", Segment::Distal)));
     assert_eq!(recipe.contacts[1].link, ContactLink::Link("thumb_distal".into()));
+    assert_eq!(recipe.contacts[2].link, ContactLink::Palm);
     for (name, contact, needle) in [
+        ("palm_and_link.toml", "palm = true\nlink = \"palm\"", "give no `finger`"),
+        (
+            "palm_and_role.toml",
+            "palm = true\nfinger = \"index\"\nsegment = \"distal\"",
+            "give no `finger`",
+        ),
+        (
+            "palm_twice.toml",
+            "palm = true\npart = \"p\"\nat = [0.0, 0.0, 0.0]\n[[contact]]\npalm = true",
+            "palm appears twice",
+        ),
         (
             "both.toml",
             "link = \"a\"\nfinger = \"index\"\nsegment = \"distal\"",
@@ -170,6 +190,50 @@ fn a_hand_without_the_little_finger_leaves_its_contact_out_unless_it_is_a_key() 
 }
 
 #[test]
+fn a_palm_contact_targets_the_palm_point_of_each_hand_that_is_given_one() {
+    // The DLR/HIT hand's power grasp of a spray bottle's body names the palm; the other hands
+    // lack reference points on some of its links, so they are given the palm and a fingertip.
+    let dir = tempfile::tempdir().unwrap();
+    let two = write(
+        dir.path(),
+        "palm.toml",
+        "[[contact]]\npalm = true\npart = \"body\"\nat = [-0.04, -0.02, 0.12]\n\n\
+         [[contact]]\nfinger = \"index\"\nsegment = \"distal\"\npart = \"body\"\n\
+         at = [0.04, -0.02, 0.11]\n",
+    );
+    let mesh_path = repo("datasets/default/spray_bottle_00.ply");
+    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
+    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let truth = GroundTruth::new(&mesh).unwrap();
+    for (hand, recipe) in [
+        ("dlr_hit2/dlr_hit2.toml", repo("datasets/recipes/dlr_hit2/spray_bottle_support.toml")),
+        ("allegro/allegro_hand_right.toml", two.clone()),
+        ("leap/leap_hand_right.toml", two.clone()),
+    ] {
+        let hand = load_hand_description(repo(&format!("datasets/hands/{hand}"))).unwrap();
+        let recipe = load_recipe(&recipe).unwrap();
+        let k = recipe.contacts.iter().position(|c| c.link == ContactLink::Palm).unwrap();
+        let name = &hand.model.name;
+        // The palm has no reference point of its own (eq. 7 has none there): refused, with how.
+        match recipe_targets(&hand, &mesh, &truth, &info, &recipe) {
+            Err(Error::InvalidFile { detail, .. }) => {
+                assert!(detail.contains("with_palm_reference"), "{name}: {detail}")
+            }
+            other => panic!("{name}: {:?}", other.map(|t| t.targets.len())),
+        }
+        let with = hand.with_palm_reference();
+        let mapped = recipe_targets(&with, &mesh, &truth, &info, &recipe).unwrap();
+        assert!(mapped.dropped.is_empty(), "{name}");
+        assert_eq!(with.reference_points[mapped.targets[k].reference_point], hand.palm_point);
+        assert_eq!(mapped.reference[k].link, hand.model.links[hand.palm], "{name}");
+        // On the body, where the recipe puts it: its canonical point within a few millimetres.
+        assert_eq!(info.parts[mapped.reference[k].part], recipe.contacts[k].part);
+        let off = (mapped.reference[k].canonical - recipe.contacts[k].at).norm();
+        assert!(off < 0.005, "{name}: {off} m from the recipe's point");
+    }
+}
+
+#[test]
 fn a_hand_description_refuses_unknown_segments_and_links() {
     let dir = tempfile::tempdir().unwrap();
     let urdf = repo("datasets/hands/dlr_hit2/dlr_hit2.urdf");
@@ -193,5 +257,63 @@ fn a_hand_description_refuses_unknown_segments_and_links() {
             }
             other => panic!("{segments}: {:?}", other.map(|h| h.fingers)),
         }
+    }
+}
+
+#[test]
+fn the_palm_point_is_the_middle_of_the_palm_face_that_looks_along_the_approach() {
+    // The DLR/HIT palm is one box, 30 x 90 x 100 mm about (0, 0, 50 mm), and approaches along +x:
+    // the middle of its +x face.
+    let dlr = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let p = dlr.palm_point;
+    assert_eq!(p.link, dlr.palm);
+    assert!((p.point - Point3::new(0.015, 0.0, 0.05)).norm() < 1e-9, "{:?}", p.point);
+    assert!((p.normal.into_inner() - Vector3::x()).norm() < 1e-12);
+    // The Allegro palm (its URDF): three boxes whose +x faces lie at x = 11.7, 11.7 and 11.4 mm,
+    // centred at (y, z) = (0, -23), (-25.3, -66.7) and (-5.57, -88.74) mm; their mean on the
+    // farthest plane.
+    let allegro =
+        load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap();
+    let expected =
+        Point3::new(0.0117, (0.0 - 0.0253 - 0.00557) / 3.0, (-0.023 - 0.0667 - 0.08874) / 3.0);
+    let p = allegro.palm_point;
+    assert!((p.point - expected).norm() < 1e-9, "{:?}", p.point);
+    assert!((p.normal.into_inner() - Vector3::x()).norm() < 1e-12);
+    // The LEAP palm, ten boxes in a frame turned from the hand's: within 0.5 mm of the plane of
+    // the boxes' farthest corner along the approach (one box is turned by 45 degrees, so its
+    // edge reaches 0.1 mm past the faces), within their extent across it.
+    let leap = load_hand_description(repo("datasets/hands/leap/leap_hand_right.toml")).unwrap();
+    let p = leap.palm_point;
+    let mut kinematics = Kinematics::new(&leap.model);
+    kinematics.update(&leap.model, &Isometry3::identity(), &leap.open);
+    let palm = *kinematics.link_pose(leap.palm);
+    let along = leap.approach.into_inner();
+    assert!((palm.rotation * p.normal.into_inner() - along).norm() < 1e-12);
+    let mut corners: Vec<Point3<f64>> = Vec::new();
+    for shape in &leap.model.collisions[leap.palm] {
+        let CollisionGeometry::Box { half_extents } = &shape.geometry else { continue };
+        for k in 0..8 {
+            let sign = |bit: usize| if k >> bit & 1 == 1 { 1.0 } else { -1.0 };
+            let corner = Vector3::new(sign(0), sign(1), sign(2)).component_mul(half_extents);
+            corners.push(palm * shape.origin * Point3::from(corner));
+        }
+    }
+    assert_eq!(corners.len(), 80);
+    let far = corners.iter().map(|c| c.coords.dot(&along)).fold(f64::MIN, f64::max);
+    let point = palm * p.point;
+    assert!((point.coords.dot(&along) - far).abs() < 5e-4, "{point:?}, farthest {far}");
+    for axis in 0..3 {
+        let (lo, hi) = corners
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), c| (lo.min(c[axis]), hi.max(c[axis])));
+        assert!((lo..=hi).contains(&point[axis]), "axis {axis}: {point:?}");
+    }
+    // Not among the reference points (eq. 7 has none on the palm), but added on request, once.
+    for hand in [&dlr, &allegro, &leap] {
+        assert!(hand.reference_points.iter().all(|r| r.link != hand.palm));
+        let with = hand.with_palm_reference();
+        assert_eq!(with.reference_points.len(), hand.reference_points.len() + 1);
+        assert_eq!(with.reference_points.last(), Some(&hand.palm_point));
+        assert_eq!(with.with_palm_reference().reference_points.len(), with.reference_points.len());
     }
 }

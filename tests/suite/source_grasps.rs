@@ -10,7 +10,10 @@
 use std::path::PathBuf;
 
 use warpgrasp::datasets::{GroundTruth, InstanceInfo};
-use warpgrasp::eval::{AuthorConfig, ContactLink, author_grasp, load_recipe, recipe_targets};
+use warpgrasp::eval::{
+    AuthorConfig, ContactLink, author_grasp, load_recipe, recipe_targets, recipe_toml,
+    survey_recipe,
+};
 use warpgrasp::hand::{
     ClosingConfig, Hand, HandShapes, ObjectCollider, RoleLink, load_hand_description,
 };
@@ -57,11 +60,26 @@ const LEAP_GRASPS: usize = 18;
 fn contact_link(hand: &Hand, link: &ContactLink) -> Option<String> {
     match link {
         ContactLink::Link(name) => Some(name.clone()),
+        ContactLink::Palm => Some(hand.model.links[hand.palm].clone()),
         ContactLink::Role(role) => match hand.role_link(role) {
             RoleLink::Link(l) => Some(hand.model.links[l].clone()),
             _ => None,
         },
     }
+}
+
+/// The recipe a grasp file was authored from, as its first line records it (``# Authored by
+/// `warpgrasp author RECIPE ...` ``): the shared recipes, or a hand's own power-grasp recipe
+/// (`datasets/recipes/dlr_hit2/`).
+fn authored_from(file: &std::path::Path) -> String {
+    let text = std::fs::read_to_string(file).unwrap();
+    let header = text.lines().next().unwrap_or_default();
+    let recipe = header
+        .strip_prefix("# Authored by `warpgrasp author ")
+        .and_then(|rest| rest.split_whitespace().next())
+        .unwrap_or_else(|| panic!("{}: no `author` header: {header:?}", file.display()));
+    assert!(recipe.starts_with("datasets/recipes/"), "{}: {recipe}", file.display());
+    recipe.to_string()
 }
 
 /// The grasp files (`OBJECT_GRASP.toml`) of a folder of the repository, sorted.
@@ -84,11 +102,10 @@ fn check_source_grasps(hand: &str, folder: &str, count: usize) {
     let mut failures = Vec::new();
     for file in &files {
         let stem = file.file_stem().unwrap().to_string_lossy().to_string();
-        // `drill_00_trigger`: object `drill_00`, recipe `drill_trigger`.
-        let (object, grasp) = stem.rsplit_once('_').unwrap();
-        let category = object.rsplit_once('_').unwrap().0;
-        let recipe = load_recipe(repo(&format!("datasets/recipes/{category}_{grasp}.toml")))
-            .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        // `drill_00_trigger`: object `drill_00`.
+        let object = stem.rsplit_once('_').unwrap().0;
+        let recipe =
+            load_recipe(repo(&authored_from(file))).unwrap_or_else(|e| panic!("{stem}: {e}"));
         let mesh_path = repo(&format!("datasets/default/{object}.ply"));
         let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
         let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
@@ -110,7 +127,8 @@ fn check_source_grasps(hand: &str, folder: &str, count: usize) {
             continue;
         }
 
-        let mapped = recipe_targets(&hand, &mesh, &truth, &info, &recipe).unwrap();
+        let mapped =
+            recipe_targets(&hand.with_palm_reference(), &mesh, &truth, &info, &recipe).unwrap();
         let as_candidate: Vec<CandidateContact> = contacts
             .iter()
             .map(|c| CandidateContact {
@@ -200,19 +218,26 @@ fn author_writes_only_grasps_that_hold_on_their_source_object() {
 
 /// The DLR/HIT source grasps that `author` wrote since it requires the hold (see the README's
 /// Results): each holds on its own source object under its own weight, closed again from its
-/// file. The other 14 were authored before that requirement and do not hold, as the README
-/// says: for 13 of them (the hammer's two, the joysticks' buttons, the mug's handle, the
-/// shovel's four grips, the spray bottle's support, drill_01's trigger and handle, drill_02's
-/// handle) `scripts/author-grasps.sh` finds no grasp that holds; the bottle's neck grasp, a
-/// fingertip pinch of the neck by nature, stays the pinch, since the holding grasp authored for
-/// its recipe wraps the whole bottle and transfers as another grasp. Both halves are checked,
-/// so that the README's list stays true.
-const DLR_HOLDING: [&str; 6] = [
+/// file. Three of them (drill_02's handle, the hammer's choked grasp, the shovel's upper grip)
+/// come from the hand's own power-grasp recipes (`datasets/recipes/dlr_hit2/`), which name the
+/// palm and the proximal links. The other 11 were authored before that requirement and do not
+/// hold, as the README says: for 7 of them (the hammer's handle grasp, the joysticks' buttons,
+/// the shovel's crossbar, lower and side grips, drill_01's trigger) `scripts/author-grasps.sh`
+/// finds no grasp that holds; the holding grasps that the power recipes give for drill_01's
+/// handle, the mug's handle and the spray bottle's support cost functional transfers on the
+/// development set, so those files stay; the bottle's neck grasp, a fingertip pinch of the neck
+/// by nature, stays the pinch, since the holding grasp authored for its recipe wraps the whole
+/// bottle and transfers as another grasp. Both halves are checked, so that the README's list
+/// stays true.
+const DLR_HOLDING: [&str; 9] = [
     "bottle_00_body",
     "drill_00_handle",
     "drill_00_trigger",
+    "drill_02_handle",
     "drill_02_trigger",
+    "hammer_00_choked",
     "mug_00_body",
+    "shovel_handle_00_upper",
     "spray_bottle_00_trigger",
 ];
 
@@ -302,4 +327,62 @@ fn check_holding(hand: &str, folder: &str, count: usize, holding: &[&str]) {
         }
     }
     assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+/// `author --survey`: of the candidates that put the recipe's key contacts on their parts, the
+/// survey simulates the first few whatever their share of the recipe, and the one it picks holds
+/// with the palm touching; written back as a recipe and read again, its contacts are the same
+/// (roles, parts, points to the millimetre, the recipe's weights and keys), and `author` finds a
+/// grasp that holds from it. Where nothing can hold (50 times the object's weight), the survey
+/// picks none.
+#[test]
+fn a_surveyed_recipe_is_read_off_a_holding_grasp_and_authors_one() {
+    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let recipe = load_recipe(repo("datasets/recipes/dlr_hit2/spray_bottle_support.toml")).unwrap();
+    let mesh_path = repo("datasets/default/spray_bottle_00.ply");
+    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
+    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let config = AuthorConfig::default();
+    let survey = survey_recipe(&hand, &shapes, &mesh, &recipe, &info, &config, 4).unwrap();
+    assert_eq!(survey.candidates.len(), 4);
+    assert_eq!(survey.keys.len(), 1);
+    for c in &survey.candidates {
+        for (link, part) in &survey.keys {
+            assert!(c.contacts.iter().any(|x| &x.link == link && info.parts[x.part] == *part));
+        }
+    }
+    let best = survey.best(&hand).expect("a surveyed candidate holds");
+    assert!(best.holds && best.palm(&hand) && best.proximal(&hand) >= 2, "{best:?}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let text = recipe_toml(
+        &hand,
+        &info,
+        &best.contacts,
+        &survey.weights,
+        &survey.keys,
+        &repo("datasets/hands/dlr_hit2/dlr_hit2.toml").display().to_string(),
+        "surveyed in a test",
+    );
+    let path = dir.path().join("surveyed.toml");
+    std::fs::write(&path, &text).unwrap();
+    let read = load_recipe(&path).unwrap();
+    assert_eq!(read.contacts.len(), best.contacts.len(), "{text}");
+    for (r, c) in read.contacts.iter().zip(&best.contacts) {
+        assert_eq!(contact_link(&hand, &r.link).as_ref(), Some(&c.link), "{text}");
+        assert_eq!(r.part, info.parts[c.part]);
+        assert!((r.at - c.canonical).norm() < 1e-3, "{:?} against {:?}", r.at, c.canonical);
+        assert_eq!(r.weight, survey.weights.get(&c.link).copied().unwrap_or(1.0));
+        assert_eq!(r.key, survey.keys.contains_key(&c.link));
+    }
+    author_grasp(&hand, &shapes, &mesh, &read, &info, &config).expect("a grasp that holds");
+
+    let impossible = AuthorConfig {
+        physics: Some(ValidateConfig { load_factor: 50.0, ..ValidateConfig::default() }),
+        ..config
+    };
+    let none = survey_recipe(&hand, &shapes, &mesh, &recipe, &info, &impossible, 2).unwrap();
+    assert_eq!(none.candidates.len(), 2);
+    assert!(none.candidates.iter().all(|c| !c.holds) && none.best(&hand).is_none());
 }
