@@ -27,6 +27,10 @@ for f in tests/fixtures/*.obj tests/fixtures/*.stl tests/fixtures/*.ply; do
     { printf "$b"; cat "$f"; } > "fuzz/corpus/mesh/$(basename "$f")"
 done
 seed toml_files datasets/grasps/*.toml datasets/recipes/*.toml datasets/*.toml datasets/demo/*.toml
+# A hand's own recipes share their names with the shared ones: copied under the hand's prefix.
+for f in datasets/recipes/*/*.toml; do
+    cp "$f" "fuzz/corpus/toml_files/$(basename "$(dirname "$f")")_$(basename "$f")"
+done
 seed contacts tests/fixtures/*.json
 mkdir -p fuzz/corpus/urdf
 for hand in datasets/hands/dlr_hit2/dlr_hit2; do

@@ -1,5 +1,6 @@
 //! `warpgrasp author`: a source grasp from a recipe in canonical part terms, replanned to force
-//! closure on the recipe's object and written in the source grasp format.
+//! closure on the recipe's object and written in the source grasp format; or, with `--survey`,
+//! a power grasp's recipe read off the holding grasps near a recipe.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -47,13 +48,15 @@ pub struct Args {
     /// DexGraspBench's fixed load) instead of the object's own weight.
     #[arg(long, value_parser = positive_mass)]
     load_mass: Option<f64>,
-    /// Survey instead of authoring: simulate the first N candidates that put the recipe's key
-    /// contacts on their parts (lowest f_g first, whatever their share of the recipe), list them,
-    /// and write to `--out` a recipe of the contacts of the one that holds and makes the best
-    /// power grasp (the palm touching, a wrap of proximal links, then the recipe's share). For
-    /// reading a power grasp's recipe off grasps that hold: give the palm a contact in RECIPE.
-    #[arg(long, value_name = "N")]
-    survey: Option<usize>,
+    /// Survey instead of authoring: simulate the first COUNT candidates that put the recipe's key
+    /// contacts on their parts and stay force closure closed again from their files (lowest f_g
+    /// first, whatever their share of the recipe), list them, and write to `--out` a recipe of
+    /// the contacts of the one that holds and makes the best power grasp (the palm touching, a
+    /// wrap of proximal links, then the recipe's share); fails, writing nothing, where none
+    /// holds. For reading a power grasp's recipe off grasps that hold: give the palm a contact
+    /// in RECIPE.
+    #[arg(long, value_name = "COUNT", value_parser = clap::value_parser!(u64).range(1..))]
+    survey: Option<u64>,
 }
 
 /// The search-size options of a command line that differ from the defaults (so that a grasp
@@ -131,6 +134,7 @@ pub fn run(args: Args, output: Output) -> anyhow::Result<ExitCode> {
     );
     let object_name = object.file_name().unwrap_or_default().to_string_lossy().to_string();
     if let Some(count) = args.survey {
+        let count = usize::try_from(count).unwrap_or(usize::MAX);
         let survey = survey_recipe(&hand, &shapes, &mesh, &recipe, &info, &config, count)?;
         return write_survey(
             &args,
@@ -265,18 +269,26 @@ fn write_survey(
                 "  {}{:>3} {} f_g {:.4}, share {:.2}: {}",
                 if Some(i) == index { '*' } else { ' ' },
                 i,
-                if c.holds { "holds  " } else { "drops  " },
+                if c.holds { "holds" } else { "drops" },
                 c.f_g,
                 c.share,
                 links.join(", ")
             );
         }
-        match best {
-            Some(_) => outln!("wrote {} (*); {:.1} s", args.out.display(), report.seconds),
-            None => outln!("none holds: nothing written; {:.1} s", report.seconds),
+        if best.is_some() {
+            outln!("wrote {} (*); {:.1} s", args.out.display(), report.seconds);
         }
     }
-    Ok(if best.is_some() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    if best.is_none() {
+        anyhow::bail!(
+            "{}: none of the {} surveyed candidates holds with its key contacts on their parts \
+             and the palm touching, so no recipe was written; survey more (--survey), search \
+             wider (--starts, --replans) or move the recipe's contacts, the palm's first",
+            args.recipe.display(),
+            survey.candidates.len()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `path` relative to the folder `from`, with `/` separators (both made absolute first).

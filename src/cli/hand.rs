@@ -1,5 +1,5 @@
 //! `warpgrasp hand HAND`: what a hand model holds (links, DOF, limits and efforts, fingers,
-//! reference points).
+//! reference points, the palm's reference point).
 
 use std::path::PathBuf;
 use std::process::ExitCode;

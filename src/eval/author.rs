@@ -166,6 +166,14 @@ pub fn recipe_targets(
             },
         };
         let link_name = hand.model.links[link].clone();
+        if out.reference.iter().any(|r| r.link == link_name) {
+            return Err(bad(format!(
+                "contact {} ({}) is link {link_name:?}, which an earlier contact names too; \
+                 give each link one contact",
+                i + 1,
+                c.link
+            )));
+        }
         let reference_point =
             hand.reference_points.iter().position(|r| r.link == link).ok_or_else(|| {
                 bad(format!(
@@ -424,12 +432,14 @@ impl Tester<'_> {
             (Some(physics), Some(body)) if simulate => {
                 let v =
                     validate_grasp(&s.hand, s.shapes, body, &s.collider, &grasp.pose, &q, physics);
+                let links: Vec<&str> =
+                    contacts.iter().map(|c| c.link.as_deref().unwrap_or("?")).collect();
                 tracing::debug!(
                     pass = v.pass,
                     squeeze_m = v.squeeze_displacement,
                     squeeze_rad = v.squeeze_rotation,
                     directions = ?v.directions,
-                    contacts = ?contacts.iter().map(|c| c.link.as_deref().unwrap_or("?")).collect::<Vec<_>>(),
+                    contacts = ?links,
                     "simulated"
                 );
                 Some(v.pass)

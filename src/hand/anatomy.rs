@@ -1,7 +1,7 @@
-//! What a hand is once described: its kinematic model, palm, fingers (joint chains with closing
-//! directions and segments), open configuration and reference points. Read by the description's
-//! loader (`description.rs`), which builds it, and by the roles (`roles.rs`), which name its
-//! links.
+//! What a hand is once described: its kinematic model, palm (and the palm's reference point,
+//! for recipes that name the palm), fingers (joint chains with closing directions and segments),
+//! open configuration and reference points. Read by the description's loader
+//! (`description.rs`), which builds it, and by the roles (`roles.rs`), which name its links.
 
 use nalgebra::{Point3, UnitVector3};
 use serde::Serialize;
@@ -58,15 +58,16 @@ pub struct Hand {
     pub approach: UnitVector3<f64>,
     /// The palm's reference point: the middle of the palm's face that looks along `approach`,
     /// derived from the palm's collision shapes. Not among `reference_points`, which eqs. 7 and
-    /// 9 read: as in the paper, the palm has no reference point there, so a warped palm contact
-    /// is no reach target. Authoring reaches for it where a recipe names the palm, through
-    /// [`Hand::with_palm_reference`].
+    /// 9 read: as in the paper, the palm has no reference point there (unless a description
+    /// lists one), so a warped palm contact is no reach target. Authoring reaches for it where a
+    /// recipe names the palm, through [`Hand::with_palm_reference`].
     pub palm_point: ReferencePoint,
 }
 
 impl Hand {
     /// This hand with its palm's reference point ([`Hand::palm_point`]) among its reference
-    /// points, so that a reach target can name the palm (a power grasp's recipe does).
+    /// points, so that a reach target can name the palm (a power grasp's recipe does); a hand
+    /// whose description lists a reference point on the palm keeps that one instead.
     pub fn with_palm_reference(&self) -> Hand {
         let mut hand = self.clone();
         if !hand.reference_points.iter().any(|r| r.link == hand.palm) {

@@ -1,6 +1,7 @@
 //! The hand description sidecar (TOML next to the URDF): which link is the palm, the fingers as
 //! joint chains with their closing directions, the open (pre-grasp) configuration, and the
-//! reference points of the paper's Fig. 3a.
+//! reference points of the paper's Fig. 3a; and what is derived where it says nothing (reference
+//! points from the collision geometry, the approach direction, the palm's reference point).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -259,8 +260,8 @@ fn derived_approach(
 /// The palm's reference point ([`Hand::palm_point`]): the middle of the palm's face that looks
 /// along `approach` (hand frame), with `approach` as its normal. Each of the palm's collision
 /// shapes offers the middle of its side that faces that way (for a box the centre of that face,
-/// for a capsule, cylinder or sphere the point on its radius, for a mesh the centroid of its
-/// vertices within 2 mm of the farthest); the point is the mean of those of the shapes that reach
+/// for a capsule, cylinder or sphere the point on its radius, or the middle of its end along its
+/// axis, for a mesh the centroid of its vertices within 2 mm of the farthest); the point is the mean of those of the shapes that reach
 /// within 2 mm of the farthest (a palm built of several boxes, as the Allegro and LEAP hands'
 /// are, has several front faces), moved onto the farthest one's plane. A palm without collision
 /// shapes gives its origin.
@@ -289,6 +290,17 @@ fn palm_point(
                         vertices.iter().filter(|v| v.dot(&d) >= far - NEAR).collect();
                     let mean = face.iter().copied().sum::<Vector3<f64>>() / face.len() as f64;
                     Point3::from(mean + d * (far - mean.dot(&d)))
+                }
+                // Along a capsule's or cylinder's axis: the middle of its end.
+                CollisionGeometry::Capsule { radius, half_length }
+                | CollisionGeometry::Cylinder { radius, half_length }
+                    if Vector3::new(local.x, local.y, 0.0).norm() < 1e-9 =>
+                {
+                    let cap = match shape.geometry {
+                        CollisionGeometry::Capsule { .. } => *radius,
+                        _ => 0.0,
+                    };
+                    Point3::new(0.0, 0.0, local.z.signum() * (half_length + cap))
                 }
                 geometry => support(geometry, &local)?.0,
             };

@@ -207,7 +207,8 @@ impl SourceGrasp {
 }
 
 /// A TOML basic string.
-fn toml_string(s: &str) -> String {
+/// A TOML string literal of `s`, escaped as TOML needs.
+pub(crate) fn toml_string(s: &str) -> String {
     toml::Value::String(s.into()).to_string()
 }
 

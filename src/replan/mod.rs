@@ -17,6 +17,7 @@ mod target;
 
 pub use candidate::{Candidate, CandidateContact, Method, Stage, Status};
 pub use config::{Pregrasp, ReachConfig, ReplanConfig};
+pub(crate) use grasp::toml_string;
 pub use grasp::{SourceGrasp, load_source_grasp};
 pub use reach::{Reach, ReachProblem, optimise_reach};
 pub use select::{CONTACT_RADIUS, Selection, best_candidate, functional_distance, selection_order};

@@ -1,6 +1,6 @@
 //! Roles (finger and segment) on the three hands, against the links their URDFs and makers name
-//! for those phalanges; recipes that name roles, and what a hand without a finger does with
-//! one.
+//! for those phalanges; recipes that name roles or the palm, and what a hand without a finger
+//! does with one; the palm's reference point against the palms' collision boxes.
 
 use std::path::Path;
 
@@ -230,6 +230,22 @@ fn a_palm_contact_targets_the_palm_point_of_each_hand_that_is_given_one() {
         assert_eq!(info.parts[mapped.reference[k].part], recipe.contacts[k].part);
         let off = (mapped.reference[k].canonical - recipe.contacts[k].at).norm();
         assert!(off < 0.005, "{name}: {off} m from the recipe's point");
+        // The palm named twice, as the palm and by its link's name: refused.
+        let palm_link = &hand.model.links[hand.palm];
+        let twice = write(
+            dir.path(),
+            "twice.toml",
+            &format!(
+                "[[contact]]\npalm = true\npart = \"body\"\nat = [-0.04, -0.02, 0.12]\n\n\
+                 [[contact]]\nlink = {palm_link:?}\npart = \"body\"\nat = [-0.04, -0.02, 0.1]\n"
+            ),
+        );
+        match recipe_targets(&with, &mesh, &truth, &info, &load_recipe(&twice).unwrap()) {
+            Err(Error::InvalidFile { detail, .. }) => {
+                assert!(detail.contains("an earlier contact names too"), "{name}: {detail}")
+            }
+            other => panic!("{name}: {:?}", other.map(|t| t.targets.len())),
+        }
     }
 }
 

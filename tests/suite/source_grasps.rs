@@ -1,11 +1,12 @@
 //! The committed source grasps (datasets/grasps/ for the DLR/HIT hand II, datasets/grasps/allegro/
 //! and datasets/grasps/leap/ for the Allegro and LEAP hands, authored by
-//! scripts/author-grasps.sh from the same recipes): each must,
-//! re-evaluated from its file alone, close to a force-closure grasp on its source object and
-//! pass the functional judge against the recipe it was authored from, with the recipe's roles
-//! resolved on its own hand; and, for each hand, the grasps that hold on their source object in
-//! the physics test are exactly those the README names (all DLR/HIT grasps authored since
-//! `author` requires the hold, and a few older ones).
+//! scripts/author-grasps.sh from the shared recipes and the DLR/HIT hand's own power recipes):
+//! each must, re-evaluated from its file alone, close to a force-closure grasp on its source
+//! object and pass the functional judge against the recipe it was authored from (its header
+//! names it), with the recipe's roles resolved on its own hand; and, for each hand, the grasps
+//! that hold on their source object in the physics test are exactly those the README names (all
+//! DLR/HIT grasps authored since `author` requires the hold, and a few older ones). `author`
+//! refuses what it must, and its survey reads a recipe off a holding grasp.
 
 use std::path::PathBuf;
 
