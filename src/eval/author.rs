@@ -13,6 +13,8 @@
 //! the palm and the proximal links. A recipe's palm contact pulls the palm's reference point
 //! ([`Hand::palm_point`]) to its target as the fingers' contacts pull theirs.
 
+use std::collections::BTreeMap;
+
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -280,7 +282,7 @@ pub fn author_grasp(
 }
 
 /// The authoring search on one object: the hand (with the palm's reference point), the object's
-/// ground truth and collider, and the recipe's targets on it.
+/// ground truth, collider and wrench frame, and the recipe's targets on it.
 pub(super) struct Search<'a> {
     pub(super) hand: Hand,
     pub(super) shapes: &'a HandShapes,
@@ -288,6 +290,7 @@ pub(super) struct Search<'a> {
     pub(super) info: &'a InstanceInfo,
     pub(super) truth: GroundTruth,
     pub(super) collider: ObjectCollider,
+    pub(super) frame: WrenchFrame,
     pub(super) mapped: RecipeTargets,
 }
 
@@ -319,16 +322,22 @@ impl<'a> Search<'a> {
         let truth = GroundTruth::new(mesh)?;
         let collider = ObjectCollider::new(mesh)?;
         let mapped = recipe_targets(&hand, mesh, &truth, info, recipe)?;
-        Ok(Self { hand, shapes, mesh, info, truth, collider, mapped })
+        let frame = WrenchFrame::of(&mesh.mass_properties());
+        Ok(Self { hand, shapes, mesh, info, truth, collider, frame, mapped })
     }
 
     fn scene(&self) -> Scene<'_> {
-        Scene {
-            hand: &self.hand,
-            shapes: self.shapes,
-            object: &self.collider,
-            frame: WrenchFrame::of(&self.mesh.mass_properties()),
-        }
+        Scene { hand: &self.hand, shapes: self.shapes, object: &self.collider, frame: self.frame }
+    }
+
+    /// The recipe's weights kappa by link (URDF name), as a grasp file records them.
+    pub(super) fn weights(&self) -> BTreeMap<String, f64> {
+        self.mapped.reference.iter().map(|r| (r.link.clone(), r.weight)).collect()
+    }
+
+    /// The recipe's key contacts: link (URDF name) to part, as a grasp file records them.
+    pub(super) fn keys(&self) -> BTreeMap<String, String> {
+        self.mapped.keys.iter().map(|k| (k.link.clone(), self.info.parts[k.part].clone())).collect()
     }
 
     /// Replans from the best reach starts and judges every valid candidate with `config.judge`.
@@ -385,13 +394,8 @@ impl<'a> Search<'a> {
                 .zip(&candidate.q)
                 .map(|(&j, &q)| (hand.model.joints[j].name.clone(), q))
                 .collect(),
-            weights: self.mapped.reference.iter().map(|r| (r.link.clone(), r.weight)).collect(),
-            key: self
-                .mapped
-                .keys
-                .iter()
-                .map(|k| (k.link.clone(), self.info.parts[k.part].clone()))
-                .collect(),
+            weights: self.weights(),
+            key: self.keys(),
         }
     }
 
@@ -399,7 +403,7 @@ impl<'a> Search<'a> {
     pub(super) fn tester(&self, config: &AuthorConfig) -> Result<Tester<'_>> {
         Ok(Tester {
             search: self,
-            evaluator: QualityEvaluator::new(self.scene().frame, config.replan.quality),
+            evaluator: QualityEvaluator::new(self.frame, config.replan.quality),
             body: config.physics.as_ref().map(|p| SimObject::new(self.mesh, p)).transpose()?,
             physics: config.physics,
             closing: config.replan.closing,

@@ -140,13 +140,8 @@ pub fn survey_recipe(
         candidates,
         valid: found.valid,
         accepted: found.accepted.len(),
-        weights: search.mapped.reference.iter().map(|r| (r.link.clone(), r.weight)).collect(),
-        keys: search
-            .mapped
-            .keys
-            .iter()
-            .map(|k| (k.link.clone(), info.parts[k.part].clone()))
-            .collect(),
+        weights: search.weights(),
+        keys: search.keys(),
     })
 }
 

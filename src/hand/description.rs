@@ -261,35 +261,26 @@ fn derived_approach(
 /// along `approach` (hand frame), with `approach` as its normal. Each of the palm's collision
 /// shapes offers the middle of its side that faces that way (for a box the centre of that face,
 /// for a capsule, cylinder or sphere the point on its radius, or the middle of its end along its
-/// axis, for a mesh the centroid of its vertices within 2 mm of the farthest); the point is the mean of those of the shapes that reach
-/// within 2 mm of the farthest (a palm built of several boxes, as the Allegro and LEAP hands'
-/// are, has several front faces), moved onto the farthest one's plane. A palm without collision
-/// shapes gives its origin.
+/// axis, for a mesh the middle of its vertices within 2 mm of the farthest); the point is the
+/// middle of those the shapes offer, of the shapes that reach within 2 mm of the farthest (a palm
+/// built of several boxes, as the Allegro and LEAP hands' are, has several front faces). A palm
+/// without collision shapes gives its origin.
 fn palm_point(
     model: &HandModel,
     palm: usize,
     open: &[f64],
     approach: &UnitVector3<f64>,
 ) -> ReferencePoint {
-    const NEAR: f64 = 0.002;
     let mut kinematics = Kinematics::new(model);
     kinematics.update(model, &Isometry3::identity(), open);
     let along = kinematics.link_pose(palm).rotation.inverse() * approach.into_inner();
-    let fronts: Vec<Point3<f64>> = model.collisions[palm]
+    let fronts: Vec<Vector3<f64>> = model.collisions[palm]
         .iter()
         .filter_map(|shape| {
             let local = shape.origin.rotation.inverse() * along;
             let point = match &shape.geometry {
                 CollisionGeometry::Mesh { path, scale, .. } => {
-                    let mesh = load_mesh(path, &LoadOptions::default()).ok()?;
-                    let d = local.try_normalize(1e-12)?;
-                    let vertices: Vec<Vector3<f64>> =
-                        mesh.vertices().iter().map(|v| v.coords.component_mul(scale)).collect();
-                    let far = vertices.iter().map(|v| v.dot(&d)).fold(f64::MIN, f64::max);
-                    let face: Vec<&Vector3<f64>> =
-                        vertices.iter().filter(|v| v.dot(&d) >= far - NEAR).collect();
-                    let mean = face.iter().copied().sum::<Vector3<f64>>() / face.len() as f64;
-                    Point3::from(mean + d * (far - mean.dot(&d)))
+                    front_middle(&mesh_vertices(path, scale)?, &local.try_normalize(1e-12)?)?
                 }
                 // Along a capsule's or cylinder's axis: the middle of its end.
                 CollisionGeometry::Capsule { radius, half_length }
@@ -300,23 +291,34 @@ fn palm_point(
                         CollisionGeometry::Capsule { .. } => *radius,
                         _ => 0.0,
                     };
-                    Point3::new(0.0, 0.0, local.z.signum() * (half_length + cap))
+                    Vector3::new(0.0, 0.0, local.z.signum() * (half_length + cap))
                 }
-                geometry => support(geometry, &local)?.0,
+                geometry => support(geometry, &local)?.0.coords,
             };
-            Some(shape.origin * point)
+            Some((shape.origin * Point3::from(point)).coords)
         })
         .collect();
-    let reach = |p: &Point3<f64>| p.coords.dot(&along);
-    let far = fronts.iter().map(reach).fold(f64::MIN, f64::max);
-    let front: Vec<&Point3<f64>> = fronts.iter().filter(|p| reach(p) >= far - NEAR).collect();
-    let point = if front.is_empty() {
-        Point3::origin()
-    } else {
-        let mean = front.iter().map(|p| p.coords).sum::<Vector3<f64>>() / front.len() as f64;
-        Point3::from(mean + along * (far - mean.dot(&along)))
-    };
+    let point = front_middle(&fronts, &along).map_or_else(Point3::origin, Point3::from);
     ReferencePoint { link: palm, point, normal: UnitVector3::new_normalize(along), weight: 1.0 }
+}
+
+/// The middle of the points that reach within 2 mm of the farthest along the unit `direction`,
+/// moved onto the farthest one's plane (the middle of a face that looks that way); `None` for no
+/// points.
+fn front_middle(points: &[Vector3<f64>], direction: &Vector3<f64>) -> Option<Vector3<f64>> {
+    const NEAR: f64 = 0.002;
+    let far = points.iter().map(|p| p.dot(direction)).reduce(f64::max)?;
+    let front: Vec<&Vector3<f64>> =
+        points.iter().filter(|p| p.dot(direction) >= far - NEAR).collect();
+    let mean = front.iter().copied().sum::<Vector3<f64>>() / front.len() as f64;
+    Some(mean + direction * (far - mean.dot(direction)))
+}
+
+/// The vertices of a collision mesh, scaled (shape frame); `None` where the mesh does not load
+/// (loading the hand's shapes reports it).
+fn mesh_vertices(path: &Path, scale: &Vector3<f64>) -> Option<Vec<Vector3<f64>>> {
+    let mesh = load_mesh(path, &LoadOptions::default()).ok()?;
+    Some(mesh.vertices().iter().map(|v| v.coords.component_mul(scale)).collect())
 }
 
 /// Reference points from the collision geometry, for a description that lists none: for every
@@ -404,13 +406,10 @@ fn support(
         // rounded fingertip's is); a mesh that does not load has none (loading the hand's
         // shapes reports it).
         CollisionGeometry::Mesh { path, scale, .. } => {
-            let mesh = load_mesh(path, &LoadOptions::default()).ok()?;
-            let vertex = mesh
-                .vertices()
-                .iter()
-                .map(|v| Point3::from(v.coords.component_mul(scale)))
-                .max_by(|a, b| a.coords.dot(&d).total_cmp(&b.coords.dot(&d)))?;
-            Some((vertex, d))
+            let vertex = mesh_vertices(path, scale)?
+                .into_iter()
+                .max_by(|a, b| a.dot(&d).total_cmp(&b.dot(&d)))?;
+            Some((Point3::from(vertex), d))
         }
     }
 }

@@ -69,6 +69,27 @@ fn contact_link(hand: &Hand, link: &ContactLink) -> Option<String> {
     }
 }
 
+/// What authoring needs: a hand, its shapes, a recipe and a dataset instance with its sidecar.
+struct Authoring {
+    hand: Hand,
+    shapes: HandShapes,
+    recipe: warpgrasp::eval::Recipe,
+    mesh: warpgrasp::geometry::Mesh,
+    info: InstanceInfo,
+}
+
+/// The hand `datasets/hands/HAND`, the recipe `datasets/recipes/RECIPE` and the instance
+/// `datasets/default/OBJECT.ply`.
+fn authoring(hand: &str, recipe: &str, object: &str) -> Authoring {
+    let hand = load_hand_description(repo(&format!("datasets/hands/{hand}"))).unwrap();
+    let shapes = HandShapes::new(&hand).unwrap();
+    let recipe = load_recipe(repo(&format!("datasets/recipes/{recipe}"))).unwrap();
+    let mesh_path = repo(&format!("datasets/default/{object}.ply"));
+    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
+    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    Authoring { hand, shapes, recipe, mesh, info }
+}
+
 /// The recipe a grasp file was authored from, as its first line records it (``# Authored by
 /// `warpgrasp author RECIPE ...` ``): the shared recipes, or a hand's own power-grasp recipe
 /// (`datasets/recipes/dlr_hit2/`).
@@ -166,13 +187,8 @@ fn check_source_grasps(hand: &str, folder: &str, count: usize) {
 /// instead of writing it (and `scripts/author-grasps.sh` moves on to seed 1).
 #[test]
 fn author_refuses_a_grasp_that_is_not_force_closure_when_closed_again() {
-    let hand =
-        load_hand_description(repo("datasets/hands/allegro/allegro_hand_right.toml")).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let recipe = load_recipe(repo("datasets/recipes/hammer_handle.toml")).unwrap();
-    let mesh_path = repo("datasets/default/hammer_00.ply");
-    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
-    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let Authoring { hand, shapes, recipe, mesh, info } =
+        authoring("allegro/allegro_hand_right.toml", "hammer_handle.toml", "hammer_00");
     match author_grasp(&hand, &shapes, &mesh, &recipe, &info, &AuthorConfig::default()) {
         Err(warpgrasp::Error::InvalidParameter { detail, .. }) => {
             assert!(detail.contains("1 functional") && detail.contains("closed again"), "{detail}")
@@ -187,12 +203,8 @@ fn author_refuses_a_grasp_that_is_not_force_closure_when_closed_again() {
 /// (a load of 50 times the object's weight), authoring fails and says so.
 #[test]
 fn author_writes_only_grasps_that_hold_on_their_source_object() {
-    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let recipe = load_recipe(repo("datasets/recipes/drill_handle.toml")).unwrap();
-    let mesh_path = repo("datasets/default/drill_00.ply");
-    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
-    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let Authoring { hand, shapes, recipe, mesh, info } =
+        authoring("dlr_hit2/dlr_hit2.toml", "drill_handle.toml", "drill_00");
     let mut config = AuthorConfig::default();
     config.replan.seed = 1;
     let authored = author_grasp(&hand, &shapes, &mesh, &recipe, &info, &config).unwrap();
@@ -338,12 +350,11 @@ fn check_holding(hand: &str, folder: &str, count: usize, holding: &[&str]) {
 /// picks none.
 #[test]
 fn a_surveyed_recipe_is_read_off_a_holding_grasp_and_authors_one() {
-    let hand = load_hand_description(repo("datasets/hands/dlr_hit2/dlr_hit2.toml")).unwrap();
-    let shapes = HandShapes::new(&hand).unwrap();
-    let recipe = load_recipe(repo("datasets/recipes/dlr_hit2/spray_bottle_support.toml")).unwrap();
-    let mesh_path = repo("datasets/default/spray_bottle_00.ply");
-    let mesh = load_mesh(&mesh_path, &Default::default()).unwrap();
-    let info = InstanceInfo::load(mesh_path.with_extension("json")).unwrap();
+    let Authoring { hand, shapes, recipe, mesh, info } = authoring(
+        "dlr_hit2/dlr_hit2.toml",
+        "dlr_hit2/spray_bottle_support.toml",
+        "spray_bottle_00",
+    );
     let config = AuthorConfig::default();
     let survey = survey_recipe(&hand, &shapes, &mesh, &recipe, &info, &config, 4).unwrap();
     assert_eq!(survey.candidates.len(), 4);
